@@ -1,0 +1,1 @@
+"""Analysis of runs: dumps read with MDAnalysis, HDF5 results."""

@@ -1,0 +1,209 @@
+"""The wind fix: a LAMMPS ``fix external pf/callback`` that applies drag and lift
+from a wind profile recomputed every N steps from the binned grain stress.
+
+Per callback (every ``callback_interval`` steps) the compiled kernel of
+``wind.py`` writes the fluid force of every mobile grain into the fix's force
+buffer (LAMMPS re-applies it each step until the next callback) and adds the
+x-forces, weighted by the steps they act, into slabs by height. Every
+``wind_update_interval`` steps the grain stress of that interval updates the
+profile:
+
+    tau_new(y_k) = (1/A) sum_{grains above y_k} F_x      (time mean over the interval)
+    tau <- tau + alpha (tau_new - tau),  alpha = 1 - exp(-N dt / wind_relaxation_time)
+    u_tau(slab k) = u* sqrt(1 - tau(y_k) / (rho_a u*^2))   (0 where negative)
+
+and the log law is integrated exactly slab by slab from the grain surface h_g
+(MODEL.md 5). With no grain moving, tau = 0 and the profile is the log law.
+
+Bed level h0 (``bed_rule``):
+  * ``grain``:  h0 = h_g, the height where the solid fraction (smoothed over one
+    D) falls below half its bed value.
+  * ``letter``: the profile is integrated from h_g, and h0 is the lowest height
+    where it reaches ``bed_wind_threshold`` u*; the wind is zero below h0. The
+    origin of the log law is never moved up to h0.
+Grains whose centre lies below h0 feel only still-air drag.
+
+A Python exception inside a LAMMPS callback would be swallowed by LAMMPS, so the
+callback records it in ``self.error`` (with the step) and the driver stops the run.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from saltation.plugins import wind
+
+
+class WindFix:
+    """State and callback of the wind fix. Construct, then ``register(lmp, "wind")``."""
+
+    def __init__(self, p: dict, *, u_star: float, dt: float, lift: bool, lid_y: float,
+                 record_flux_every: int, flux_scale: float, overlap_check: bool = True):
+        self.p = p
+        self.u_star = float(u_star)
+        self.dt = float(dt)
+        D = p["diameter"]
+        self.D = D
+        self.rho_a = p["air_density"]
+        self.kappa = p["von_karman"]
+        self.y0 = p["roughness"] * D
+        self.dy = p["slab_height"] * D
+        self.width = p["box_width"] * D
+        self.area = self.width * D  # horizontal cross-section L_x D (m^2)
+        self.lid_y = float(lid_y)
+        self.nslab = int(math.ceil(self.lid_y / self.dy))
+        self.law = wind.DRAG_LAWS[p["drag_law"]]
+        self.lift_ratio = p["lift_ratio"] if lift else 0.0
+        self.n_cb = int(p["callback_interval"])
+        self.n_wind = int(p["wind_update_interval"])
+        self.alpha = wind.relaxation_fraction(self.n_wind * self.dt, p["wind_relaxation_time"])
+        self.threshold = p["bed_wind_threshold"] * self.u_star if p["bed_rule"] == "letter" else None
+        self.flux_every = int(record_flux_every)
+        self.flux_norm = 1.0 / (self.area * flux_scale)
+        self.overlap_check = overlap_check
+        self.mean_re = p["reynolds_diameter"] == "mean"
+
+        n = self.nslab
+        self.ut = np.full(n, self.u_star)
+        self.ub = np.zeros(n)
+        self.yl = np.zeros(n)
+        self.tau = np.zeros(n)  # relaxed grain stress at slab lower edges (Pa)
+        self.binned = np.zeros(n)
+        self.weight = 0.0
+        self.phi = np.zeros(n)
+        self.origin = 0.0
+        self.h0 = 0.0
+        self.clipped = 0
+        self._last_step = -1
+        self._lmp = None
+
+        # records
+        self.flux_t: list[float] = []
+        self.flux_q: list[float] = []
+        self.flux_vmax: list[float] = []
+        self.wind_t: list[float] = []
+        self.wind_u: list[np.ndarray] = []
+        self.wind_tau: list[np.ndarray] = []
+        self.wind_h0: list[float] = []
+        self.wind_origin: list[float] = []
+        self.wind_tau_bed: list[float] = []
+        self.wind_fluid_bed: list[float] = []
+        self.wind_clipped: list[float] = []
+        self.wind_u5: list[float] = []
+        self.n_callbacks = 0
+        self.n_lid = 0
+        self.max_overlap = 0.0
+        self.max_overlap_step = -1
+        self.error: tuple[int, str] | None = None  # (step, message)
+
+    # -- LAMMPS side ---------------------------------------------------------------------
+    def register(self, lmp, fix_id: str = "wind") -> None:
+        self._lmp = lmp
+        lmp.set_fix_external_callback(fix_id, self.callback, None)
+
+    def callback(self, caller, step, nlocal, tag, x, f):
+        if self.error is not None:
+            f[:] = 0.0
+            return
+        try:
+            self._callback(int(step), int(nlocal), tag, x, f)
+        except Exception as exc:  # noqa: BLE001 - LAMMPS would swallow it
+            f[:] = 0.0
+            self.error = (int(step), f"{type(exc).__name__} in the wind fix: {exc}")
+
+    def _atoms(self, nlocal):
+        np_ = self._lmp.numpy
+        v = np_.extract_atom("v")[:nlocal]
+        radius = np_.extract_atom("radius")[:nlocal]
+        mass = np_.extract_atom("rmass")[:nlocal]
+        types = np_.extract_atom("type")[:nlocal]
+        return v, radius, mass, types
+
+    def _callback(self, step, nlocal, tag, x, f):
+        v, radius, mass, types = self._atoms(nlocal)
+        if self._last_step < 0:
+            self.update_profile(x, radius, nlocal, first=True)
+        repeat = step == self._last_step  # LAMMPS also calls at every run setup
+        self._last_step = step
+        if self.mean_re:
+            re_visc = np.full(nlocal, self.p["air_viscosity"] / (self.rho_a * self.D))
+        else:
+            re_visc = self.p["air_viscosity"] / (self.rho_a * 2.0 * radius)
+        weight = 0.0 if repeat else float(self.n_cb)
+        px, vmax, bad, lid = wind.apply_fluid_forces(
+            x, v, radius, mass, types, 1, f, re_visc, self.rho_a, self.law, self.lift_ratio,
+            self.ut, self.ub, self.yl, self.origin, self.y0, self.h0, self.kappa, self.dy,
+            self.binned, weight, self.lid_y)
+        if bad >= 0:
+            self.error = (step, f"grain {int(tag[bad])} has a non-finite position or velocity "
+                                f"(x={x[bad, 0]:.4g} m, y={x[bad, 1]:.4g} m, v={v[bad, 0]:.4g},"
+                                f"{v[bad, 1]:.4g} m/s): the time step is too large for the contact "
+                                f"stiffness (lower dt_fraction or raise contact_time)")
+            return
+        if repeat:
+            return
+        self.weight += weight
+        self.n_callbacks += 1
+        self.n_lid += lid
+        if self.overlap_check:
+            ov, i, j = wind.max_overlap(x, radius, nlocal, self.width, 2.0 * float(radius.max()))
+            if ov > self.max_overlap:
+                self.max_overlap = ov
+                self.max_overlap_step = step
+                self.max_overlap_pair = (int(tag[i]), int(tag[j]))
+            if ov > self.p["overlap_abort"]:
+                self.error = (step, f"runaway overlap: grains {int(tag[i])} and {int(tag[j])} "
+                                    f"overlap by {ov:.2f} of their mean diameter: contacts too "
+                                    f"soft for the impact speed or time step too large (lower "
+                                    f"contact_time or dt_fraction)")
+                return
+        if step % self.flux_every == 0:
+            self.flux_t.append(step * self.dt)
+            self.flux_q.append(px * self.flux_norm)
+            self.flux_vmax.append(vmax)
+        if step % self.n_wind == 0 and self.weight > 0:
+            self.update_profile(x, radius, nlocal)
+            self.record_profile(step * self.dt)
+
+    # -- the profile ---------------------------------------------------------------------
+    def update_profile(self, x, radius, nlocal, first=False):
+        """Relax the grain stress towards the last interval's mean and rebuild the profile."""
+        if not first:
+            tau_new = wind.grain_stress_at_edges(self.binned, self.weight, self.area)
+            self.tau += self.alpha * (tau_new - self.tau)
+            self.binned[:] = 0.0
+            self.weight = 0.0
+        y = np.ascontiguousarray(x[:nlocal, 1])
+        wind.solid_fraction(y, radius, nlocal, self.dy, self.width, self.phi)
+        self.origin = wind.grain_surface(self.phi, self.dy, self.D)
+        self.clipped = wind.integrate_profile(self.tau, self.u_star, self.rho_a, self.kappa,
+                                              self.y0, self.origin, self.dy, self.ut, self.ub,
+                                              self.yl)
+        if self.threshold is None:
+            self.h0 = self.origin
+        else:
+            self.h0 = wind.wind_threshold_height(self.threshold, self.ut, self.ub, self.yl,
+                                                 self.origin, self.y0, self.kappa, self.dy)
+
+    def wind_speed(self, y):
+        """Wind speed (m/s) of the current profile at heights y (m)."""
+        y = np.atleast_1d(np.asarray(y, dtype=float))
+        return wind.winds_at(y, self.ut, self.ub, self.yl, self.origin, self.y0, self.h0,
+                             self.kappa, self.dy, np.empty_like(y))
+
+    def edges(self):
+        return np.arange(self.nslab + 1) * self.dy
+
+    def record_profile(self, t):
+        self.wind_t.append(t)
+        self.wind_u.append(self.wind_speed(self.edges()).astype(np.float32))
+        self.wind_tau.append(self.tau.astype(np.float32))
+        self.wind_h0.append(self.h0)
+        self.wind_origin.append(self.origin)
+        kb = min(int(self.h0 / self.dy), self.nslab - 1)
+        self.wind_tau_bed.append(self.tau[kb] / (self.rho_a * self.u_star**2))
+        self.wind_fluid_bed.append((self.ut[kb] / self.u_star) ** 2)
+        above = np.arange(self.nslab) * self.dy >= self.origin
+        self.wind_clipped.append(self.clipped / max(int(above.sum()), 1))
+        self.wind_u5.append(float(self.wind_speed(self.h0 + 5.0 * self.D)[0]))

@@ -1,0 +1,80 @@
+"""Command line: ``saltation bed``, ``saltation run``, ``saltation params``.
+
+Exit codes: 0 success, 2 bad input (nothing written), 3 numerically unstable run.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+
+from saltation import parameters
+from saltation.parameters import ConfigError
+
+
+def _parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="saltation", description=__doc__.splitlines()[0])
+    sub = ap.add_subparsers(dest="command", required=True)
+
+    b = sub.add_parser("bed", help="pour and settle a bed of grains (a LAMMPS data file)")
+    b.add_argument("--seed", type=int, required=True, help="random seed of sizes and positions")
+    b.add_argument("--out", required=True, help="data file to write (plus OUT.json)")
+    b.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                   help="override a parameter (see `saltation params`)")
+    b.add_argument("--quiet", action="store_true")
+
+    r = sub.add_parser("run", help="run saltation on a bed at one Shields number")
+    r.add_argument("--bed", required=True, help="bed data file from `saltation bed`")
+    g = r.add_mutually_exclusive_group(required=True)
+    g.add_argument("--theta", type=float, help="Shields number u*^2/((s-1) g D)")
+    g.add_argument("--u-star", type=float, help="shear velocity u* (m/s)")
+    r.add_argument("--scene", default="plain", help="plain | perturb | lift (default plain)")
+    r.add_argument("--duration", type=float, required=True, help="physical time to simulate (s)")
+    r.add_argument("--seed", type=int, required=True, help="random seed (released grains, "
+                   "perturbations)")
+    r.add_argument("--out", required=True, help="result file RUN.h5 (the dump is RUN.dump)")
+    r.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                   help="override a parameter (see `saltation params`)")
+    r.add_argument("--no-dump", action="store_true", help="write no LAMMPS dump")
+    r.add_argument("--final-state", help="also write the final grains as a LAMMPS data file")
+    r.add_argument("--quiet", action="store_true")
+
+    sub.add_parser("params", help="print the table of parameters (markdown)")
+    return ap
+
+
+def main(argv=None) -> int:
+    args = _parser().parse_args(argv)
+    try:
+        if args.command == "params":
+            print(parameters.markdown_table())
+            return 0
+        overrides = parameters.parse_assignments(args.set)
+        if args.command == "bed":
+            from saltation.bed import prepare_bed
+
+            parameters.resolve(overrides)
+            prepare_bed(args.out, args.seed, overrides, quiet=args.quiet)
+            return 0
+        from saltation.simulation import RunError, check_run, run
+
+        spec = check_run(args.bed, args.scene, args.duration, args.seed, args.out,
+                         theta=args.theta, u_star=args.u_star, overrides=overrides,
+                         dump=not args.no_dump, final_state=args.final_state)
+        try:
+            summary = run(spec, quiet=args.quiet)
+        except RunError as exc:
+            print(f"saltation: run stopped: {exc}", file=sys.stderr)
+            return 3
+        h = summary["health"]
+        print(f"wrote {spec.out}: theta = {spec.theta:.4g}, u* = {spec.u_star:.4g} m/s, "
+              f"simulated {summary['duration_simulated']:.3f} s, "
+              f"{'transport died at %.3f s' % summary['settle_time'] if summary['settled'] else 'transport alive at the end'}; "
+              f"max overlap {h['max_overlap']:.3f} d, lid contact share {h['lid_contact_share']:.3f}")
+        return 0
+    except ConfigError as exc:
+        print(f"saltation: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

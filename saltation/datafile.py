@@ -1,0 +1,60 @@
+"""LAMMPS data files (atom_style sphere, 2D) written from numpy arrays."""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+
+MOBILE, FLOOR = 1, 2
+
+
+def _f(v) -> str:
+    return format(float(v), ".17g")
+
+
+def write_data(path, *, types, diameters, density, x, y, box_width, box_height,
+               vx=None, vy=None, title="saltation grains") -> None:
+    """Write grains to a LAMMPS data file. Lengths in m, density in kg/m^3 (sphere mass)."""
+    n = len(types)
+    vx = np.zeros(n) if vx is None else vx
+    vy = np.zeros(n) if vy is None else vy
+    dz = float(np.max(diameters))
+    lines = [f"LAMMPS data file: {title}", "", f"{n} atoms", "2 atom types", "",
+             f"0.0 {_f(box_width)} xlo xhi", f"0.0 {_f(box_height)} ylo yhi",
+             f"{_f(-dz)} {_f(dz)} zlo zhi", "", "Atoms # sphere", ""]
+    dens = np.broadcast_to(np.asarray(density, dtype=float), (n,))
+    for i in range(n):
+        lines.append(f"{i + 1} {int(types[i])} {_f(diameters[i])} {_f(dens[i])} {_f(x[i])} {_f(y[i])} 0.0")
+    lines += ["", "Velocities", ""]
+    for i in range(n):
+        lines.append(f"{i + 1} {_f(vx[i])} {_f(vy[i])} 0.0 0.0 0.0 0.0")
+    tmp = Path(f"{path}.partial")
+    tmp.write_text("\n".join(lines) + "\n")
+    os.replace(tmp, path)
+
+
+def read_header(path) -> dict:
+    """Atom count, per-type counts and box of a data file written by LAMMPS or write_data."""
+    path = Path(path)
+    info = {"atoms": None, "xlo": None, "xhi": None, "types": {}}
+    with path.open() as fh:
+        section = None
+        for raw in fh:
+            line = raw.split("#")[0].strip()
+            if not line:
+                continue
+            words = line.split()
+            if section is None:
+                if len(words) == 2 and words[1] == "atoms":
+                    info["atoms"] = int(words[0])
+                elif len(words) == 4 and words[2:] == ["xlo", "xhi"]:
+                    info["xlo"], info["xhi"] = float(words[0]), float(words[1])
+                elif words[0] == "Atoms":
+                    section = "atoms"
+            elif section == "atoms":
+                if words[0][0].isalpha():
+                    break
+                t = int(words[1])
+                info["types"][t] = info["types"].get(t, 0) + 1
+    return info

@@ -1,0 +1,45 @@
+"""HDF5 results, written atomically: a killed run never leaves a file that looks complete."""
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+
+def _attr(value):
+    if isinstance(value, (dict, list, tuple)):
+        return json.dumps(value, default=float)
+    if value is None:
+        return "none"
+    return value
+
+
+def write_h5(path: str | Path, attrs: dict, groups: dict[str, dict[str, np.ndarray]],
+             group_attrs: dict[str, dict] | None = None) -> None:
+    """Write ``groups`` ({group: {dataset: array}}) and root ``attrs`` to ``path``.
+
+    The file is written as ``path.partial`` and renamed when complete.
+    """
+    path = Path(path)
+    tmp = path.with_name(path.name + ".partial")
+    with h5py.File(tmp, "w") as h5:
+        for key, value in attrs.items():
+            h5.attrs[key] = _attr(value)
+        for gname, datasets in groups.items():
+            g = h5.require_group(gname)
+            for dname, arr in datasets.items():
+                arr = np.asarray(arr)
+                kw = {"compression": "gzip", "compression_opts": 4} if arr.size > 1000 else {}
+                g.create_dataset(dname, data=arr, **kw)
+            for key, value in (group_attrs or {}).get(gname, {}).items():
+                g.attrs[key] = _attr(value)
+        h5.attrs["complete"] = True
+    os.replace(tmp, path)
+
+
+def read_attrs(path) -> dict:
+    with h5py.File(path, "r") as h5:
+        return {k: (v.decode() if isinstance(v, bytes) else v) for k, v in h5.attrs.items()}

@@ -1,0 +1,240 @@
+"""Every parameter of a run: name, unit, default and where the default comes from.
+
+This table is the one place where a parameter is defined. The command line
+(``--set name=value``), the Snakemake config schema, the README table and the
+HDF5 attributes of a run are all generated from it.
+
+Lengths given in ``D`` are multiples of the mean grain diameter ``diameter``.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+
+class ConfigError(ValueError):
+    """Bad user input: the message says what is wrong and how to fix it."""
+
+
+@dataclass(frozen=True)
+class Parameter:
+    name: str
+    default: Any
+    unit: str
+    doc: str
+    source: str
+    minimum: float | None = None  # inclusive
+    maximum: float | None = None  # inclusive
+    positive: bool = False  # strictly > 0
+    choices: tuple[str, ...] | None = None
+
+    @property
+    def kind(self) -> type:
+        return type(self.default)
+
+    def convert(self, value: Any) -> Any:
+        """Convert a (possibly string) value to this parameter's type and check it."""
+        kind = self.kind
+        try:
+            if kind is bool:
+                if isinstance(value, str):
+                    low = value.strip().lower()
+                    if low not in ("true", "false", "1", "0", "yes", "no", "on", "off"):
+                        raise ValueError(value)
+                    value = low in ("true", "1", "yes", "on")
+                else:
+                    value = bool(value)
+            elif kind is int:
+                if isinstance(value, float) and not value.is_integer():
+                    raise ValueError(value)
+                value = int(value)
+            elif kind is float:
+                value = float(value)
+                if not math.isfinite(value):
+                    raise ValueError(value)
+            else:
+                value = str(value)
+        except (TypeError, ValueError):
+            raise ConfigError(
+                f"parameter {self.name!r}: {value!r} is not a valid {kind.__name__}"
+                f" ({self.doc}, unit {self.unit})"
+            ) from None
+        if self.choices is not None and value not in self.choices:
+            raise ConfigError(
+                f"parameter {self.name!r}: {value!r} is not one of {', '.join(self.choices)}"
+            )
+        if kind in (int, float):
+            if self.positive and not value > 0:
+                raise ConfigError(
+                    f"parameter {self.name!r} ({self.doc}) must be > 0 {self.unit}, got {value}"
+                )
+            if self.minimum is not None and value < self.minimum:
+                raise ConfigError(
+                    f"parameter {self.name!r} ({self.doc}) must be >= {self.minimum} {self.unit},"
+                    f" got {value}"
+                )
+            if self.maximum is not None and value > self.maximum:
+                raise ConfigError(
+                    f"parameter {self.name!r} ({self.doc}) must be <= {self.maximum} {self.unit},"
+                    f" got {value}"
+                )
+        return value
+
+
+_P = Parameter
+PARAMETERS: tuple[Parameter, ...] = (
+    # --- grains and fluid -------------------------------------------------
+    _P("n_grains", 500, "1", "number of mobile grains", "letter: about 500 grains", minimum=1),
+    _P("diameter", 2.0e-4, "m", "mean grain diameter D", "letter", positive=True),
+    _P("diameter_spread", 0.15, "D", "standard deviation of the Gaussian diameter distribution",
+       "letter", minimum=0.0, maximum=0.3),
+    _P("diameter_cutoff", 2.0, "std", "the diameter distribution is truncated at mean +- this many std",
+       "choice: 2 std keeps the smallest grain at 0.7 D (contact time and dt follow the smallest pair)",
+       positive=True, maximum=4.0),
+    _P("grain_density", 2650.0, "kg/m^3", "grain density rho_s", "letter (quartz)", positive=True),
+    _P("air_density", 1.174, "kg/m^3", "air density rho_a", "letter", positive=True),
+    _P("air_viscosity", 1.8702e-5, "Pa s", "dynamic viscosity of air mu", "letter", positive=True),
+    _P("gravity", 9.81, "m/s^2", "gravitational acceleration g", "standard gravity", positive=True),
+    _P("von_karman", 0.4, "1", "von Karman constant kappa", "letter", positive=True),
+    _P("roughness", 1.0 / 30.0, "D", "aerodynamic roughness length y0", "letter: y0 = D/30",
+       positive=True, maximum=1.0),
+    # --- box --------------------------------------------------------------
+    _P("box_width", 250.0, "D", "periodic box length L_x", "letter", minimum=10.0),
+    _P("box_height", 75.0, "D", "height of the reflecting lid", "letter", minimum=10.0),
+    # --- contacts ---------------------------------------------------------
+    _P("contact_model", "normal", "-", "normal: spring-dashpot on the normal; viscous: dashpot on the "
+       "full relative velocity; friction: Coulomb friction with rotation",
+       "letter: normal-only spring-dashpot", choices=("normal", "viscous", "friction")),
+    _P("restitution", 0.37, "1", "normal restitution coefficient grain-grain",
+       "letter: damping ratio gamma/sqrt(2k) = 0.3", positive=True, maximum=0.99),
+    _P("restitution_wall", 0.12, "1", "normal restitution grain-floor grain and grain-bottom wall",
+       "letter: gamma_w = 0.8 with the same k", positive=True, maximum=0.99),
+    _P("contact_time", 3.0e-5, "s", "contact duration of a head-on collision of two mean grains "
+       "(sets the spring stiffness)", "prototype: overlap 0.12 D at theta=0.2 (MODEL.md 8)",
+       positive=True),
+    _P("dt_fraction", 0.05, "1", "time step over the shortest contact duration of any pair",
+       "prototype: dt = t_c/20", positive=True, maximum=0.1),
+    _P("friction", 0.5, "1", "Coulomb friction coefficient (contact_model=friction only)",
+       "typical for quartz sand", minimum=0.0),
+    _P("neighbor_skin", 1.0, "D", "neighbour-list skin", "ENGINEERING.md: 0.5-2 D for fast grains",
+       positive=True),
+    # --- fluid forces -----------------------------------------------------
+    _P("drag_law", "cheng", "-", "drag coefficient law", "letter: Cheng (1997)",
+       choices=("cheng", "schiller_naumann")),
+    _P("reynolds_diameter", "mean", "-", "diameter in the particle Reynolds number: the mean D or "
+       "the grain's own d", "letter: mean diameter", choices=("mean", "own")),
+    _P("lift_ratio", 0.425, "1", "lift coefficient over drag coefficient C_l/C_d (lift scene)",
+       "letter", minimum=0.0),
+    _P("callback_interval", 10, "steps", "drag and lift are recomputed every this many steps",
+       "ENGINEERING.md: +1 us/step with a compiled kernel every 10 steps", minimum=1),
+    _P("wind_update_interval", 100, "steps", "N: the wind profile is recomputed every N steps",
+       "prototype (MODEL.md 5)", minimum=1),
+    _P("wind_relaxation_time", 0.03, "s", "relaxation time of the wind profile towards the one "
+       "computed from the newest grain stress", "prototype: stable up to theta = 0.2",
+       minimum=0.0),
+    _P("slab_height", 0.5, "D", "height of the slabs of the wind profile", "choice", positive=True,
+       maximum=5.0),
+    _P("bed_rule", "letter", "-", "letter: h0 where the computed wind first exceeds "
+       "bed_wind_threshold; grain: h0 at the grain surface", "letter", choices=("letter", "grain")),
+    _P("bed_wind_threshold", 0.1, "u*", "wind speed that marks the bed level (bed_rule=letter)",
+       "letter", minimum=0.0, maximum=1.0),
+    # --- scenes -----------------------------------------------------------
+    _P("n_released", 10, "1", "grains released from rest above the bed at wind-on", "MODEL.md 6",
+       minimum=0),
+    _P("release_height_min", 5.0, "D", "lowest release height above the bed surface", "choice",
+       positive=True),
+    _P("release_height_max", 20.0, "D", "highest release height above the bed surface", "choice",
+       positive=True),
+    _P("perturb_period", 1.0, "s", "period of the bed perturbations (perturb scene)", "letter",
+       positive=True),
+    _P("perturb_probability", 0.2, "1", "probability that a surface grain is lifted",
+       "letter: c = 0.2", minimum=0.0, maximum=1.0),
+    _P("perturb_height", 1.0, "D", "how far a perturbed grain is lifted", "letter", positive=True),
+    _P("perturb_column_width", 1.0, "D", "width of the columns whose topmost grain is a surface "
+       "grain", "choice", positive=True),
+    # --- output, checks and stopping -----------------------------------------
+    _P("flux_interval", 1.0e-3, "s", "sampling interval of the flux time series", "choice",
+       positive=True),
+    _P("dump_interval", 0.05, "s", "interval of the LAMMPS dump (0: no dump)", "choice",
+       minimum=0.0),
+    _P("check_interval", 0.01, "s", "physical time between health checks and progress updates",
+       "choice", positive=True),
+    _P("overlap_abort", 0.5, "d", "abort when an overlap exceeds this fraction of the pair's "
+       "mean diameter", "choice: far above the 0.12 D of strong wind", positive=True, maximum=1.0),
+    _P("stop_when_settled", True, "-", "stop the run once transport has died", "MODEL.md 8"),
+    _P("settle_flux_threshold", 1.0e-4, "q~", "flux below which transport counts as stopped",
+       "about one grain at 0.1 m/s", positive=True),
+    _P("settle_speed", 0.05, "m/s", "no grain may move faster than this for transport to count "
+       "as stopped", "about sqrt(g D)", positive=True),
+    _P("settle_hold", 0.2, "s", "transport must stay stopped this long", "choice", positive=True),
+    # --- bed preparation -----------------------------------------------------
+    _P("bed_speed_tolerance", 1.0e-4, "m/s", "pouring stops when the fastest grain is slower",
+       "choice: 0.2 % of sqrt(g D)", positive=True),
+    _P("bed_max_time", 3.0, "s", "pouring gives up (error) after this physical time", "choice",
+       positive=True),
+)
+
+BY_NAME: dict[str, Parameter] = {p.name: p for p in PARAMETERS}
+
+
+def defaults() -> dict[str, Any]:
+    return {p.name: p.default for p in PARAMETERS}
+
+
+def resolve(overrides: dict[str, Any] | None = None) -> dict[str, Any]:
+    """Defaults updated by ``overrides``, converted and checked; raises ConfigError."""
+    values = defaults()
+    for name, raw in (overrides or {}).items():
+        if name not in BY_NAME:
+            close = [n for n in BY_NAME if n.startswith(name[:4])]
+            hint = f" (did you mean {', '.join(close)}?)" if close else ""
+            raise ConfigError(
+                f"unknown parameter {name!r}{hint}; `saltation params` lists them all"
+            )
+        values[name] = BY_NAME[name].convert(raw)
+    if values["release_height_max"] < values["release_height_min"]:
+        raise ConfigError("release_height_max must be >= release_height_min")
+    return values
+
+
+def parse_assignments(items: list[str]) -> dict[str, str]:
+    """``["a=1", "b=x"]`` -> ``{"a": "1", "b": "x"}``."""
+    out: dict[str, str] = {}
+    for item in items or []:
+        if "=" not in item:
+            raise ConfigError(f"--set expects name=value, got {item!r}")
+        name, value = item.split("=", 1)
+        out[name.strip()] = value.strip()
+    return out
+
+
+def units() -> dict[str, str]:
+    return {p.name: p.unit for p in PARAMETERS}
+
+
+def json_schema_properties() -> dict[str, dict]:
+    """JSON-schema properties of every parameter (used by the workflow's config schema)."""
+    type_names = {bool: "boolean", int: "integer", float: "number", str: "string"}
+    props = {}
+    for p in PARAMETERS:
+        prop: dict[str, Any] = {"type": type_names[p.kind], "description": f"{p.doc} [{p.unit}]"}
+        if p.choices:
+            prop["enum"] = list(p.choices)
+        if p.minimum is not None:
+            prop["minimum"] = p.minimum
+        if p.maximum is not None:
+            prop["maximum"] = p.maximum
+        if p.positive:
+            prop["exclusiveMinimum"] = 0
+        props[p.name] = prop
+    return props
+
+
+def markdown_table() -> str:
+    rows = ["| name | unit | default | meaning | default from |", "| --- | --- | --- | --- | --- |"]
+    for p in PARAMETERS:
+        d = p.default
+        ds = f"{d:.6g}" if isinstance(d, float) else str(d)
+        rows.append(f"| `{p.name}` | {p.unit} | {ds} | {p.doc} | {p.source} |")
+    return "\n".join(rows)

@@ -1,0 +1,131 @@
+"""Pure functions of the model that are not fluid forces: scales, grain sizes, contacts.
+
+Fluid forces and the wind profile are in ``plugins/wind.py``. Everything here is
+plain numpy and is tested against closed forms in ``tests/test_physics.py``.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+# --- Shields number and flux scale ------------------------------------------------
+
+
+def density_ratio(p: dict) -> float:
+    return p["grain_density"] / p["air_density"]
+
+
+def u_star_from_theta(theta: float, p: dict) -> float:
+    """Shear velocity u* (m/s) from the Shields number theta = u*^2 / ((s-1) g D)."""
+    return math.sqrt(theta * (density_ratio(p) - 1.0) * p["gravity"] * p["diameter"])
+
+
+def theta_from_u_star(u_star: float, p: dict) -> float:
+    return u_star**2 / ((density_ratio(p) - 1.0) * p["gravity"] * p["diameter"])
+
+
+def flux_scale(p: dict) -> float:
+    """rho_s sqrt((s-1) g D^3) in kg/(m s): q~ = q / flux_scale."""
+    return p["grain_density"] * math.sqrt(
+        (density_ratio(p) - 1.0) * p["gravity"] * p["diameter"] ** 3
+    )
+
+
+def sphere_mass(d, density):
+    return density * np.pi * np.asarray(d) ** 3 / 6.0
+
+
+# --- grain sizes ------------------------------------------------------------------
+
+
+def draw_diameters(n: int, p: dict, rng: np.random.Generator) -> np.ndarray:
+    """n diameters (m) from a Gaussian of mean D and std spread*D, truncated at +-cutoff std.
+
+    Truncation by rejection (redrawing out-of-range values), so the shape of the
+    Gaussian inside the range is kept.
+    """
+    D, sd, cut = p["diameter"], p["diameter_spread"], p["diameter_cutoff"]
+    out = np.empty(0)
+    while out.size < n:
+        z = rng.standard_normal(2 * n + 8)
+        z = z[np.abs(z) <= cut]
+        out = np.concatenate([out, D * (1.0 + sd * z)])
+    return out[:n]
+
+
+def diameter_range(p: dict) -> tuple[float, float]:
+    D, sd, cut = p["diameter"], p["diameter_spread"], p["diameter_cutoff"]
+    return D * (1.0 - sd * cut), D * (1.0 + sd * cut)
+
+
+# --- linear spring-dashpot contacts ---------------------------------------------------
+
+
+def damping_ratio(e: float) -> float:
+    """Damping ratio zeta of a linear spring-dashpot with normal restitution e."""
+    le = math.log(e)
+    return -le / math.sqrt(math.pi**2 + le**2)
+
+
+def restitution_from_damping_ratio(zeta: float) -> float:
+    return math.exp(-math.pi * zeta / math.sqrt(1.0 - zeta**2))
+
+
+def contact_duration(k: float, m_eff: float, e: float) -> float:
+    """Duration (s) of a collision with spring k (N/m), reduced mass m_eff (kg), restitution e."""
+    z = damping_ratio(e)
+    return math.pi / (math.sqrt(k / m_eff) * math.sqrt(1.0 - z**2))
+
+
+def stiffness_for_duration(t_c: float, m_eff: float, e: float) -> float:
+    """Spring constant k (N/m) giving contact duration t_c for reduced mass m_eff."""
+    z = damping_ratio(e)
+    return m_eff * (math.pi / t_c) ** 2 / (1.0 - z**2)
+
+
+def max_overlap_estimate(v: float, k: float, m_eff: float) -> float:
+    """Largest overlap (m) of an undamped collision at normal speed v: v sqrt(m_eff/k)."""
+    return v * math.sqrt(m_eff / k)
+
+
+@dataclass(frozen=True)
+class ContactCoefficients:
+    """LAMMPS coefficients of the contact model (SI units) and the time step they require."""
+
+    kn: float  # normal spring (N/m), one for every pair
+    e_grain: float  # restitution grain-grain
+    e_wall: float  # restitution grain-floor and grain-wall
+    kt: float  # tangential spring (N/m), friction model only
+    t_c_shortest: float  # shortest contact duration of any pair (s)
+    dt: float  # time step (s)
+
+
+def contact_coefficients(p: dict) -> ContactCoefficients:
+    """Map restitution coefficients and contact duration to LAMMPS coefficients.
+
+    LAMMPS ``pair_style granular`` with ``hooke k e ... damping coeff_restitution``
+    uses the damping coefficient eta = 2 zeta(e) sqrt(m_eff k) for each pair, so e
+    holds for every size pair. The floor grains are frozen (``fix freeze``) and the
+    bottom wall is immobile: for both, LAMMPS takes m_eff = m of the mobile grain.
+
+    k is set so that two mean grains (m_eff = m/2) collide for ``contact_time``.
+    With a single k the duration scales as sqrt(m_eff): the shortest is that of two
+    of the smallest grains, or of a smallest grain on the floor, and the time step
+    is ``dt_fraction`` of the shortest.
+    """
+    D = p["diameter"]
+    rho = p["grain_density"]
+    e, ew = p["restitution"], p["restitution_wall"]
+    m_mean = float(sphere_mass(D, rho))
+    kn = stiffness_for_duration(p["contact_time"], m_mean / 2.0, e)
+    d_min, _ = diameter_range(p)
+    m_min = float(sphere_mass(d_min, rho))
+    t_pair = contact_duration(kn, m_min / 2.0, e)
+    t_floor = contact_duration(kn, m_min, ew)
+    t_short = min(t_pair, t_floor)
+    return ContactCoefficients(
+        kn=kn, e_grain=e, e_wall=ew, kt=2.0 / 7.0 * kn, t_c_shortest=t_short,
+        dt=p["dt_fraction"] * t_short,
+    )

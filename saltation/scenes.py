@@ -1,0 +1,54 @@
+"""How transport is started and sustained (MODEL.md 6): released grains and bed perturbations.
+
+Pure functions on position arrays; the run driver applies their results to LAMMPS.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+SCENES = ("plain", "perturb", "lift")
+
+
+def surface_grains(x, y, radius, width, column_width, surface, diameter):
+    """Indices of the surface grains: the topmost grain of each column of width
+    ``column_width`` (m) among the grains resting in the bed, i.e. with their centre
+    less than one diameter above the grain surface ``surface`` (m); airborne grains
+    are not surface grains."""
+    resting = np.flatnonzero(y < surface + diameter)
+    if resting.size == 0:
+        return resting
+    ncol = max(int(round(width / column_width)), 1)
+    col = np.minimum((np.mod(x[resting], width) / width * ncol).astype(int), ncol - 1)
+    top = np.full(ncol, -1)
+    best = np.full(ncol, -np.inf)
+    tops = y[resting] + radius[resting]
+    for k, c in enumerate(col):
+        if tops[k] > best[c]:
+            best[c] = tops[k]
+            top[c] = resting[k]
+    return top[top >= 0]
+
+
+def choose_perturbed(surface_idx, probability, rng):
+    """Each surface grain is picked with the given probability."""
+    return surface_idx[rng.random(surface_idx.size) < probability]
+
+
+def release_positions(n, rng, width, surface, hmin, hmax, spacing):
+    """n positions (x, y in m) at random heights in [surface+hmin, surface+hmax], at
+    least ``spacing`` apart (rejection sampling)."""
+    xs, ys = [], []
+    tries = 0
+    while len(xs) < n:
+        tries += 1
+        if tries > 10000 * max(n, 1):
+            raise ValueError(f"cannot place {n} released grains {spacing:.3g} m apart between "
+                             f"{hmin:.3g} and {hmax:.3g} m above the bed")
+        px, py = rng.uniform(0.0, width), rng.uniform(surface + hmin, surface + hmax)
+        dx = np.abs(np.asarray(xs) - px)
+        dx = np.minimum(dx, width - dx)
+        if len(xs) and np.min(dx**2 + (np.asarray(ys) - py) ** 2) < spacing**2:
+            continue
+        xs.append(px)
+        ys.append(py)
+    return np.array(xs), np.array(ys)

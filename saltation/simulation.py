@@ -1,0 +1,313 @@
+"""One saltation run: a bed, a Shields number, a scene -> an HDF5 result and a dump.
+
+Everything is checked before LAMMPS starts (``check_run``): bad input raises
+ConfigError and writes nothing. A run that goes numerically wrong raises
+RunError naming the step, the grain and the likely cause.
+"""
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from saltation import datafile, parameters, physics
+from saltation.lammps_driver import new_lammps, run_template
+from saltation.parameters import ConfigError
+from saltation.plugins import wind
+from saltation.plugins.wind_fix import WindFix
+from saltation.progress import Progress
+from saltation.scenes import SCENES, choose_perturbed, release_positions, surface_grains
+from saltation.system import mobile_views, system_variables
+
+
+class RunError(RuntimeError):
+    """The run went numerically wrong; the message names step, grain and likely cause."""
+
+
+@dataclass
+class RunSpec:
+    bed: Path
+    theta: float
+    u_star: float
+    scene: str
+    duration: float
+    seed: int
+    out: Path
+    p: dict
+    dump: bool = True
+    final_state: Path | None = None
+
+
+def check_run(bed, scene, duration, seed, out, theta=None, u_star=None, overrides=None,
+              dump=True, final_state=None) -> RunSpec:
+    """Validate every input of a run; raise ConfigError with one clear message."""
+    p = parameters.resolve(overrides)
+    if (theta is None) == (u_star is None):
+        raise ConfigError("give exactly one of --theta (Shields number) or --u-star (m/s)")
+    if theta is not None:
+        theta = float(theta)
+        if not (math.isfinite(theta) and theta > 0):
+            raise ConfigError(f"the Shields number theta must be > 0, got {theta}")
+        u_star = physics.u_star_from_theta(theta, p)
+    else:
+        u_star = float(u_star)
+        if not (math.isfinite(u_star) and u_star > 0):
+            raise ConfigError(f"the shear velocity u* must be > 0 m/s, got {u_star}")
+        theta = physics.theta_from_u_star(u_star, p)
+    if scene not in SCENES:
+        raise ConfigError(f"unknown scene {scene!r}: choose one of {', '.join(SCENES)}")
+    duration = float(duration)
+    if not (math.isfinite(duration) and duration > 0):
+        raise ConfigError(f"the duration must be > 0 s, got {duration}")
+    n_cb = p["callback_interval"]
+    if p["wind_update_interval"] % n_cb:
+        raise ConfigError(f"wind_update_interval ({p['wind_update_interval']} steps) must be a "
+                          f"multiple of callback_interval ({n_cb} steps)")
+    bed = Path(bed)
+    if not bed.is_file():
+        raise ConfigError(f"bed file {bed} does not exist: make one with "
+                          f"`saltation bed --seed 1 --out {bed}`")
+    try:
+        head = datafile.read_header(bed)
+    except (OSError, ValueError, IndexError) as exc:
+        raise ConfigError(f"bed file {bed} is not a LAMMPS data file ({exc})") from None
+    n_mobile = head["types"].get(datafile.MOBILE, 0)
+    if n_mobile != p["n_grains"]:
+        raise ConfigError(f"bed file {bed} has {n_mobile} mobile grains but n_grains = "
+                          f"{p['n_grains']}: use a bed made with the same n_grains")
+    width = p["box_width"] * p["diameter"]
+    if head["xhi"] is None or not math.isclose(head["xhi"] - head["xlo"], width, rel_tol=1e-6):
+        raise ConfigError(f"bed file {bed} is {(head['xhi'] or 0) - (head['xlo'] or 0):.6g} m "
+                          f"wide but box_width * diameter = {width:.6g} m: use a bed made with "
+                          "the same box_width and diameter")
+    out = Path(out)
+    if out.suffix != ".h5":
+        raise ConfigError(f"the output file must end in .h5, got {out}")
+    return RunSpec(bed=bed, theta=theta, u_star=u_star, scene=scene, duration=duration,
+                   seed=int(seed), out=out, p=p, dump=dump,
+                   final_state=Path(final_state) if final_state else None)
+
+
+def _steps(interval, dt, multiple):
+    """An interval (s) as a whole number of steps, a multiple of ``multiple`` (at least one)."""
+    return max(int(round(interval / dt / multiple)), 1) * multiple
+
+
+def _autocorrelation_lag1(series):
+    s = np.asarray(series, dtype=float)
+    s = s[s.size // 2:]
+    if s.size < 4:
+        return float("nan")
+    t = np.arange(s.size)
+    s = s - np.polyval(np.polyfit(t, s, 1), t)
+    den = float(np.dot(s, s))
+    return float(np.dot(s[:-1], s[1:]) / den) if den > 0 else float("nan")
+
+
+def run(spec: RunSpec, quiet: bool = False) -> dict:
+    """Run the simulation described by ``spec``; return the summary written as attributes."""
+    p = spec.p
+    D = p["diameter"]
+    cc = physics.contact_coefficients(p)
+    dt = cc.dt
+    n_cb = p["callback_interval"]
+    total = _steps(spec.duration, dt, n_cb)
+    chunk = _steps(p["check_interval"], dt, n_cb)
+    flux_every = _steps(p["flux_interval"], dt, n_cb)
+    dump_every = _steps(p["dump_interval"], dt, n_cb) if (spec.dump and p["dump_interval"] > 0) else 0
+    period = _steps(p["perturb_period"], dt, n_cb) if spec.scene == "perturb" else 0
+    width = p["box_width"] * D
+    lid = p["box_height"] * D
+    rng = np.random.default_rng(spec.seed)
+
+    spec.out.parent.mkdir(parents=True, exist_ok=True)
+    dump_path = spec.out.with_suffix(".dump")
+    dump_tmp = dump_path.with_name(dump_path.name + ".partial")
+    variables = system_variables(p, str(spec.bed))
+    variables.update(callback_interval=n_cb, dump_every=dump_every, dump_file=str(dump_tmp))
+    lmp = new_lammps(log_file=spec.out.with_suffix(".lammps.log"))
+    try:
+        run_template(lmp, "run.lmp", variables)
+        natoms = lmp.get_natoms()
+        release = _release_grains(lmp, p, rng, width)
+        fix = WindFix(p, u_star=spec.u_star, dt=dt, lift=spec.scene == "lift", lid_y=lid,
+                      record_flux_every=flux_every, flux_scale=physics.flux_scale(p))
+        fix.register(lmp, "wind")
+        summary = _loop(lmp, fix, spec, p, rng, dt, total, chunk, period, natoms, width, quiet)
+        if spec.final_state is not None:
+            tmp = spec.final_state.with_name(spec.final_state.name + ".partial")
+            lmp.command(f"write_data {tmp} nocoeff")
+            os.replace(tmp, spec.final_state)
+    finally:
+        lmp.close()
+    if dump_every:
+        os.replace(dump_tmp, dump_path)
+    summary.update(release=release, dt=dt, dump_every=dump_every, flux_every=flux_every,
+                   kn=cc.kn, t_c_shortest=cc.t_c_shortest)
+    _write_result(spec, fix, summary, dump_path if dump_every else None)
+    return summary
+
+
+def _release_grains(lmp, p, rng, width):
+    """Move n_released surface grains to random heights above the bed, at rest."""
+    n = p["n_released"]
+    if n == 0:
+        return {"id": np.zeros(0, int), "x": np.zeros(0), "y": np.zeros(0)}
+    D = p["diameter"]
+    a = mobile_views(lmp)
+    dy = p["slab_height"] * D
+    phi = np.zeros(int(math.ceil(p["box_height"] / p["slab_height"])))
+    y_all = np.ascontiguousarray(a["x"][:, 1])
+    wind.solid_fraction(y_all, a["radius"], y_all.size, dy, width, phi)
+    surface = wind.grain_surface(phi, dy, D)
+    mob = np.flatnonzero(a["type"] == datafile.MOBILE)
+    top = mob[surface_grains(a["x"][mob, 0], a["x"][mob, 1], a["radius"][mob], width, D,
+                             surface, D)]
+    if top.size < n:
+        raise ConfigError(f"n_released = {n} but the bed has only {top.size} surface grains")
+    chosen = rng.choice(top, size=n, replace=False)
+    if surface + p["release_height_max"] * D > 0.95 * p["box_height"] * D:
+        raise ConfigError("release_height_max reaches the lid: lower it or raise box_height")
+    xs, ys = release_positions(n, rng, width, surface, p["release_height_min"] * D,
+                               p["release_height_max"] * D, 1.5 * D)
+    a["x"][chosen, 0] = xs
+    a["x"][chosen, 1] = ys
+    a["v"][chosen, :] = 0.0
+    return {"id": a["id"][chosen].copy(), "x": xs, "y": ys}
+
+
+def _loop(lmp, fix, spec, p, rng, dt, total, chunk, period, natoms, width, quiet):
+    D = p["diameter"]
+    step = 0
+    setup = True
+    next_perturb = period if period else None
+    perturb_t, perturb_n = [], []
+    t_active = 0.0
+    n_seen = 0
+    settled = False
+    progress = Progress(spec.duration, f"{spec.scene} theta={spec.theta:.4g}",
+                        stream=open(os.devnull, "w") if quiet else None)
+    while step < total:
+        n = min(chunk, total - step)
+        if next_perturb is not None:
+            n = min(n, next_perturb - step)
+        try:
+            lmp.command(f"run {n} pre {'yes' if setup else 'no'} post no")
+        except Exception as exc:  # LAMMPS errors arrive as plain exceptions
+            now = int(lmp.get_thermo("step"))
+            raise RunError(f"LAMMPS stopped at step {now} (t = {now * dt:.5f} s): {exc}. "
+                           "Lost atoms or a blow-up usually mean the time step is too large "
+                           "for the contact stiffness (lower dt_fraction) or the contacts are "
+                           "too soft (lower contact_time).") from None
+        setup = False
+        step += n
+        if fix.error is not None:
+            s, msg = fix.error
+            raise RunError(f"step {s} (t = {s * dt:.5f} s): {msg}")
+        if lmp.get_natoms() != natoms:
+            raise RunError(f"step {step}: {natoms - lmp.get_natoms()} grains were lost: the time "
+                           "step is too large for the contacts (lower dt_fraction)")
+        for k in range(n_seen, len(fix.flux_t)):
+            if fix.flux_q[k] > p["settle_flux_threshold"] or fix.flux_vmax[k] > p["settle_speed"]:
+                t_active = fix.flux_t[k]
+        n_seen = len(fix.flux_t)
+        t = step * dt
+        if next_perturb is not None and step == next_perturb:
+            perturb_n.append(_perturb(lmp, fix, p, rng, width))
+            perturb_t.append(t)
+            next_perturb += period
+            setup = True
+        q = fix.flux_q[-1] if fix.flux_q else 0.0
+        progress.update(t, f"q~ = {q:8.5f}  h0 = {fix.h0 / D:5.2f} D")
+        if p["stop_when_settled"] and t - t_active >= p["settle_hold"]:
+            settled = True
+            break
+    t_end = step * dt
+    progress.done(f"{'transport died at t_s = %.3f s' % t_active if settled else 'done'}, "
+                  f"simulated {t_end:.3f} s")
+    return {"duration_simulated": t_end, "settled": settled,
+            "settle_time": t_active if settled else float("nan"),
+            "perturb_time": np.array(perturb_t), "perturb_count": np.array(perturb_n, dtype=int)}
+
+
+def _perturb(lmp, fix, p, rng, width):
+    """Lift each surface grain by perturb_height with probability perturb_probability."""
+    D = p["diameter"]
+    a = mobile_views(lmp)
+    mob = np.flatnonzero(a["type"] == datafile.MOBILE)
+    top = mob[surface_grains(a["x"][mob, 0], a["x"][mob, 1], a["radius"][mob], width,
+                             p["perturb_column_width"] * D, fix.origin, D)]
+    chosen = choose_perturbed(top, p["perturb_probability"], rng)
+    a["x"][chosen, 1] += p["perturb_height"] * D
+    return int(chosen.size)
+
+
+def _write_result(spec: RunSpec, fix: WindFix, summary: dict, dump_path):
+    from saltation.output import write_h5
+    from saltation.provenance import versions
+
+    p = spec.p
+    ver = versions()
+    rho_us2 = p["air_density"] * spec.u_star**2
+    tau_bed = np.asarray(fix.wind_tau_bed)
+    fluid_bed = np.asarray(fix.wind_fluid_bed)
+    half = slice(tau_bed.size // 2, None)
+    attrs = {
+        "theta": spec.theta, "u_star": spec.u_star, "u_star.unit": "m/s", "scene": spec.scene,
+        "seed": spec.seed, "bed": str(spec.bed), "duration_requested": spec.duration,
+        "duration_requested.unit": "s", "duration_simulated": summary["duration_simulated"],
+        "duration_simulated.unit": "s", "settled": summary["settled"],
+        "settle_time": summary["settle_time"], "settle_time.unit": "s",
+        "dt": summary["dt"], "dt.unit": "s", "kn": summary["kn"], "kn.unit": "N/m",
+        "t_c_shortest": summary["t_c_shortest"], "t_c_shortest.unit": "s",
+        "flux_scale": physics.flux_scale(p), "flux_scale.unit": "kg/(m s)",
+        "dump": str(dump_path) if dump_path else "none",
+        "config": p, "versions": ver, "version_saltation": ver["saltation"],
+        "version_lammps": ver["lammps"], "version_numpy": ver["numpy"],
+    }
+    for name, value in p.items():
+        attrs[name] = value
+        attrs[name + ".unit"] = parameters.BY_NAME[name].unit
+    health = {
+        "lid_contact_share": fix.n_lid / max(fix.n_callbacks, 1),
+        "max_overlap": fix.max_overlap, "max_overlap.unit": "pair mean diameter",
+        "max_overlap_time": fix.max_overlap_step * summary["dt"],
+        "tau_bed_ratio_mean": float(np.mean(tau_bed[half])) if tau_bed.size else float("nan"),
+        "stress_balance_mean": float(np.mean((tau_bed + fluid_bed)[half])) if tau_bed.size
+        else float("nan"),
+        "clipped_fraction_mean": float(np.mean(np.asarray(fix.wind_clipped)[half]))
+        if fix.wind_clipped else float("nan"),
+        "oscillation_lag1": _autocorrelation_lag1(fix.wind_u5),
+    }
+    attrs.update({"health." + k: v for k, v in health.items()})
+    groups = {
+        "flux": {"time": np.asarray(fix.flux_t), "q": np.asarray(fix.flux_q),
+                 "vmax": np.asarray(fix.flux_vmax)},
+        "wind": {"time": np.asarray(fix.wind_t), "heights": fix.edges(),
+                 "u": np.asarray(fix.wind_u).reshape(-1, fix.nslab + 1),
+                 "tau_g": np.asarray(fix.wind_tau).reshape(-1, fix.nslab),
+                 "h0": np.asarray(fix.wind_h0), "h_grain": np.asarray(fix.wind_origin),
+                 "tau_bed_ratio": tau_bed, "fluid_bed_ratio": fluid_bed,
+                 "clipped_fraction": np.asarray(fix.wind_clipped),
+                 "u_5D": np.asarray(fix.wind_u5)},
+        "perturbations": {"time": summary["perturb_time"], "count": summary["perturb_count"]},
+        "release": {"id": summary["release"]["id"], "x": summary["release"]["x"],
+                    "y": summary["release"]["y"]},
+    }
+    group_attrs = {
+        "flux": {"time.unit": "s", "q.unit": "1 (q / (rho_s sqrt((s-1) g D^3)))",
+                 "vmax.unit": "m/s", "note": "q~ = sum m v_x / (L_x D) / flux_scale, with the "
+                 "half-step velocity seen by the wind fix"},
+        "wind": {"time.unit": "s", "heights.unit": "m", "u.unit": "m/s", "tau_g.unit": "Pa",
+                 "h0.unit": "m", "h_grain.unit": "m", "tau_bed_ratio.unit": "rho_a u*^2",
+                 "fluid_bed_ratio.unit": "rho_a u*^2", "u_5D.unit": "m/s",
+                 "note": "u at slab edges; tau_g (relaxed grain stress) at slab lower edges"},
+        "perturbations": {"time.unit": "s", "count.unit": "grains lifted"},
+        "release": {"x.unit": "m", "y.unit": "m"},
+    }
+    summary["health"] = health
+    summary["rho_a_u_star2"] = rho_us2
+    write_h5(spec.out, attrs, groups, group_attrs)

@@ -1,0 +1,48 @@
+"""Setting up the granular system in LAMMPS from resolved parameters (bed and runs)."""
+from __future__ import annotations
+
+from saltation import physics
+
+# LAMMPS tangential model and integrator of each contact variant (MODEL.md 3).
+#  normal:   no tangential force, no rotation (the letter's model)
+#  viscous:  the dashpot also damps the tangential relative velocity (eta_t = eta_n),
+#            with a Coulomb cap so high it never acts; no rotation
+#  friction: tangential spring kt = 2/7 kn with Coulomb friction, grains rotate
+TANGENTIAL = {
+    "normal": "linear_nohistory 0.0 0.0",
+    "viscous": "linear_nohistory 1.0 1.0e6",
+    "friction": "linear_history {kt!r} 1.0 {mu!r}",
+}
+INTEGRATOR = {"normal": "nve", "viscous": "nve", "friction": "nve/sphere"}
+
+
+def system_variables(p: dict, data_file: str) -> dict:
+    """The LAMMPS variables of lammps_inputs/system.lmp."""
+    cc = physics.contact_coefficients(p)
+    model = p["contact_model"]
+    return {
+        "data_file": str(data_file),
+        "kn": cc.kn,
+        "e_grain": cc.e_grain,
+        "e_wall": cc.e_wall,
+        "tangential": TANGENTIAL[model].format(kt=cc.kt, mu=p["friction"]),
+        "integrator": INTEGRATOR[model],
+        "dt": cc.dt,
+        "skin": p["neighbor_skin"] * p["diameter"],
+        "gravity": p["gravity"],
+        "lid_height": p["box_height"] * p["diameter"],
+    }
+
+
+def mobile_views(lmp):
+    """Fresh numpy views of the local atoms (LAMMPS re-sorts atoms: never cache them)."""
+    n = lmp.extract_setting("nlocal")
+    np_ = lmp.numpy
+    return {
+        "id": np_.extract_atom("id")[:n],
+        "type": np_.extract_atom("type")[:n],
+        "x": np_.extract_atom("x")[:n],
+        "v": np_.extract_atom("v")[:n],
+        "radius": np_.extract_atom("radius")[:n],
+        "mass": np_.extract_atom("rmass")[:n],
+    }
