@@ -31,7 +31,7 @@ DRAG_LAWS = {"cheng": CHENG, "schiller_naumann": SCHILLER_NAUMANN}
 # --- drag and lift ---------------------------------------------------------------------
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True)
 def drag_speed_coefficient(speed, visc_speed, law):
     """C_d |v_r| (m/s) for relative speed |v_r| (m/s).
 
@@ -41,7 +41,8 @@ def drag_speed_coefficient(speed, visc_speed, law):
     Schiller-Naumann: C_d = 24/Re (1 + 0.15 Re^0.687) for Re < 1000, 0.44 above.
     """
     if law == CHENG:
-        return ((32.0 * visc_speed) ** (2.0 / 3.0) + speed ** (2.0 / 3.0)) ** 1.5
+        t = (32.0 * visc_speed) ** (2.0 / 3.0) + (speed * speed) ** (1.0 / 3.0)
+        return t * math.sqrt(t)
     re = speed / visc_speed
     if re < 1000.0:
         return 24.0 * visc_speed * (1.0 + 0.15 * re**0.687)
@@ -277,51 +278,62 @@ def apply_fluid_forces(x, v, radius, mass, types, mobile_type, f, re_visc, rho_a
 
 
 @njit(cache=True)
-def max_overlap(x, radius, n, width, cell):
+def max_overlap(x, radius, n, width, cell, head, nxt, cidx):
     """Largest overlap over the pair's mean diameter among n discs (periodic in x).
 
-    Cell list with cells of size ``cell`` (>= the largest diameter). Returns
-    (ratio, i, j) with -1 indices when nothing overlaps.
+    Cell list with square cells of side ``cell`` (>= the largest diameter); head,
+    nxt and cidx are work arrays (len(head) >= cells, len(nxt), len(cidx) >= n).
+    Returns (ratio, i, j) with -1 indices when nothing overlaps.
     """
     ncx = max(int(width / cell), 1)
-    ymax = 0.0
+    ncy = head.shape[0] // ncx
+    head[:ncx * ncy] = -1
+    inv = ncx / width
     for i in range(n):
-        if x[i, 1] > ymax:
-            ymax = x[i, 1]
-    ncy = int(ymax / cell) + 1
-    head = -np.ones(ncx * ncy, dtype=np.int64)
-    nxt = -np.ones(n, dtype=np.int64)
-    cx = np.empty(n, dtype=np.int64)
-    cy = np.empty(n, dtype=np.int64)
-    for i in range(n):
-        a = int((x[i, 0] % width) / width * ncx)
-        if a >= ncx:
-            a = ncx - 1
-        b = int(max(x[i, 1], 0.0) / cell)
-        if b >= ncy:
+        a = int(x[i, 0] * inv)
+        if a < 0:
+            a += ncx
+        elif a >= ncx:
+            a -= ncx
+        b = int(x[i, 1] / cell)
+        if b < 0:
+            b = 0
+        elif b >= ncy:
             b = ncy - 1
-        cx[i] = a
-        cy[i] = b
         c = b * ncx + a
+        cidx[i] = c
         nxt[i] = head[c]
         head[c] = i
     best = 0.0
     bi = -1
     bj = -1
+    half = 0.5 * width
     for i in range(n):
-        for db in range(-1, 2):
-            b = cy[i] + db
-            if b < 0 or b >= ncy:
+        c = cidx[i]
+        a0 = c % ncx
+        b0 = c // ncx
+        for db in range(0, 2):
+            b = b0 + db
+            if b >= ncy:
                 continue
             for da in range(-1, 2):
+                if db == 0 and da < 0:
+                    continue  # each neighbouring cell pair once
                 if ncx < 3 and da != 0:
                     continue
-                a = (cx[i] + da) % ncx
+                a = a0 + da
+                if a < 0:
+                    a += ncx
+                elif a >= ncx:
+                    a -= ncx
                 j = head[b * ncx + a]
                 while j >= 0:
-                    if j > i:
+                    if db != 0 or da != 0 or j > i:
                         dx = x[j, 0] - x[i, 0]
-                        dx -= width * round(dx / width)
+                        if dx > half:
+                            dx -= width
+                        elif dx < -half:
+                            dx += width
                         dyy = x[j, 1] - x[i, 1]
                         rs = radius[i] + radius[j]
                         d2 = dx * dx + dyy * dyy

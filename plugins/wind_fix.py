@@ -76,6 +76,7 @@ class WindFix:
         self.h0 = 0.0
         self.clipped = 0
         self._last_step = -1
+        self._nlocal = -1
         self._lmp = None
 
         # records
@@ -112,22 +113,32 @@ class WindFix:
             f[:] = 0.0
             self.error = (int(step), f"{type(exc).__name__} in the wind fix: {exc}")
 
-    def _atoms(self, nlocal):
+    def _refresh_views(self, nlocal):
+        """Views of LAMMPS's per-atom arrays. LAMMPS re-sorts atoms in place, so views
+        stay valid; they are taken anew at every run setup, when arrays may move."""
         np_ = self._lmp.numpy
-        v = np_.extract_atom("v")[:nlocal]
-        radius = np_.extract_atom("radius")[:nlocal]
-        mass = np_.extract_atom("rmass")[:nlocal]
-        types = np_.extract_atom("type")[:nlocal]
-        return v, radius, mass, types
+        self._v = np_.extract_atom("v")[:nlocal]
+        self._radius = np_.extract_atom("radius")[:nlocal]
+        self._mass = np_.extract_atom("rmass")[:nlocal]
+        self._types = np_.extract_atom("type")[:nlocal]
+        self._nlocal = nlocal
+        self._re_visc = np.full(nlocal, self.p["air_viscosity"] / (self.rho_a * self.D))
+        ncell_x = max(int(self.width / (2.0 * float(self._radius.max()))), 1)
+        self._cell = self.width / ncell_x  # >= the largest diameter
+        self._head = np.empty(ncell_x * int(self.lid_y / self._cell + 2), dtype=np.int64)
+        self._nxt = np.empty(nlocal, dtype=np.int64)
+        self._cidx = np.empty(nlocal, dtype=np.int64)
 
     def _callback(self, step, nlocal, tag, x, f):
-        v, radius, mass, types = self._atoms(nlocal)
+        repeat = step == self._last_step  # LAMMPS also calls at every run setup
+        if repeat or self._last_step < 0 or nlocal != self._nlocal:
+            self._refresh_views(nlocal)
+        v, radius, mass, types = self._v, self._radius, self._mass, self._types
         if self._last_step < 0:
             self.update_profile(x, radius, nlocal, first=True)
-        repeat = step == self._last_step  # LAMMPS also calls at every run setup
         self._last_step = step
         if self.mean_re:
-            re_visc = np.full(nlocal, self.p["air_viscosity"] / (self.rho_a * self.D))
+            re_visc = self._re_visc
         else:
             re_visc = self.p["air_viscosity"] / (self.rho_a * 2.0 * radius)
         weight = 0.0 if repeat else float(self.n_cb)
@@ -147,7 +158,8 @@ class WindFix:
         self.n_callbacks += 1
         self.n_lid += lid
         if self.overlap_check:
-            ov, i, j = wind.max_overlap(x, radius, nlocal, self.width, 2.0 * float(radius.max()))
+            ov, i, j = wind.max_overlap(x, radius, nlocal, self.width, self._cell, self._head,
+                                        self._nxt, self._cidx)
             if ov > self.max_overlap:
                 self.max_overlap = ov
                 self.max_overlap_step = step
@@ -169,11 +181,20 @@ class WindFix:
     # -- the profile ---------------------------------------------------------------------
     def update_profile(self, x, radius, nlocal, first=False):
         """Relax the grain stress towards the last interval's mean and rebuild the profile."""
-        if not first:
+        mode = self.p["wind_mode"]
+        if not first and mode == "feedback":
             tau_new = wind.grain_stress_at_edges(self.binned, self.weight, self.area)
             self.tau += self.alpha * (tau_new - self.tau)
-            self.binned[:] = 0.0
-            self.weight = 0.0
+        self.binned[:] = 0.0
+        self.weight = 0.0
+        if mode == "uniform":
+            # u = u* everywhere: ut = 0 and ub = u*, origin far below so that y >= origin + y0
+            self.origin = -1.0
+            self.h0 = -1.0
+            self.ut[:] = 0.0
+            self.ub[:] = self.u_star
+            self.yl[:] = 0.0
+            return
         y = np.ascontiguousarray(x[:nlocal, 1])
         wind.solid_fraction(y, radius, nlocal, self.dy, self.width, self.phi)
         self.origin = wind.grain_surface(self.phi, self.dy, self.D)
@@ -201,7 +222,7 @@ class WindFix:
         self.wind_tau.append(self.tau.astype(np.float32))
         self.wind_h0.append(self.h0)
         self.wind_origin.append(self.origin)
-        kb = min(int(self.h0 / self.dy), self.nslab - 1)
+        kb = min(max(int(self.h0 / self.dy), 0), self.nslab - 1)
         self.wind_tau_bed.append(self.tau[kb] / (self.rho_a * self.u_star**2))
         self.wind_fluid_bed.append((self.ut[kb] / self.u_star) ** 2)
         above = np.arange(self.nslab) * self.dy >= self.origin

@@ -95,7 +95,8 @@ PARAMETERS: tuple[Parameter, ...] = (
     _P("grain_density", 2650.0, "kg/m^3", "grain density rho_s", "letter (quartz)", positive=True),
     _P("air_density", 1.174, "kg/m^3", "air density rho_a", "letter", positive=True),
     _P("air_viscosity", 1.8702e-5, "Pa s", "dynamic viscosity of air mu", "letter", positive=True),
-    _P("gravity", 9.81, "m/s^2", "gravitational acceleration g", "standard gravity", positive=True),
+    _P("gravity", 9.81, "m/s^2", "gravitational acceleration g (0 only for single-grain checks)",
+       "standard gravity", minimum=0.0),
     _P("von_karman", 0.4, "1", "von Karman constant kappa", "letter", positive=True),
     _P("roughness", 1.0 / 30.0, "D", "aerodynamic roughness length y0", "letter: y0 = D/30",
        positive=True, maximum=1.0),
@@ -128,11 +129,14 @@ PARAMETERS: tuple[Parameter, ...] = (
        "letter", minimum=0.0),
     _P("callback_interval", 10, "steps", "drag and lift are recomputed every this many steps",
        "ENGINEERING.md: +1 us/step with a compiled kernel every 10 steps", minimum=1),
-    _P("wind_update_interval", 100, "steps", "N: the wind profile is recomputed every N steps",
-       "prototype (MODEL.md 5)", minimum=1),
+    _P("wind_update_interval", 500, "steps", "N: the wind profile is recomputed every N steps",
+       "choice: 0.44 ms at the default dt, far below the 30 ms relaxation time", minimum=1),
     _P("wind_relaxation_time", 0.03, "s", "relaxation time of the wind profile towards the one "
        "computed from the newest grain stress", "prototype: stable up to theta = 0.2",
        minimum=0.0),
+    _P("wind_mode", "feedback", "-", "feedback: the profile feels the grain stress; log: the "
+       "undisturbed log law; uniform: u = u* at every height (single-grain checks)",
+       "MODEL.md 5", choices=("feedback", "log", "uniform")),
     _P("slab_height", 0.5, "D", "height of the slabs of the wind profile", "choice", positive=True,
        maximum=5.0),
     _P("bed_rule", "letter", "-", "letter: h0 where the computed wind first exceeds "

@@ -117,7 +117,7 @@ def run(spec: RunSpec, quiet: bool = False) -> dict:
     total = _steps(spec.duration, dt, n_cb)
     chunk = _steps(p["check_interval"], dt, n_cb)
     flux_every = _steps(p["flux_interval"], dt, n_cb)
-    dump_every = _steps(p["dump_interval"], dt, n_cb) if (spec.dump and p["dump_interval"] > 0) else 0
+    dump_every = _steps(p["dump_interval"], dt, flux_every) if (spec.dump and p["dump_interval"] > 0) else 0
     period = _steps(p["perturb_period"], dt, n_cb) if spec.scene == "perturb" else 0
     width = p["box_width"] * D
     lid = p["box_height"] * D

@@ -1,0 +1,63 @@
+"""Reading the LAMMPS dumps of runs with MDAnalysis, and the flux computed from them.
+
+A dump holds, per frame, id type x y z vx vy vz diameter mass of the mobile grains
+(lammps_inputs/run.lmp). MDAnalysis stores float32 and shifts positions so the
+box starts at the origin (our boxes already do); it is read once per file.
+"""
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass
+class Frames:
+    """All frames of a dump as float64 arrays, rows sorted by grain id."""
+
+    time: np.ndarray  # (n_frames,) s
+    step: np.ndarray  # (n_frames,)
+    ids: np.ndarray  # (n_grains,)
+    x: np.ndarray  # (n_frames, n_grains) m
+    y: np.ndarray
+    vx: np.ndarray  # m/s
+    vy: np.ndarray
+    diameter: np.ndarray  # (n_grains,) m
+    mass: np.ndarray  # (n_grains,) kg
+    box_x: float  # m
+
+
+def read_dump(path, dt: float) -> Frames:
+    """Read a run's dump with MDAnalysis; ``dt`` is the MD time step (s)."""
+    import MDAnalysis as mda
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        u = mda.Universe(str(path), format="LAMMPSDUMP", dt=dt,
+                         additional_columns=["diameter", "mass"])
+    order = np.argsort(u.atoms.ids)
+    rows = {k: [] for k in ("x", "y", "vx", "vy", "step")}
+    diam = mass = None
+    for ts in u.trajectory:
+        pos = ts.positions[order].astype(np.float64)
+        vel = ts.velocities[order].astype(np.float64)
+        rows["x"].append(pos[:, 0])
+        rows["y"].append(pos[:, 1])
+        rows["vx"].append(vel[:, 0])
+        rows["vy"].append(vel[:, 1])
+        rows["step"].append(ts.data.get("step", ts.frame))
+        if diam is None:
+            diam = np.asarray(ts.data["diameter"], dtype=np.float64)[order]
+            mass = np.asarray(ts.data["mass"], dtype=np.float64)[order]
+        box_x = float(ts.dimensions[0])
+    step = np.array([int(s) for s in rows["step"]])
+    return Frames(time=step * dt, step=step, ids=np.asarray(u.atoms.ids)[order],
+                  x=np.array(rows["x"]), y=np.array(rows["y"]), vx=np.array(rows["vx"]),
+                  vy=np.array(rows["vy"]), diameter=diam, mass=mass, box_x=box_x)
+
+
+def flux(frames: Frames, diameter: float, flux_scale: float) -> np.ndarray:
+    """Dimensionless flux per frame: q~ = sum_i m_i v_x,i / (L_x D) / flux_scale."""
+    area = frames.box_x * diameter
+    return (frames.vx * frames.mass[None, :]).sum(axis=1) / area / flux_scale
