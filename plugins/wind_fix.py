@@ -60,7 +60,8 @@ class WindFix:
         self.alpha = wind.relaxation_fraction(self.n_wind * self.dt, p["wind_relaxation_time"])
         self.threshold = p["bed_wind_threshold"] * self.u_star if p["bed_rule"] == "letter" else None
         self.flux_every = int(record_flux_every)
-        self.flux_norm = 1.0 / (self.area * flux_scale)
+        # q~ is undefined without gravity (single-grain checks): recorded as NaN
+        self.flux_norm = 1.0 / (self.area * flux_scale) if flux_scale > 0 else math.nan
         self.overlap_check = overlap_check
         self.mean_re = p["reynolds_diameter"] == "mean"
 

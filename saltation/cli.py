@@ -42,6 +42,12 @@ def _parser() -> argparse.ArgumentParser:
     return ap
 
 
+def _ending(summary, p) -> str:
+    if summary["settled"]:
+        return f"transport died at t_s = {summary['settle_time']:.3f} s"
+    return "transport alive at the end" if p["stop_when_settled"] else "ran to the end"
+
+
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     try:
@@ -68,7 +74,7 @@ def main(argv=None) -> int:
         h = summary["health"]
         print(f"wrote {spec.out}: theta = {spec.theta:.4g}, u* = {spec.u_star:.4g} m/s, "
               f"simulated {summary['duration_simulated']:.3f} s, "
-              f"{'transport died at %.3f s' % summary['settle_time'] if summary['settled'] else 'transport alive at the end'}; "
+              f"{_ending(summary, spec.p)}; "
               f"max overlap {h['max_overlap']:.3f} d, lid contact share {h['lid_contact_share']:.3f}")
         return 0
     except ConfigError as exc:

@@ -58,3 +58,26 @@ def read_header(path) -> dict:
                 t = int(words[1])
                 info["types"][t] = info["types"].get(t, 0) + 1
     return info
+
+
+def read_atoms(path) -> dict:
+    """id, type, diameter, x, y of every atom of a data file (Atoms section, sphere style)."""
+    rows = []
+    with Path(path).open() as fh:
+        section = False
+        for raw in fh:
+            line = raw.split("#")[0].strip()
+            if raw.startswith("Atoms"):
+                section = True
+                continue
+            if not section or not line:
+                continue
+            if line[0].isalpha():
+                break
+            w = line.split()
+            rows.append((int(w[0]), int(w[1]), float(w[2]), float(w[4]), float(w[5])))
+    a = np.array(rows)
+    order = np.argsort(a[:, 0])
+    a = a[order]
+    return {"id": a[:, 0].astype(int), "type": a[:, 1].astype(int), "diameter": a[:, 2],
+            "x": a[:, 3], "y": a[:, 4]}

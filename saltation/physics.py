@@ -23,7 +23,9 @@ def u_star_from_theta(theta: float, p: dict) -> float:
 
 
 def theta_from_u_star(u_star: float, p: dict) -> float:
-    return u_star**2 / ((density_ratio(p) - 1.0) * p["gravity"] * p["diameter"])
+    """Shields number of u* (m/s); infinite without gravity (single-grain checks only)."""
+    scale = (density_ratio(p) - 1.0) * p["gravity"] * p["diameter"]
+    return u_star**2 / scale if scale > 0 else math.inf
 
 
 def flux_scale(p: dict) -> float:

@@ -1,0 +1,110 @@
+"""Runs on a real bed: the bed holds, h0 sits at the surface, the output is complete,
+the dump flux (MDAnalysis) agrees with the in-run flux, instability aborts cleanly."""
+import h5py
+import numpy as np
+import pytest
+
+from saltation import datafile, physics
+from saltation.analysis.dump import flux, read_dump
+from saltation.scenes import surface_grains
+from saltation.simulation import RunError, check_run, run
+
+D = 2.0e-4
+
+
+@pytest.fixture(scope="module")
+def quiet_bed_run(bed_file, tmp_path_factory):
+    """Plain scene far below onset (theta = 0.005), nothing released, 0.3 s.
+
+    (At theta = 0.01 the undisturbed log wind of the first milliseconds already pulls
+    exposed surface grains out of their pockets.)
+    """
+    out = tmp_path_factory.mktemp("quiet") / "quiet.h5"
+    spec = check_run(bed_file, "plain", 0.3, 1, out, theta=0.005,
+                     overrides={"n_released": 0, "stop_when_settled": False,
+                                "dump_interval": 0.05})
+    run(spec, quiet=True)
+    return spec
+
+
+def test_the_bed_holds_below_onset(quiet_bed_run):
+    spec = quiet_bed_run
+    with h5py.File(spec.out) as h5:
+        q = h5["flux/q"][:]
+        scale = h5.attrs["flux_scale"]
+    fr = read_dump(spec.out.with_suffix(".dump"), 1.0)
+    total_mass = fr.mass.sum()
+    area = spec.p["box_width"] * D * D
+    mean_vx = q * scale * area / total_mass  # the bed's mean horizontal velocity (m/s)
+    # at wind-on the surface grains shift in their pockets (measured peak 1.2e-4 m/s), then
+    # the bed is at rest; a sliding bed accelerates all run long and reaches cm/s within
+    # 0.1 s (MODEL.md 3). Bounds: 1e-3 m/s (2 % of sqrt(g D)) throughout, 1e-6 m/s at the end.
+    assert np.max(np.abs(mean_vx)) < 1e-3
+    assert np.max(np.abs(mean_vx[-len(mean_vx) // 3:])) < 1e-6
+    # and no grain has moved by more than a tenth of a diameter
+    assert np.max(np.hypot(fr.x[-1] - fr.x[0], fr.y[-1] - fr.y[0])) < 0.1 * D
+
+
+def test_h0_at_the_bed_surface_when_nothing_moves(quiet_bed_run, bed_file):
+    spec = quiet_bed_run
+    with h5py.File(spec.out) as h5:
+        h0 = h5["wind/h0"][:]
+        hg = h5["wind/h_grain"][:]
+    a = datafile.read_atoms(bed_file)
+    mob = a["type"] == datafile.MOBILE
+    r = a["diameter"][mob] / 2
+    top = surface_grains(a["x"][mob], a["y"][mob], r, spec.p["box_width"] * D, D, hg[0], D)
+    surface = float(np.mean(a["y"][mob][top] + r[top]))  # mean top of the surface grains
+    assert np.all(np.abs(h0 - surface) < D)
+    assert np.all(np.abs(hg - surface) < D)
+
+
+def test_result_file_has_the_promised_content(quiet_bed_run):
+    with h5py.File(quiet_bed_run.out) as h5:
+        for name in ("flux/time", "flux/q", "wind/time", "wind/heights", "wind/u", "wind/h0",
+                     "wind/tau_g", "perturbations/time"):
+            assert name in h5, name
+        a = h5.attrs
+        assert a["theta"] == pytest.approx(0.005) and a["scene"] == "plain" and a["seed"] == 1
+        assert a["u_star"] == pytest.approx(physics.u_star_from_theta(0.005, quiet_bed_run.p))
+        assert a["restitution"] == 0.37 and a["restitution.unit"] == "1"
+        assert a["contact_time.unit"] == "s"
+        for key in ("version_lammps", "version_numpy", "version_saltation", "config"):
+            assert a[key]
+        assert a["complete"]
+        assert h5["wind/u"].shape == (h5["wind/time"].size, h5["wind/heights"].size)
+        # the resting surface grains take part of the stress (no clipping); at the bed the
+        # fluid stress and the grain stress add up to rho_a u*^2 (to rounding)
+        assert np.max(h5["wind/clipped_fraction"][:]) == 0.0
+        tau, fluid = h5["wind/tau_bed_ratio"][:], h5["wind/fluid_bed_ratio"][:]
+        assert 0.1 < tau[-1] < 1.0
+        np.testing.assert_allclose(tau + fluid, 1.0, rtol=1e-9)
+
+
+def test_dump_flux_agrees_with_the_in_run_flux(bed_file, tmp_path):
+    out = tmp_path / "salt.h5"
+    spec = check_run(bed_file, "plain", 0.06, 2, out, theta=0.1,
+                     overrides={"dump_interval": 0.005})
+    run(spec, quiet=True)
+    with h5py.File(out) as h5:
+        t, q, dt, scale = h5["flux/time"][:], h5["flux/q"][:], h5.attrs["dt"], h5.attrs["flux_scale"]
+    fr = read_dump(out.with_suffix(".dump"), dt)
+    qd = flux(fr, D, scale)
+    idx = np.searchsorted(t, fr.time - 1e-12)
+    np.testing.assert_allclose(t[idx], fr.time, rtol=1e-9)  # same steps
+    # the wind fix sees the half-step velocity, the dump the full-step one: they differ by
+    # dt/2 times the accelerations (contacts: up to ~1e4 m/s^2 -> ~1e-3 of the flux)
+    np.testing.assert_allclose(qd[1:], q[idx][1:], rtol=1e-2)
+    assert qd[-1] > 1e-3  # grains are moving: the comparison is not of zeros
+
+
+def test_an_unstable_setting_aborts_with_step_grain_and_cause(bed_file, tmp_path):
+    out = tmp_path / "soft.h5"
+    # contacts 300 times too soft: gravity alone pushes grains through each other
+    spec = check_run(bed_file, "plain", 0.5, 1, out, theta=0.1,
+                     overrides={"contact_time": 0.01})
+    with pytest.raises(RunError) as err:
+        run(spec, quiet=True)
+    msg = str(err.value)
+    assert "step " in msg and "grains " in msg and "contact_time" in msg
+    assert not out.exists() and not out.with_suffix(".dump").exists()
