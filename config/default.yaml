@@ -1,0 +1,11 @@
+# The quick sweep of `make study`: about 15 minutes on 2 cores.
+# Keys are checked against saltation/study_config.py; `parameters` takes any name of
+# `saltation params` (units there).
+name: quick
+thetas: [0.005, 0.01, 0.02, 0.05, 0.1]
+scenes: [plain]
+seeds: [1]
+duration: 2.0        # s of physical time per run (runs stop early once transport dies)
+dump: true
+parameters:
+  dump_interval: 0.1 # s
