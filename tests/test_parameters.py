@@ -36,3 +36,10 @@ def test_schema_properties_cover_every_parameter():
     assert set(props) == set(parameters.BY_NAME)
     assert props["contact_model"]["enum"] == ["normal", "viscous", "friction"]
     assert props["dt_fraction"]["maximum"] == 0.1
+
+
+def test_readme_parameter_table_is_the_generated_one():
+    from pathlib import Path
+
+    readme = (Path(__file__).parents[1] / "README.md").read_text()
+    assert parameters.markdown_table() in readme, "run `saltation params` and paste it"
