@@ -171,7 +171,8 @@ PARAMETERS: tuple[Parameter, ...] = (
        "about one grain at 0.1 m/s", positive=True),
     _P("settle_speed", 0.05, "m/s", "no grain may move faster than this for transport to count "
        "as stopped", "about sqrt(g D)", positive=True),
-    _P("settle_hold", 0.2, "s", "transport must stay stopped this long", "choice", positive=True),
+    _P("settle_hold", 0.2, "s", "transport must stay stopped this long (in the perturb scene: "
+       "this plus one perturb_period)", "choice", positive=True),
     # --- bed preparation -----------------------------------------------------
     _P("bed_speed_tolerance", 1.0e-4, "m/s", "pouring stops when the fastest grain is slower",
        "choice: 0.2 % of sqrt(g D)", positive=True),

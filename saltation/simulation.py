@@ -188,6 +188,8 @@ def _loop(lmp, fix, spec, p, rng, dt, total, chunk, period, natoms, width, quiet
     t_active = 0.0
     n_seen = 0
     settled = False
+    # with perturbations, transport must stay dead across one perturbation to count as died
+    hold = p["settle_hold"] + (p["perturb_period"] if period else 0.0)
     progress = Progress(spec.duration, f"{spec.scene} theta={spec.theta:.4g}",
                         stream=open(os.devnull, "w") if quiet else None)
     while step < total:
@@ -222,7 +224,7 @@ def _loop(lmp, fix, spec, p, rng, dt, total, chunk, period, natoms, width, quiet
             setup = True
         q = fix.flux_q[-1] if fix.flux_q else 0.0
         progress.update(t, f"q~ = {q:8.5f}  h0 = {fix.h0 / D:5.2f} D")
-        if p["stop_when_settled"] and t - t_active >= p["settle_hold"]:
+        if p["stop_when_settled"] and t - t_active >= hold:
             settled = True
             break
     t_end = step * dt

@@ -23,15 +23,15 @@ CC = physics.contact_coefficients(P)
 W, H = 20 * D, 75 * D
 
 
-def collide(tmp_path, grains, types, normal_speed, gap_axis):
-    """Run until the contact is over; return (e, contact duration in s)."""
+def collide(tmp_path, grains, types, normal_speed, gap_axis, p=P, with_velocity=False):
+    """Run until the contact is over; return (e, contact duration in s[, final velocities])."""
     g = np.array(grains, float)
     path = tmp_path / "pair.data"
     datafile.write_data(path, types=types, diameters=g[:, 0], density=P["grain_density"],
                         x=g[:, 1], y=g[:, 2], vx=g[:, 3], vy=g[:, 4], box_width=W, box_height=H)
     lmp = new_lammps()
     try:
-        run_template(lmp, "bed.lmp", system_variables(P, str(path)))
+        run_template(lmp, "bed.lmp", system_variables(p, str(path)))
         lmp.command("run 0")
         n_steps = int(3 * 7.3e-5 / CC.dt)  # longer than the longest contact here
         touching, t_in, t_out = False, None, None
@@ -57,6 +57,8 @@ def collide(tmp_path, grains, types, normal_speed, gap_axis):
         e = -(v[0, 0] - v[1, 0]) / normal_speed
     else:
         e = v[0, 1] / normal_speed
+    if with_velocity:
+        return e, (t_out - t_in) * CC.dt, v
     return e, (t_out - t_in) * CC.dt
 
 
@@ -92,3 +94,23 @@ def test_grain_on_a_frozen_floor_grain(tmp_path):
     # fix freeze makes LAMMPS treat the floor grain as infinitely heavy
     assert e == pytest.approx(P["restitution_wall"], rel=0.03)
     assert tc == pytest.approx(physics.contact_duration(CC.kn, mass(d1), P["restitution_wall"]), rel=0.03)
+
+
+@pytest.mark.parametrize("model", ["normal", "viscous", "friction"])
+def test_contact_variants_oblique_collision(tmp_path, model):
+    """Oblique hit (tangential relative speed half the normal one): the normal-only model
+    keeps the tangential relative velocity (measured +6 %: the normal turns during the
+    contact), the viscous dashpot damps it strongly (measured -84 %), friction with
+    rotation less (measured -27 %)."""
+    p = parameters.resolve({"dt_fraction": 0.01, "gravity": 0.0, "contact_model": model})
+    v, vt = 1.0, 0.5
+    x1, x2 = 5 * D, 5 * D + D + 1e-7
+    _, _, vel = collide(tmp_path, [(D, x1, 30 * D, v / 2, vt / 2), (D, x2, 30 * D, -v / 2, -vt / 2)],
+                        [1, 1], v, 0, p=p, with_velocity=True)
+    vt_after = vel[0, 1] - vel[1, 1]
+    if model == "normal":
+        assert 0.97 * vt < vt_after < 1.1 * vt
+    elif model == "viscous":
+        assert abs(vt_after) < 0.5 * vt
+    else:
+        assert 0.5 * vt < vt_after < 0.9 * vt

@@ -111,3 +111,17 @@ def test_an_unstable_setting_aborts_with_step_grain_and_cause(bed_file, tmp_path
     msg = str(err.value)
     assert "step " in msg and "grains " in msg and "contact_time" in msg
     assert not out.exists() and not out.with_suffix(".dump").exists()
+
+
+def test_perturbations_are_applied_and_logged(bed_file, tmp_path):
+    out = tmp_path / "perturb.h5"
+    spec = check_run(bed_file, "perturb", 0.05, 3, out, theta=0.005,
+                     overrides={"perturb_period": 0.02, "n_released": 0,
+                                "stop_when_settled": False, "dump_interval": 0})
+    run(spec, quiet=True)
+    with h5py.File(out) as h5:
+        t, n = h5["perturbations/time"][:], h5["perturbations/count"][:]
+    np.testing.assert_allclose(t, [0.02, 0.04], rtol=1e-3)
+    # about 250 columns of one D, each surface grain lifted with probability 0.2: ~50;
+    # binomial spread ~6, so 25..80 fails only for a broken selection
+    assert np.all((25 < n) & (n < 80))

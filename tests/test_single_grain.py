@@ -120,3 +120,34 @@ def test_flight_through_the_logarithmic_wind(tmp_path):
     np.testing.assert_allclose(fr.vy[:, 0], sol[2], rtol=1e-3, atol=1e-3)
     assert fr.vx[-1, 0] > 1.0  # blown downstream
     assert fr.y.max() < 70 * D  # never touched the lid
+
+
+def test_lift_in_the_logarithmic_wind(tmp_path):
+    """Lift scene: a grain at rest 8 D above the bed, against the ODE with drag and lift."""
+    u_star = 0.6
+    y0 = 12 * D
+    duration = 0.02
+    out, spec = single_grain_run(tmp_path, (D, 10 * D, y0, 0.0, 0.0), duration,
+                                 {"wind_mode": "log"}, u_star=u_star, scene="lift")
+    with h5py.File(out) as h5:
+        origin = float(np.mean(h5["wind/h_grain"][:]))
+    kappa, z0, ratio = P["von_karman"], P["roughness"] * D, P["lift_ratio"]
+    fr = frames(out, spec)
+
+    def rhs(t, s, lift=True):
+        y, vx, vy = s
+        z = y - origin
+        uw, dudy = u_star / kappa * math.log(z / z0), u_star / (kappa * z)
+        ax, ay = drag_acc(vx - uw, vy)
+        if lift:
+            ay += wind.lift_force(vx - uw, vy, uw, dudy, vx, D, RHO_A, VISC, wind.CHENG, ratio) / M
+        return [vy, ax, ay - G]
+
+    sol = solve_ivp(rhs, (0, duration), [y0, 0.0, 0.0], method="DOP853", rtol=1e-11,
+                    atol=1e-14, dense_output=True).sol(fr.time)
+    no_lift = solve_ivp(lambda t, s: rhs(t, s, False), (0, duration), [y0, 0.0, 0.0],
+                        method="DOP853", rtol=1e-11, atol=1e-14, dense_output=True).sol(fr.time)
+    np.testing.assert_allclose(fr.y[:, 0], sol[0], rtol=1e-3)
+    np.testing.assert_allclose(fr.vy[:, 0], sol[2], rtol=1e-3, atol=1e-3)
+    # lift makes a difference far above the tolerance
+    assert np.max(np.abs(sol[2] - no_lift[2])) > 10e-3
