@@ -52,3 +52,25 @@ def release_positions(n, rng, width, surface, hmin, hmax, spacing):
         xs.append(px)
         ys.append(py)
     return np.array(xs), np.array(ys)
+
+
+def lift_clear(x, y, radius, chosen, height, width, step=None, max_height=None):
+    """New heights of the ``chosen`` grains lifted by ``height`` (m); a grain whose lifted
+    position would overlap another grain (say a neighbour in the next column) goes up
+    further in steps of ``step`` (default height/4) until it overlaps nothing, at most
+    to ``max_height`` above its start (default 4 x height). Returns the new y array."""
+    y = np.array(y, dtype=float)
+    step = height / 4 if step is None else step
+    max_height = 4 * height if max_height is None else max_height
+    for i in chosen:
+        lift = height
+        while True:
+            dx = np.abs(x - x[i])
+            dx = np.minimum(dx, width - dx)
+            dist2 = dx**2 + (y - (y[i] + lift)) ** 2
+            dist2[i] = np.inf
+            if np.all(dist2 >= (radius + radius[i]) ** 2) or lift >= max_height:
+                break
+            lift += step
+        y[i] += lift
+    return y

@@ -19,7 +19,8 @@ from saltation.parameters import ConfigError
 from saltation.plugins import wind
 from saltation.plugins.wind_fix import WindFix
 from saltation.progress import Progress
-from saltation.scenes import SCENES, choose_perturbed, release_positions, surface_grains
+from saltation.scenes import (SCENES, choose_perturbed, lift_clear, release_positions,
+                              surface_grains)
 from saltation.system import mobile_views, system_variables
 
 
@@ -243,7 +244,8 @@ def _perturb(lmp, fix, p, rng, width):
     top = mob[surface_grains(a["x"][mob, 0], a["x"][mob, 1], a["radius"][mob], width,
                              p["perturb_column_width"] * D, fix.origin, D)]
     chosen = choose_perturbed(top, p["perturb_probability"], rng)
-    a["x"][chosen, 1] += p["perturb_height"] * D
+    a["x"][:, 1] = lift_clear(a["x"][:, 0], a["x"][:, 1], a["radius"], chosen,
+                              p["perturb_height"] * D, width)
     return int(chosen.size)
 
 

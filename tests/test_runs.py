@@ -126,3 +126,17 @@ def test_perturbations_are_applied_and_logged(bed_file, tmp_path):
     # about 250 columns of one D, each surface grain lifted with probability 0.2: ~50;
     # binomial spread ~6, so 25..80 fails only for a broken selection
     assert np.all((25 < n) & (n < 80))
+
+
+def test_lifted_grains_never_overlap_a_neighbour():
+    from saltation.scenes import lift_clear
+
+    # two touching grains side by side and one grain above-right of the first
+    x = np.array([1.0, 2.0, 1.9]) * D
+    y = np.array([1.0, 1.0, 2.0]) * D
+    r = np.full(3, D / 2)
+    y2 = lift_clear(x, y, r, [0], D, 20 * D)
+    # lifting grain 0 by D would put it 0.9 D from grain 2: it goes up further
+    assert y2[0] > 2.0 * D and y2[1] == y[1] and y2[2] == y[2]
+    d = np.hypot(x[0] - x[2], y2[0] - y2[2])
+    assert d >= D
