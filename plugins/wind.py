@@ -218,6 +218,14 @@ def grain_surface(phi, dy, diameter):
     return (k + 0.5 + (a - half) / (a - b)) * dy
 
 
+def surface_of_grains(y, radius, dy, width, diameter, phi):
+    """Grain surface (m) of grains at heights y: fills phi (solid fraction per slab)
+    and applies ``grain_surface`` to it."""
+    y = np.ascontiguousarray(y, dtype=float)
+    solid_fraction(y, radius, y.size, dy, width, phi)
+    return grain_surface(phi, dy, diameter)
+
+
 # --- the per-callback kernel -------------------------------------------------------------------
 
 

@@ -97,6 +97,7 @@ class WindFix:
         self.n_lid = 0
         self.max_overlap = 0.0
         self.max_overlap_step = -1
+        self.max_overlap_pair = (-1, -1)  # grain ids
         self.error: tuple[int, str] | None = None  # (step, message)
 
     # -- LAMMPS side ---------------------------------------------------------------------
@@ -196,9 +197,8 @@ class WindFix:
             self.ub[:] = self.u_star
             self.yl[:] = 0.0
             return
-        y = np.ascontiguousarray(x[:nlocal, 1])
-        wind.solid_fraction(y, radius, nlocal, self.dy, self.width, self.phi)
-        self.origin = wind.grain_surface(self.phi, self.dy, self.D)
+        self.origin = wind.surface_of_grains(x[:nlocal, 1], radius, self.dy, self.width,
+                                             self.D, self.phi)
         self.clipped = wind.integrate_profile(self.tau, self.u_star, self.rho_a, self.kappa,
                                               self.y0, self.origin, self.dy, self.ut, self.ub,
                                               self.yl)

@@ -81,8 +81,7 @@ def prepare_bed(out: str | Path, seed: int, overrides: dict | None = None, quiet
         start.unlink()
         chunk = max(int(round(0.01 / dt)), 1)
         t, vmax = 0.0, np.inf
-        progress = Progress(p["bed_max_time"], f"bed seed {seed}", every=5.0,
-                            stream=open(os.devnull, "w") if quiet else None)
+        progress = Progress(p["bed_max_time"], f"bed seed {seed}", every=5.0, quiet=quiet)
         while True:
             lmp.command(f"run {chunk} pre no post no")
             t += chunk * dt

@@ -36,27 +36,18 @@ def write_data(path, *, types, diameters, density, x, y, box_width, box_height,
 
 def read_header(path) -> dict:
     """Atom count, per-type counts and box of a data file written by LAMMPS or write_data."""
-    path = Path(path)
-    info = {"atoms": None, "xlo": None, "xhi": None, "types": {}}
-    with path.open() as fh:
-        section = None
+    info = {"atoms": None, "xlo": None, "xhi": None}
+    with Path(path).open() as fh:
         for raw in fh:
-            line = raw.split("#")[0].strip()
-            if not line:
-                continue
-            words = line.split()
-            if section is None:
-                if len(words) == 2 and words[1] == "atoms":
-                    info["atoms"] = int(words[0])
-                elif len(words) == 4 and words[2:] == ["xlo", "xhi"]:
-                    info["xlo"], info["xhi"] = float(words[0]), float(words[1])
-                elif words[0] == "Atoms":
-                    section = "atoms"
-            elif section == "atoms":
-                if words[0][0].isalpha():
-                    break
-                t = int(words[1])
-                info["types"][t] = info["types"].get(t, 0) + 1
+            words = raw.split("#")[0].split()
+            if raw.startswith("Atoms"):
+                break
+            if len(words) == 2 and words[1] == "atoms":
+                info["atoms"] = int(words[0])
+            elif len(words) == 4 and words[2:] == ["xlo", "xhi"]:
+                info["xlo"], info["xhi"] = float(words[0]), float(words[1])
+    types, counts = np.unique(read_atoms(path)["type"], return_counts=True)
+    info["types"] = {int(t): int(c) for t, c in zip(types, counts)}
     return info
 
 

@@ -11,7 +11,9 @@ def _hms(seconds: float) -> str:
 
 
 class Progress:
-    def __init__(self, total: float, label: str, stream=None, every: float = 10.0):
+    def __init__(self, total: float, label: str, stream=None, every: float = 10.0,
+                 quiet: bool = False):
+        self.quiet = quiet
         self.total = total
         self.label = label
         self.stream = stream or sys.stderr
@@ -22,7 +24,7 @@ class Progress:
 
     def update(self, t: float, info: str = "", force: bool = False) -> None:
         now = time.monotonic()
-        if not (self.tty or force or now - self._last >= self.every):
+        if self.quiet or not (self.tty or force or now - self._last >= self.every):
             return
         self._last = now
         elapsed = now - self.start
@@ -37,6 +39,8 @@ class Progress:
         self.stream.flush()
 
     def done(self, message: str) -> None:
+        if self.quiet:
+            return
         if self.tty:
             self.stream.write("\n")
         self.stream.write(f"{self.label}: {message} ({_hms(time.monotonic() - self.start)})\n")

@@ -159,11 +159,9 @@ def _release_grains(lmp, p, rng, width):
         return {"id": np.zeros(0, int), "x": np.zeros(0), "y": np.zeros(0)}
     D = p["diameter"]
     a = mobile_views(lmp)
-    dy = p["slab_height"] * D
     phi = np.zeros(int(math.ceil(p["box_height"] / p["slab_height"])))
-    y_all = np.ascontiguousarray(a["x"][:, 1])
-    wind.solid_fraction(y_all, a["radius"], y_all.size, dy, width, phi)
-    surface = wind.grain_surface(phi, dy, D)
+    surface = wind.surface_of_grains(a["x"][:, 1], a["radius"], p["slab_height"] * D, width, D,
+                                     phi)
     mob = np.flatnonzero(a["type"] == datafile.MOBILE)
     top = mob[surface_grains(a["x"][mob, 0], a["x"][mob, 1], a["radius"][mob], width, D,
                              surface, D)]
@@ -191,8 +189,7 @@ def _loop(lmp, fix, spec, p, rng, dt, total, chunk, period, natoms, width, quiet
     settled = False
     # with perturbations, transport must stay dead across one perturbation to count as died
     hold = p["settle_hold"] + (p["perturb_period"] if period else 0.0)
-    progress = Progress(spec.duration, f"{spec.scene} theta={spec.theta:.4g}",
-                        stream=open(os.devnull, "w") if quiet else None)
+    progress = Progress(spec.duration, f"{spec.scene} theta={spec.theta:.4g}", quiet=quiet)
     while step < total:
         n = min(chunk, total - step)
         if next_perturb is not None:
@@ -279,6 +276,7 @@ def _write_result(spec: RunSpec, fix: WindFix, summary: dict, dump_path):
         "lid_contact_share": fix.n_lid / max(fix.n_callbacks, 1),
         "max_overlap": fix.max_overlap, "max_overlap.unit": "pair mean diameter",
         "max_overlap_time": fix.max_overlap_step * summary["dt"],
+        "max_overlap_grains": list(fix.max_overlap_pair),
         "tau_bed_ratio_mean": float(np.mean(tau_bed[half])) if tau_bed.size else float("nan"),
         "stress_balance_mean": float(np.mean((tau_bed + fluid_bed)[half])) if tau_bed.size
         else float("nan"),
