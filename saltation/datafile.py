@@ -67,6 +67,8 @@ def read_atoms(path) -> dict:
                 break
             w = line.split()
             rows.append((int(w[0]), int(w[1]), float(w[2]), float(w[4]), float(w[5])))
+    if not rows:
+        raise ValueError("it has no Atoms section")
     a = np.array(rows)
     order = np.argsort(a[:, 0])
     a = a[order]
