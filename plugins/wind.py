@@ -32,16 +32,19 @@ DRAG_LAWS = {"cheng": CHENG, "schiller_naumann": SCHILLER_NAUMANN}
 
 
 @njit(cache=True)
-def drag_speed_coefficient(speed, visc_speed, law):
+def drag_speed_coefficient(speed, visc_speed, law, a=-1.0):
     """C_d |v_r| (m/s) for relative speed |v_r| (m/s).
 
     visc_speed = mu / (rho_a d_Re), so that Re = |v_r| / visc_speed.
     Cheng (1997): C_d = ((32/Re)^(2/3) + 1)^(3/2), hence
         C_d |v_r| = ((32 visc_speed)^(2/3) + |v_r|^(2/3))^(3/2)   (finite at v_r = 0).
     Schiller-Naumann: C_d = 24/Re (1 + 0.15 Re^0.687) for Re < 1000, 0.44 above.
+    ``a`` = (32 visc_speed)^(2/3) if the caller has it (one pow less per grain).
     """
     if law == CHENG:
-        t = (32.0 * visc_speed) ** (2.0 / 3.0) + (speed * speed) ** (1.0 / 3.0)
+        if a < 0.0:
+            a = (32.0 * visc_speed) ** (2.0 / 3.0)
+        t = a + (speed * speed) ** (1.0 / 3.0)
         return t * math.sqrt(t)
     re = speed / visc_speed
     if re < 1000.0:
@@ -50,21 +53,21 @@ def drag_speed_coefficient(speed, visc_speed, law):
 
 
 @njit(cache=True)
-def drag_force(vrx, vry, d, rho_a, visc_speed, law):
+def drag_force(vrx, vry, d, rho_a, visc_speed, law, a=-1.0):
     """Drag (N) on a sphere of diameter d moving at v_r relative to the air:
     F = -(pi d^2 / 8) rho_a C_d |v_r| v_r."""
     speed = math.sqrt(vrx * vrx + vry * vry)
-    c = -(math.pi * d * d / 8.0) * rho_a * drag_speed_coefficient(speed, visc_speed, law)
+    c = -(math.pi * d * d / 8.0) * rho_a * drag_speed_coefficient(speed, visc_speed, law, a)
     return c * vrx, c * vry
 
 
 @njit(cache=True)
-def lift_force(vrx, vry, u, dudy, vx, d, rho_a, visc_speed, law, lift_ratio):
+def lift_force(vrx, vry, u, dudy, vx, d, rho_a, visc_speed, law, lift_ratio, a=-1.0):
     """Vertical lift (N): (pi d^3/4) rho_a C_l (u - v_x) du/dy with C_l = lift_ratio C_d."""
     speed = math.sqrt(vrx * vrx + vry * vry)
     if speed == 0.0:
         return 0.0
-    cd = drag_speed_coefficient(speed, visc_speed, law) / speed
+    cd = drag_speed_coefficient(speed, visc_speed, law, a) / speed
     return (math.pi * d**3 / 4.0) * rho_a * lift_ratio * cd * (u - vx) * dudy
 
 
@@ -245,6 +248,8 @@ def apply_fluid_forces(x, v, radius, mass, types, mobile_type, f, re_visc, rho_a
     vmax = 0.0
     bad = -1
     lid = 0
+    last_visc = -1.0
+    a = -1.0
     for i in range(n):
         if types[i] != mobile_type:
             f[i, 0] = 0.0
@@ -264,9 +269,12 @@ def apply_fluid_forces(x, v, radius, mass, types, mobile_type, f, re_visc, rho_a
         d = 2.0 * radius[i]
         u, dudy = wind_at(yi, ut, ub, yl, origin, y0, h0, kappa, dy)
         vrx = vx - u
-        fx, fy = drag_force(vrx, vy, d, rho_a, re_visc[i], law)
+        if re_visc[i] != last_visc:  # the same for every grain with the mean-D Reynolds number
+            last_visc = re_visc[i]
+            a = (32.0 * last_visc) ** (2.0 / 3.0)
+        fx, fy = drag_force(vrx, vy, d, rho_a, last_visc, law, a)
         if lift_ratio > 0.0:
-            fy += lift_force(vrx, vy, u, dudy, vx, d, rho_a, re_visc[i], law, lift_ratio)
+            fy += lift_force(vrx, vy, u, dudy, vx, d, rho_a, last_visc, law, lift_ratio, a)
         f[i, 0] = fx
         f[i, 1] = fy
         f[i, 2] = 0.0

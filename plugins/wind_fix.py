@@ -28,6 +28,7 @@ callback records it in ``self.error`` (with the step) and the driver stops the r
 """
 from __future__ import annotations
 
+import ctypes
 import math
 
 import numpy as np
@@ -57,6 +58,7 @@ class WindFix:
         self.lift_ratio = p["lift_ratio"] if lift else 0.0
         self.n_cb = int(p["callback_interval"])
         self.n_wind = int(p["wind_update_interval"])
+        self.n_overlap = int(p["overlap_check_interval"])
         self.alpha = wind.relaxation_fraction(self.n_wind * self.dt, p["wind_relaxation_time"])
         self.threshold = p["bed_wind_threshold"] * self.u_star if p["bed_rule"] == "letter" else None
         self.flux_every = int(record_flux_every)
@@ -102,8 +104,29 @@ class WindFix:
 
     # -- LAMMPS side ---------------------------------------------------------------------
     def register(self, lmp, fix_id: str = "wind") -> None:
+        """Register the callback on LAMMPS's fix external ``fix_id``.
+
+        The LAMMPS module's own wrapper builds three new ctypes array types and numpy
+        arrays at every call (about 60 us, half the cost of a callback, measured in
+        benchmarks/overhead.py). This one keeps its numpy views of tag, x and f and
+        builds them anew only when LAMMPS hands over different pointers.
+        """
         self._lmp = lmp
-        lmp.set_fix_external_callback(fix_id, self.callback, None)
+        self._ptrs = None
+
+        def raw(caller, step, nlocal, tag_ptr, x_ptr, f_ptr):
+            key = (nlocal, ctypes.cast(tag_ptr, ctypes.c_void_p).value,
+                   ctypes.cast(x_ptr[0], ctypes.c_void_p).value,
+                   ctypes.cast(f_ptr[0], ctypes.c_void_p).value)
+            if key != self._ptrs:
+                self._ptrs = key
+                self._tag = np.ctypeslib.as_array(tag_ptr, shape=(nlocal,))
+                self._x = np.ctypeslib.as_array(x_ptr[0], shape=(nlocal, 3))
+                self._f = np.ctypeslib.as_array(f_ptr[0], shape=(nlocal, 3))
+            self.callback(caller, step, nlocal, self._tag, self._x, self._f)
+
+        self._cfunc = lmp.FIX_EXTERNAL_CALLBACK_FUNC(raw)  # kept alive with the fix
+        lmp.lib.lammps_set_fix_external_callback(lmp.lmp, fix_id.encode(), self._cfunc, None)
 
     def callback(self, caller, step, nlocal, tag, x, f):
         if self.error is not None:
@@ -159,7 +182,7 @@ class WindFix:
         self.weight += weight
         self.n_callbacks += 1
         self.n_lid += lid
-        if self.overlap_check:
+        if self.overlap_check and step % self.n_overlap < self.n_cb:
             ov, i, j = wind.max_overlap(x, radius, nlocal, self.width, self._cell, self._head,
                                         self._nxt, self._cidx)
             if ov > self.max_overlap:

@@ -36,6 +36,9 @@ def _parser() -> argparse.ArgumentParser:
                    help="override a parameter (see `saltation params`)")
     r.add_argument("--no-dump", action="store_true", help="write no LAMMPS dump")
     r.add_argument("--final-state", help="also write the final grains as a LAMMPS data file")
+    r.add_argument("--continue", dest="cont", action="store_true",
+                   help="continuation run: the bed is the --final-state of another run (grains "
+                   "keep their velocities, none are released)")
     r.add_argument("--quiet", action="store_true")
 
     sub.add_parser("params", help="print the table of parameters (markdown)")
@@ -65,7 +68,8 @@ def main(argv=None) -> int:
 
         spec = check_run(args.bed, args.scene, args.duration, args.seed, args.out,
                          theta=args.theta, u_star=args.u_star, overrides=overrides,
-                         dump=not args.no_dump, final_state=args.final_state)
+                         dump=not args.no_dump, final_state=args.final_state,
+                         release=not args.cont)
         try:
             summary = run(spec, quiet=args.quiet)
         except RunError as exc:

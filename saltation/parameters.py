@@ -165,6 +165,9 @@ PARAMETERS: tuple[Parameter, ...] = (
        minimum=0.0),
     _P("check_interval", 0.01, "s", "physical time between health checks and progress updates",
        "choice", positive=True),
+    _P("overlap_check_interval", 50, "steps", "the largest overlap is measured (and checked "
+       "against overlap_abort) every this many steps", "benchmarks/overhead.py: every 10 steps "
+       "cost 2.6 us/step (5 % of a step); an impact lasts about 34 steps", minimum=1),
     _P("overlap_abort", 0.5, "d", "abort when an overlap exceeds this fraction of the pair's "
        "mean diameter", "choice: far above the 0.12 D of strong wind", positive=True, maximum=1.0),
     _P("stop_when_settled", True, "-", "stop the run once transport has died", "MODEL.md 8"),

@@ -40,10 +40,11 @@ class RunSpec:
     p: dict
     dump: bool = True
     final_state: Path | None = None
+    release: bool = True  # False for a continuation run (the bed is a saltating state)
 
 
 def check_run(bed, scene, duration, seed, out, theta=None, u_star=None, overrides=None,
-              dump=True, final_state=None) -> RunSpec:
+              dump=True, final_state=None, release=True) -> RunSpec:
     """Validate every input of a run; raise ConfigError with one clear message."""
     p = parameters.resolve(overrides)
     if (theta is None) == (u_star is None):
@@ -89,7 +90,8 @@ def check_run(bed, scene, duration, seed, out, theta=None, u_star=None, override
         raise ConfigError(f"the output file must end in .h5, got {out}")
     return RunSpec(bed=bed, theta=theta, u_star=u_star, scene=scene, duration=duration,
                    seed=int(seed), out=out, p=p, dump=dump,
-                   final_state=Path(final_state) if final_state else None)
+                   final_state=Path(final_state) if final_state else None,
+                   release=bool(release))
 
 
 def _steps(interval, dt, multiple):
@@ -121,22 +123,15 @@ def run(spec: RunSpec, quiet: bool = False) -> dict:
     dump_every = _steps(p["dump_interval"], dt, flux_every) if (spec.dump and p["dump_interval"] > 0) else 0
     period = _steps(p["perturb_period"], dt, n_cb) if spec.scene == "perturb" else 0
     width = p["box_width"] * D
-    lid = p["box_height"] * D
     rng = np.random.default_rng(spec.seed)
 
     spec.out.parent.mkdir(parents=True, exist_ok=True)
     dump_path = spec.out.with_suffix(".dump")
     dump_tmp = dump_path.with_name(dump_path.name + ".partial")
-    variables = system_variables(p, str(spec.bed))
-    variables.update(callback_interval=n_cb, dump_every=dump_every, dump_file=str(dump_tmp))
-    lmp = new_lammps(log_file=spec.out.with_suffix(".lammps.log"))
+    lmp, fix = open_system(spec, flux_every, dump_every, dump_tmp)
     try:
-        run_template(lmp, "run.lmp", variables)
         natoms = lmp.get_natoms()
-        release = _release_grains(lmp, p, rng, width)
-        fix = WindFix(p, u_star=spec.u_star, dt=dt, lift=spec.scene == "lift", lid_y=lid,
-                      record_flux_every=flux_every, flux_scale=physics.flux_scale(p))
-        fix.register(lmp, "wind")
+        release = _release_grains(lmp, p, rng, width) if spec.release else _no_release()
         summary = _loop(lmp, fix, spec, p, rng, dt, total, chunk, period, natoms, width, quiet)
         if spec.final_state is not None:
             tmp = spec.final_state.with_name(spec.final_state.name + ".partial")
@@ -152,11 +147,35 @@ def run(spec: RunSpec, quiet: bool = False) -> dict:
     return summary
 
 
+def open_system(spec: RunSpec, flux_every: int, dump_every: int = 0, dump_file=None):
+    """LAMMPS with the run template read and the wind fix registered (nothing run yet)."""
+    p = spec.p
+    dt = physics.contact_coefficients(p).dt
+    variables = system_variables(p, str(spec.bed))
+    variables.update(callback_interval=p["callback_interval"], dump_every=dump_every,
+                     dump_file=str(dump_file))
+    lmp = new_lammps(log_file=spec.out.with_suffix(".lammps.log"))
+    try:
+        run_template(lmp, "run.lmp", variables)
+        fix = WindFix(p, u_star=spec.u_star, dt=dt, lift=spec.scene == "lift",
+                      lid_y=p["box_height"] * p["diameter"], record_flux_every=flux_every,
+                      flux_scale=physics.flux_scale(p))
+        fix.register(lmp, "wind")
+    except Exception:
+        lmp.close()
+        raise
+    return lmp, fix
+
+
+def _no_release():
+    return {"id": np.zeros(0, int), "x": np.zeros(0), "y": np.zeros(0)}
+
+
 def _release_grains(lmp, p, rng, width):
     """Move n_released surface grains to random heights above the bed, at rest."""
     n = p["n_released"]
     if n == 0:
-        return {"id": np.zeros(0, int), "x": np.zeros(0), "y": np.zeros(0)}
+        return _no_release()
     D = p["diameter"]
     a = mobile_views(lmp)
     phi = np.zeros(int(math.ceil(p["box_height"] / p["slab_height"])))
@@ -258,7 +277,8 @@ def _write_result(spec: RunSpec, fix: WindFix, summary: dict, dump_path):
     half = slice(tau_bed.size // 2, None)
     attrs = {
         "theta": spec.theta, "u_star": spec.u_star, "u_star.unit": "m/s", "scene": spec.scene,
-        "seed": spec.seed, "bed": str(spec.bed), "duration_requested": spec.duration,
+        "seed": spec.seed, "bed": str(spec.bed), "continuation": not spec.release,
+        "duration_requested": spec.duration,
         "duration_requested.unit": "s", "duration_simulated": summary["duration_simulated"],
         "duration_simulated.unit": "s", "settled": summary["settled"],
         "settle_time": summary["settle_time"], "settle_time.unit": "s",

@@ -1,0 +1,75 @@
+"""Shared pieces of the benchmarks: a saltating state, timing, markdown tables."""
+from __future__ import annotations
+
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+DOCS = ROOT / "docs" / "benchmarks"
+WORK = ROOT / "results" / "benchmarks_work"
+CLI = [sys.executable, "-m", "saltation.cli"]
+
+
+def sh(args, **kw):
+    """Run the saltation command line; raise with its stderr on failure."""
+    r = subprocess.run([*CLI, *map(str, args)], capture_output=True, text=True, **kw)
+    if r.returncode:
+        raise RuntimeError(f"{' '.join(map(str, args))} failed ({r.returncode}):\n{r.stderr}")
+    return r
+
+
+def bed(seed=1, sets=()):
+    """A settled bed (made once, reused)."""
+    tag = "_".join(s.replace("=", "") for s in sets)
+    out = WORK / f"bed_seed{seed}{'_' + tag if tag else ''}.data"
+    if not out.exists():
+        WORK.mkdir(parents=True, exist_ok=True)
+        sh(["bed", "--seed", seed, "--out", out, "--quiet",
+            *[a for s in sets for a in ("--set", s)]])
+    return out
+
+
+def saltating_state(theta=0.1, duration=0.4, seed=1):
+    """The final state of a run at theta (grains in flight), made once, reused."""
+    out = WORK / f"state_theta{theta}_seed{seed}.data"
+    if not out.exists():
+        b = bed(seed)
+        sh(["run", "--bed", b, "--theta", theta, "--duration", duration, "--seed", seed,
+            "--out", out.with_suffix(".h5"), "--no-dump", "--final-state", out, "--quiet"])
+    return out
+
+
+class Timer:
+    def __enter__(self):
+        self.t0 = time.perf_counter()
+        return self
+
+    def __exit__(self, *exc):
+        self.s = time.perf_counter() - self.t0
+
+
+def median(xs):
+    return statistics.median(xs)
+
+
+def table(header, rows):
+    """A markdown table: header names and rows of already formatted strings."""
+    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    out += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
+    return "\n".join(out)
+
+
+def write_doc(name, title, command, body):
+    """docs/benchmarks/<name>.md with the command that produced it."""
+    DOCS.mkdir(parents=True, exist_ok=True)
+    from saltation.provenance import versions
+
+    v = versions()
+    text = (f"# {title}\n\nProduced by `{command}` on {time.strftime('%Y-%m-%d')} "
+            f"(saltation {v['saltation']}, LAMMPS {v['lammps']}; one core of the 2-core "
+            f"development machine; timings are medians of repeats run side by side).\n\n{body}\n")
+    (DOCS / f"{name}.md").write_text(text)
+    print(text)
