@@ -1,12 +1,24 @@
 # Saltation onset study. Rules live in workflow/rules/, scripts in workflow/scripts/.
-#   snakemake --cores 2 --workflow-profile workflow/profiles/default
-#   snakemake --configfile config/paper.yaml --executor slurm --workflow-profile workflow/profiles/slurm
+#   snakemake --workflow-profile workflow/profiles/default                 (quick sweep)
+#   snakemake --configfile config/paper.yaml --workflow-profile workflow/profiles/slurm
+#   snakemake --report results/report.html                                 (after a run)
+from pathlib import Path
+
 from snakemake.utils import min_version
 
 min_version("9.0")
 
 
-configfile: "config/default.yaml"
+# The quick sweep unless a config is given. (A `configfile:` directive would be merged
+# key by key under a --configfile, so a study would inherit keys it does not set.)
+if not config:
+    import yaml
+
+    with open(Path(workflow.basedir) / "config" / "default.yaml") as fh:
+        config.update(yaml.safe_load(fh))
+
+
+report: "workflow/report/workflow.rst"
 
 
 include: "workflow/rules/common.smk"
@@ -17,5 +29,5 @@ include: "workflow/rules/analyse.smk"
 rule all:
     input:
         "results/summary.csv",
-        "results/figures/flux_vs_theta.png",
-        "results/figures/flux_vs_time.png",
+        "results/study.json",
+        list(figure_outputs().values()),

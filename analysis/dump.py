@@ -28,14 +28,22 @@ class Frames:
     box_x: float  # m
 
 
-def read_dump(path, dt: float) -> Frames:
-    """Read a run's dump with MDAnalysis; ``dt`` is the MD time step (s)."""
+def open_dump(path, dt: float):
+    """An MDAnalysis Universe of a run's dump; ``dt`` is the MD time step (s).
+
+    Frame times are then ``ts.time`` in ps-less MD units: step * dt (s).
+    """
     import MDAnalysis as mda
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        u = mda.Universe(str(path), format="LAMMPSDUMP", dt=dt,
-                         additional_columns=["diameter", "mass"])
+        return mda.Universe(str(path), format="LAMMPSDUMP", dt=dt,
+                            additional_columns=["diameter", "mass"])
+
+
+def read_dump(path, dt: float) -> Frames:
+    """Read a run's dump with MDAnalysis; ``dt`` is the MD time step (s)."""
+    u = open_dump(path, dt)
     order = np.argsort(u.atoms.ids)
     rows = {k: [] for k in ("x", "y", "vx", "vy", "step")}
     diam = mass = None

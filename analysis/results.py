@@ -41,7 +41,9 @@ def summarise(path) -> dict:
             qs, err, t0 = saturated_flux(t, q)
         return {
             "theta": float(a["theta"]), "u_star": float(a["u_star"]), "scene": str(a["scene"]),
-            "seed": int(a["seed"]), "q_sat": qs, "q_sat_err": err, "steady_from": t0,
+            "seed": int(a["seed"]),
+            "start": "continued" if bool(a.get("continuation", False)) else "rest",
+            "q_sat": qs, "q_sat_err": err, "steady_from": t0,
             "settle_time": float(a["settle_time"]), "settled": settled,
             "duration": float(a["duration_simulated"]),
             "lid_contact_share": float(a["health.lid_contact_share"]),
@@ -50,3 +52,32 @@ def summarise(path) -> dict:
             "clipped_fraction": float(a["health.clipped_fraction_mean"]),
             "oscillation_lag1": float(a["health.oscillation_lag1"]),
         }
+
+
+def write_summary(rows, out):
+    """The study table as CSV (atomically), sorted by start, scene, theta, seed."""
+    import csv
+    import os
+
+    rows = sorted(rows, key=lambda r: (r["start"], r["scene"], r["theta"], r["seed"]))
+    tmp = str(out) + ".partial"
+    with open(tmp, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    os.replace(tmp, out)
+
+
+def read_summary(path) -> list[dict]:
+    """Rows of the study table with numbers as floats and flags as bools."""
+    import csv
+
+    with open(path) as fh:
+        rows = list(csv.DictReader(fh))
+    for r in rows:
+        for k, v in r.items():
+            if v in ("True", "False"):
+                r[k] = v == "True"
+            elif k not in ("scene", "start"):
+                r[k] = float(v)
+    return rows

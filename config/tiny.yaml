@@ -1,9 +1,17 @@
-# A tiny sweep for the test suite: two theta values, one seed, short runs.
+# A tiny sweep for the test suite: two theta values, one seed, short runs, one
+# continuation step and a short strong-wind run, so every rule runs once.
 name: tiny
 thetas: [0.005, 0.1]
 scenes: [plain]
 seeds: [1]
 duration: 0.1
 dump: true
+continuation:
+  from_theta: 0.1
+  thetas: [0.05]
+  duration: 0.05
+strong_wind:
+  u_star: 1.4
+  duration: 0.03
 parameters:
-  dump_interval: 0.05
+  dump_interval: 0.02

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import os
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -128,6 +129,7 @@ def run(spec: RunSpec, quiet: bool = False) -> dict:
     spec.out.parent.mkdir(parents=True, exist_ok=True)
     dump_path = spec.out.with_suffix(".dump")
     dump_tmp = dump_path.with_name(dump_path.name + ".partial")
+    wall0 = time.perf_counter()
     lmp, fix = open_system(spec, flux_every, dump_every, dump_tmp)
     try:
         natoms = lmp.get_natoms()
@@ -141,7 +143,7 @@ def run(spec: RunSpec, quiet: bool = False) -> dict:
         lmp.close()
     if dump_every:
         os.replace(dump_tmp, dump_path)
-    summary.update(release=release, dt=dt, dump_every=dump_every, flux_every=flux_every,
+    summary.update(wall_time=time.perf_counter() - wall0, release=release, dt=dt, dump_every=dump_every, flux_every=flux_every,
                    kn=cc.kn, t_c_shortest=cc.t_c_shortest)
     _write_result(spec, fix, summary, dump_path if dump_every else None)
     return summary
@@ -282,7 +284,8 @@ def _write_result(spec: RunSpec, fix: WindFix, summary: dict, dump_path):
         "duration_requested.unit": "s", "duration_simulated": summary["duration_simulated"],
         "duration_simulated.unit": "s", "settled": summary["settled"],
         "settle_time": summary["settle_time"], "settle_time.unit": "s",
-        "dt": summary["dt"], "dt.unit": "s", "kn": summary["kn"], "kn.unit": "N/m",
+        "dt": summary["dt"], "dt.unit": "s", "wall_time": summary["wall_time"],
+        "wall_time.unit": "s (LAMMPS and wind fix, without writing this file)", "kn": summary["kn"], "kn.unit": "N/m",
         "t_c_shortest": summary["t_c_shortest"], "t_c_shortest.unit": "s",
         "flux_scale": physics.flux_scale(p), "flux_scale.unit": "kg/(m s)",
         "dump": str(dump_path) if dump_path else "none",

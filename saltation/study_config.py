@@ -30,6 +30,31 @@ def schema() -> dict:
             "duration": {"type": "number", "exclusiveMinimum": 0,
                          "description": "physical time per run (s)"},
             "dump": {"type": "boolean", "default": True},
+            "continuation": {
+                "type": "object", "additionalProperties": False,
+                "description": "step theta down from a saltating state: the first theta "
+                               "continues the final state of the from-rest run at `from_theta`,"
+                               " every next one the final state of the one before",
+                "required": ["from_theta", "thetas"],
+                "properties": {
+                    "from_theta": {"type": "number", "exclusiveMinimum": 0},
+                    "thetas": {"type": "array", "minItems": 1,
+                               "items": {"type": "number", "exclusiveMinimum": 0}},
+                    "scene": {"enum": list(SCENES), "default": "plain"},
+                    "duration": {"type": "number", "exclusiveMinimum": 0,
+                                 "description": "physical time per step (s); default: duration"},
+                }},
+            "strong_wind": {
+                "type": "object", "additionalProperties": False,
+                "description": "one run at a strong wind for figure 6 (feedback against the "
+                               "log law)",
+                "properties": {
+                    "u_star": {"type": "number", "exclusiveMinimum": 0, "default": 1.4,
+                               "description": "shear velocity (m/s); MODEL.md 9: 1.4 m/s"},
+                    "duration": {"type": "number", "exclusiveMinimum": 0, "default": 0.5},
+                }},
+            "report": {"type": "boolean", "default": True,
+                       "description": "annotate the figures for `snakemake --report`"},
             "parameters": {"type": "object", "additionalProperties": False, "default": {},
                            "properties": parameters.json_schema_properties()},
         },
@@ -48,6 +73,24 @@ def validate(config: dict) -> dict:
         where = "/".join(str(p) for p in e.absolute_path) or "(top level)"
         raise ConfigError(f"config error at {where}: {e.message}")
     parameters.resolve(config["parameters"])  # cross-checks of the parameter table
+    cont = config.get("continuation")
+    if cont is not None:
+        cont.setdefault("scene", "plain")
+        cont.setdefault("duration", config["duration"])
+        if cont["from_theta"] not in config["thetas"]:
+            raise ConfigError(f"config error at continuation/from_theta: {cont['from_theta']} "
+                              "is not one of `thetas` (the continuation starts from that run)")
+        if cont["scene"] not in config["scenes"]:
+            raise ConfigError(f"config error at continuation/scene: {cont['scene']!r} is not "
+                              "one of `scenes`")
+        steps = [cont["from_theta"], *cont["thetas"]]
+        if any(b >= a for a, b in zip(steps, steps[1:])):
+            raise ConfigError("config error at continuation/thetas: they must decrease, "
+                              f"starting below from_theta ({steps})")
+    strong = config.get("strong_wind")
+    if strong is not None:
+        strong.setdefault("u_star", 1.4)
+        strong.setdefault("duration", 0.5)
     return config
 
 

@@ -8,14 +8,9 @@ which uses the half-step velocity, leaves errors below 1.5 % in e and the contac
 duration is resolved to about two steps; tolerances: 3 % in e, 3 % in t_c. A
 mapping that ignored the pair mass would miss by 20-100 % across these sizes.
 """
-import math
-
-import numpy as np
 import pytest
 
-from saltation import datafile, parameters, physics
-from saltation.lammps_driver import new_lammps, run_template
-from saltation.system import mobile_views, system_variables
+from saltation import checks, parameters, physics
 
 D = 2.0e-4
 P = parameters.resolve({"dt_fraction": 0.01, "gravity": 0.0})
@@ -24,42 +19,8 @@ W, H = 20 * D, 75 * D
 
 
 def collide(tmp_path, grains, types, normal_speed, gap_axis, p=P, with_velocity=False):
-    """Run until the contact is over; return (e, contact duration in s[, final velocities])."""
-    g = np.array(grains, float)
-    path = tmp_path / "pair.data"
-    datafile.write_data(path, types=types, diameters=g[:, 0], density=P["grain_density"],
-                        x=g[:, 1], y=g[:, 2], vx=g[:, 3], vy=g[:, 4], box_width=W, box_height=H)
-    lmp = new_lammps()
-    try:
-        run_template(lmp, "bed.lmp", system_variables(p, str(path)))
-        lmp.command("run 0")
-        n_steps = int(3 * 7.3e-5 / CC.dt)  # longer than the longest contact here
-        touching, t_in, t_out = False, None, None
-        for s in range(n_steps):
-            lmp.command("run 1 pre no post no")
-            a = mobile_views(lmp)
-            order = np.argsort(a["id"])
-            x, r = a["x"][order], a["radius"][order]
-            if len(order) == 1:
-                ov = r[0] - x[0, 1]
-            else:
-                ov = r[0] + r[1] - math.hypot(*(x[0, :2] - x[1, :2]))
-            if ov > 0 and not touching:
-                touching, t_in = True, s
-            elif ov <= 0 and touching:
-                t_out = s
-                break
-        v = mobile_views(lmp)["v"][np.argsort(mobile_views(lmp)["id"])]
-    finally:
-        lmp.close()
-    assert t_out is not None, "the contact did not end"
-    if gap_axis == 0:
-        e = -(v[0, 0] - v[1, 0]) / normal_speed
-    else:
-        e = v[0, 1] / normal_speed
-    if with_velocity:
-        return e, (t_out - t_in) * CC.dt, v
-    return e, (t_out - t_in) * CC.dt
+    e, tc, v = checks.collide(tmp_path, grains, types, normal_speed, gap_axis, p)
+    return (e, tc, v) if with_velocity else (e, tc)
 
 
 def mass(d):

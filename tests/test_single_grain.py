@@ -9,7 +9,6 @@ v_x at 10 steps, 0.11 um and 3e-5 m/s at 1 step. The tolerances (1e-3 relative,
 the area, a sign, the wrong Reynolds number) misses by orders of magnitude.
 Velocities are read from the dump by MDAnalysis (float32, ~1e-7 relative).
 """
-import math
 
 import h5py
 import numpy as np
@@ -17,6 +16,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from saltation import parameters, physics
+from saltation.checks import flight_reference
 from saltation.analysis.dump import read_dump
 from saltation.plugins import wind
 
@@ -102,19 +102,9 @@ def test_flight_through_the_logarithmic_wind(tmp_path):
     # fraction far above; 0.01 D at 30 D changes u by ~1e-4 relative
     assert np.ptp(origin) < 0.01 * D
     origin = float(np.mean(origin))
-    kappa, z0 = P["von_karman"], P["roughness"] * D
     fr = frames(out, spec)
     assert fr.y.min() > origin + 5 * D  # stays in the log layer
-
-    def rhs(t, s):
-        y, vx, vy = s
-        uw = u_star / kappa * math.log((y - origin) / z0)
-        ax, ay = drag_acc(vx - uw, vy)
-        return [vy, ax, ay - G]
-
-    ref = solve_ivp(rhs, (0, duration), [y0, vx0, vy0], method="DOP853", rtol=1e-11,
-                    atol=1e-14, dense_output=True)
-    sol = ref.sol(fr.time)
+    sol = flight_reference(P, u_star, origin, (y0, vx0, vy0), duration)(fr.time)
     np.testing.assert_allclose(fr.y[:, 0], sol[0], rtol=1e-3)
     np.testing.assert_allclose(fr.vx[:, 0], sol[1], rtol=1e-3, atol=1e-3)
     np.testing.assert_allclose(fr.vy[:, 0], sol[2], rtol=1e-3, atol=1e-3)
@@ -131,22 +121,9 @@ def test_lift_in_the_logarithmic_wind(tmp_path):
                                  {"wind_mode": "log"}, u_star=u_star, scene="lift")
     with h5py.File(out) as h5:
         origin = float(np.mean(h5["wind/h_grain"][:]))
-    kappa, z0, ratio = P["von_karman"], P["roughness"] * D, P["lift_ratio"]
     fr = frames(out, spec)
-
-    def rhs(t, s, lift=True):
-        y, vx, vy = s
-        z = y - origin
-        uw, dudy = u_star / kappa * math.log(z / z0), u_star / (kappa * z)
-        ax, ay = drag_acc(vx - uw, vy)
-        if lift:
-            ay += wind.lift_force(vx - uw, vy, uw, dudy, vx, D, RHO_A, VISC, wind.CHENG, ratio) / M
-        return [vy, ax, ay - G]
-
-    sol = solve_ivp(rhs, (0, duration), [y0, 0.0, 0.0], method="DOP853", rtol=1e-11,
-                    atol=1e-14, dense_output=True).sol(fr.time)
-    no_lift = solve_ivp(lambda t, s: rhs(t, s, False), (0, duration), [y0, 0.0, 0.0],
-                        method="DOP853", rtol=1e-11, atol=1e-14, dense_output=True).sol(fr.time)
+    sol = flight_reference(P, u_star, origin, (y0, 0.0, 0.0), duration, lift=True)(fr.time)
+    no_lift = flight_reference(P, u_star, origin, (y0, 0.0, 0.0), duration)(fr.time)
     np.testing.assert_allclose(fr.y[:, 0], sol[0], rtol=1e-3)
     np.testing.assert_allclose(fr.vy[:, 0], sol[2], rtol=1e-3, atol=1e-3)
     # lift makes a difference far above the tolerance

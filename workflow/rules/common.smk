@@ -1,16 +1,19 @@
-# Configuration checked before any job starts, and the list of runs.
+# Configuration checked before any job starts, and the lists of runs.
 import sys
 
 from saltation.study_config import theta_label, validate
 
+validate(config)
+
 # the command line of this Python environment (no need for it to be on PATH)
 SALTATION = f"{sys.executable} -m saltation.cli"
-
-validate(config)
 
 THETAS = [theta_label(t) for t in config["thetas"]]
 SCENES = config["scenes"]
 SEEDS = [int(s) for s in config["seeds"]]
+CONT = config.get("continuation")
+CONT_THETAS = [theta_label(t) for t in CONT["thetas"]] if CONT else []
+STRONG = config.get("strong_wind")
 
 
 def set_args(names=None):
@@ -29,3 +32,40 @@ BED_PARAMETERS = {"n_grains", "diameter", "diameter_spread", "diameter_cutoff",
 def all_runs():
     return expand("results/runs/{scene}/theta{theta}/seed{seed}.h5",
                   scene=SCENES, theta=THETAS, seed=SEEDS)
+
+
+def continuation_runs():
+    if not CONT:
+        return []
+    return expand("results/continuation/{scene}/theta{theta}/seed{seed}.h5",
+                  scene=CONT["scene"], theta=CONT_THETAS, seed=SEEDS)
+
+
+def continuation_start(wildcards):
+    """Final state the continuation run at theta starts from: the run one step up."""
+    i = CONT_THETAS.index(wildcards.theta)
+    if i == 0:
+        prev = theta_label(CONT["from_theta"])
+        return f"results/runs/{wildcards.scene}/theta{prev}/seed{wildcards.seed}.final.data"
+    prev = CONT_THETAS[i - 1]
+    return f"results/continuation/{wildcards.scene}/theta{prev}/seed{wildcards.seed}.final.data"
+
+
+def profile_files():
+    """Per-run analyses of the from-rest runs (grain profiles only where there is a dump)."""
+    return expand("results/profiles/{scene}/theta{theta}/seed{seed}.h5",
+                  scene=SCENES, theta=THETAS, seed=SEEDS)
+
+
+def strong_files():
+    return ["results/profiles/strong/seed1.h5"] if STRONG else []
+
+
+FIGURES = ["fig1_snapshot", "fig2_flux_vs_time", "fig3_onset", "fig4_momentum_transfer",
+           "fig5_wind_focus", "fig6_feedback"]
+
+
+def figure_outputs():
+    names = [f for f in FIGURES if (f != "fig6_feedback" or STRONG)
+             and (config["dump"] or f != "fig1_snapshot")]
+    return {n: f"results/figures/{n}.png" for n in names}

@@ -1,4 +1,5 @@
-# Beds (one per seed) and runs (one per theta, scene and seed).
+# Beds (one per seed), runs (one per theta, scene and seed), continuation runs that
+# step theta down from a saltating state, and one run at a strong wind (figure 6).
 
 
 rule bed:
@@ -6,13 +7,16 @@ rule bed:
         data="results/beds/bed_seed{seed}.data",
         meta="results/beds/bed_seed{seed}.data.json",
     params:
+        cli=SALTATION,
         sets=set_args(BED_PARAMETERS),
     log:
         "results/logs/bed_seed{seed}.log",
     benchmark:
         "results/benchmarks/bed_seed{seed}.tsv"
+    conda:
+        "../envs/saltation.yaml"
     shell:
-        "{SALTATION} bed --seed {wildcards.seed} --out {output.data} {params.sets} 2> {log}"
+        "{params.cli} bed --seed {wildcards.seed} --out {output.data} {params.sets} 2> {log}"
 
 
 rule run:
@@ -20,7 +24,9 @@ rule run:
         bed="results/beds/bed_seed{seed}.data",
     output:
         h5="results/runs/{scene}/theta{theta}/seed{seed}.h5",
+        state="results/runs/{scene}/theta{theta}/seed{seed}.final.data",
     params:
+        cli=SALTATION,
         sets=set_args(),
         duration=config["duration"],
         dump="" if config["dump"] else "--no-dump",
@@ -28,7 +34,53 @@ rule run:
         "results/logs/{scene}_theta{theta}_seed{seed}.log",
     benchmark:
         "results/benchmarks/{scene}_theta{theta}_seed{seed}.tsv"
+    conda:
+        "../envs/saltation.yaml"
     shell:
-        "{SALTATION} run --bed {input.bed} --theta {wildcards.theta} --scene {wildcards.scene} "
+        "{params.cli} run --bed {input.bed} --theta {wildcards.theta} --scene {wildcards.scene} "
         "--duration {params.duration} --seed {wildcards.seed} --out {output.h5} "
-        "{params.dump} {params.sets} > {log} 2>&1"
+        "--final-state {output.state} {params.dump} {params.sets} > {log} 2>&1"
+
+
+rule continuation:
+    input:
+        state=continuation_start,
+    output:
+        h5="results/continuation/{scene}/theta{theta}/seed{seed}.h5",
+        state="results/continuation/{scene}/theta{theta}/seed{seed}.final.data",
+    params:
+        cli=SALTATION,
+        sets=set_args(),
+        duration=CONT["duration"] if CONT else 0,
+    log:
+        "results/logs/continuation_{scene}_theta{theta}_seed{seed}.log",
+    benchmark:
+        "results/benchmarks/continuation_{scene}_theta{theta}_seed{seed}.tsv"
+    conda:
+        "../envs/saltation.yaml"
+    shell:
+        "{params.cli} run --bed {input.state} --continue --theta {wildcards.theta} "
+        "--scene {wildcards.scene} --duration {params.duration} --seed {wildcards.seed} "
+        "--out {output.h5} --final-state {output.state} --no-dump {params.sets} > {log} 2>&1"
+
+
+rule strong_wind:
+    input:
+        bed="results/beds/bed_seed1.data",
+    output:
+        h5="results/strong/seed1.h5",
+    params:
+        cli=SALTATION,
+        sets=set_args(),
+        u_star=STRONG["u_star"] if STRONG else 0,
+        duration=STRONG["duration"] if STRONG else 0,
+    log:
+        "results/logs/strong_seed1.log",
+    benchmark:
+        "results/benchmarks/strong_seed1.tsv"
+    conda:
+        "../envs/saltation.yaml"
+    shell:
+        "{params.cli} run --bed {input.bed} --u-star {params.u_star} --scene plain "
+        "--duration {params.duration} --seed 1 --out {output.h5} --no-dump "
+        "--set stop_when_settled=false {params.sets} > {log} 2>&1"

@@ -1,8 +1,48 @@
-"""Figures of the quick sweep: saturated flux against theta, flux against time."""
+"""Figures 1-6 of MODEL.md section 9 (PNG and PDF side by side)."""
 import sys
 
 sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (set by Snakemake)
+import json
+
+import h5py
+import numpy as np
+
+from saltation import parameters
 from saltation.analysis import figures
 
-figures.flux_vs_theta(snakemake.input.summary, snakemake.output.flux_theta)  # noqa: F821
-figures.flux_vs_time(snakemake.input.runs, snakemake.output.flux_time)  # noqa: F821
+smk = snakemake  # noqa: F821
+out = smk.output
+p = parameters.resolve(smk.params.parameters)
+D = p["diameter"]
+with open(smk.input.study) as fh:
+    study = json.load(fh)
+tc = study.get("theta_c", float("nan"))
+runs = list(smk.input.runs)
+
+
+def attrs(path):
+    with h5py.File(path) as h5:
+        return dict(h5.attrs)
+
+
+meta = [(path, attrs(path)) for path in runs]
+if "fig1_snapshot" in out.keys():
+    # the strongest sustained run of the first seed, its last frame
+    path, a = max(((pa, a) for pa, a in meta if not a["settled"]), default=meta[-1],
+                  key=lambda x: float(x[1]["theta"]))
+    figures.snapshot(a["dump"], float(a["dt"]), out.fig1_snapshot, D,
+                     title=f"{a['scene']}, theta = {float(a['theta']):.3g}, last frame")
+# figure 2: the runs nearest the onset (two on each side), perturbed scene first
+order = sorted(meta, key=lambda x: (x[1]["scene"] != "perturb",
+                                    abs(float(x[1]["theta"]) - (tc if np.isfinite(tc) else 0))))
+figures.flux_vs_time([pa for pa, _ in order[:4]], out.fig2_flux_vs_time)
+figures.onset(study["branches"], study, out.fig3_onset)
+profiles = list(smk.input.profiles)
+if "fig4_momentum_transfer" in out.keys():
+    seed0 = [pa for pa in profiles if pa.endswith(f"seed{smk.config['seeds'][0]}.h5")
+             and "/plain/" in pa]
+    figures.momentum_transfer(seed0 or profiles, out.fig4_momentum_transfer, D)
+    above = [pa for pa in seed0 if not np.isfinite(tc) or attrs(pa)["theta"] > tc]
+    figures.wind_focus(above or seed0, study.get("focus", {}), out.fig5_wind_focus, D)
+if "fig6_feedback" in out.keys():
+    figures.feedback(smk.input.strong[0], out.fig6_feedback, p)

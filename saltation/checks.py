@@ -1,0 +1,125 @@
+"""Closed-form and reference checks of the numerics, shared by the tests and the benchmarks.
+
+* ``single_grain_run``: one grain through the real LAMMPS + wind-fix path.
+* ``flight_reference``: the same grain's equations of motion in the logarithmic
+  wind integrated by scipy (DOP853, rtol 1e-11).
+* ``collide``: a head-on collision (grain-grain, grain-wall, grain-floor grain)
+  through lammps_inputs/system.lmp, returning restitution and contact duration.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from saltation import datafile, parameters, physics
+from saltation.bed import floor_layer
+from saltation.lammps_driver import new_lammps, run_template
+from saltation.plugins import wind
+from saltation.simulation import check_run, run
+from saltation.system import mobile_views, system_variables
+
+
+def write_grain_box(path, grains, width_D=20.0, height_D=75.0, seed=0):
+    """A data file with a floor layer and the given mobile grains [(d, x, y, vx, vy)] (SI)."""
+    p = parameters.resolve({"box_width": width_D, "box_height": height_D})
+    D = p["diameter"]
+    fd, fx, fy = floor_layer(p, np.random.default_rng(seed))
+    g = np.array(grains, dtype=float).reshape(-1, 5)
+    n = len(g)
+    datafile.write_data(
+        path, types=np.r_[np.full(n, datafile.MOBILE), np.full(fd.size, datafile.FLOOR)],
+        diameters=np.r_[g[:, 0], fd], density=p["grain_density"], x=np.r_[g[:, 1], fx],
+        y=np.r_[g[:, 2], fy], vx=np.r_[g[:, 3], np.zeros(fd.size)],
+        vy=np.r_[g[:, 4], np.zeros(fd.size)], box_width=width_D * D, box_height=height_D * D)
+
+
+def single_grain_run(workdir, grain, duration, overrides, u_star=1e-9, scene="plain",
+                     width_D=20.0, height_D=75.0, name="run"):
+    """Run one mobile grain (d, x, y, vx, vy) through LAMMPS and the wind fix.
+
+    Returns (HDF5 path, RunSpec). The dump (every 1 ms unless overridden) holds the
+    trajectory.
+    """
+    workdir = Path(workdir)
+    bed = workdir / f"{name}.data"
+    write_grain_box(bed, [grain], width_D, height_D)
+    ov = {"n_grains": 1, "box_width": width_D, "box_height": height_D, "n_released": 0,
+          "stop_when_settled": False, "dump_interval": 1e-3, "flux_interval": 1e-3}
+    ov.update(overrides)
+    spec = check_run(bed, scene, duration, seed=0, out=workdir / f"{name}.h5",
+                     u_star=u_star, overrides=ov)
+    run(spec, quiet=True)
+    return spec.out, spec
+
+
+def flight_reference(p, u_star, origin, state0, duration, lift=False):
+    """Dense scipy solution [y, vx, vy](t) of a mean grain in the log wind above ``origin``.
+
+    u(y) = u*/kappa ln((y - origin)/y0); drag (and lift) from plugins/wind.py.
+    """
+    from scipy.integrate import solve_ivp
+
+    D = p["diameter"]
+    m = float(physics.sphere_mass(D, p["grain_density"]))
+    visc = p["air_viscosity"] / (p["air_density"] * D)
+    law = wind.DRAG_LAWS[p["drag_law"]]
+    kappa, y0, g, rho_a = p["von_karman"], p["roughness"] * D, p["gravity"], p["air_density"]
+
+    def rhs(t, s):
+        y, vx, vy = s
+        z = y - origin
+        uw, dudy = u_star / kappa * math.log(z / y0), u_star / (kappa * z)
+        fx, fy = wind.drag_force(vx - uw, vy, D, rho_a, visc, law)
+        if lift:
+            fy += wind.lift_force(vx - uw, vy, uw, dudy, vx, D, rho_a, visc, law,
+                                  p["lift_ratio"])
+        return [vy, fx / m, fy / m - g]
+
+    return solve_ivp(rhs, (0, duration), list(state0), method="DOP853", rtol=1e-11,
+                     atol=1e-14, dense_output=True).sol
+
+
+def collide(workdir, grains, types, normal_speed, gap_axis, p, box=(20, 75)):
+    """Two grains (or one against the wall) head-on, no gravity, no wind.
+
+    grains: [(d, x, y, vx, vy)], types: their atom types. Runs step by step until the
+    contact ends. Returns (e, contact duration in s, final velocities sorted by id).
+    """
+    D = p["diameter"]
+    cc = physics.contact_coefficients(p)
+    g = np.array(grains, float)
+    path = Path(workdir) / "pair.data"
+    datafile.write_data(path, types=types, diameters=g[:, 0], density=p["grain_density"],
+                        x=g[:, 1], y=g[:, 2], vx=g[:, 3], vy=g[:, 4], box_width=box[0] * D,
+                        box_height=box[1] * D)
+    lmp = new_lammps()
+    try:
+        run_template(lmp, "bed.lmp", system_variables(p, str(path)))
+        lmp.command("run 0")
+        # far longer than any contact here (the longest: two 1.3 D grains at e_wall)
+        n_steps = int(3 * 7.3e-5 * (p["contact_time"] / 3e-5) / cc.dt)
+        touching, t_in, t_out = False, None, None
+        for s in range(n_steps):
+            lmp.command("run 1 pre no post no")
+            a = mobile_views(lmp)
+            order = np.argsort(a["id"])
+            x, r = a["x"][order], a["radius"][order]
+            if len(order) == 1:
+                ov = r[0] - x[0, 1]
+            else:
+                ov = r[0] + r[1] - math.hypot(*(x[0, :2] - x[1, :2]))
+            if ov > 0 and not touching:
+                touching, t_in = True, s
+            elif ov <= 0 and touching:
+                t_out = s
+                break
+        a = mobile_views(lmp)
+        v = a["v"][np.argsort(a["id"])].copy()
+    finally:
+        lmp.close()
+    if t_out is None:
+        raise RuntimeError("the contact did not end")
+    e = -(v[0, 0] - v[1, 0]) / normal_speed if gap_axis == 0 else v[0, 1] / normal_speed
+    return e, (t_out - t_in) * cc.dt, v

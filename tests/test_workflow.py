@@ -1,0 +1,118 @@
+"""The Snakemake workflow: lint, dry runs of the shipped configs, a tiny end-to-end
+sweep that is killed midway and resumed, and an added theta that runs only what
+depends on it."""
+import os
+import re
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+SNAKE = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile")]
+
+
+def snakemake(*args, cwd=ROOT, check=True):
+    r = subprocess.run([*SNAKE, *map(str, args)], cwd=cwd, capture_output=True, text=True)
+    if check and r.returncode:
+        raise AssertionError(f"snakemake {' '.join(map(str, args))} failed:\n{r.stdout}\n{r.stderr}")
+    return r
+
+
+def planned_jobs(*args, cwd):
+    """{rule: count} of a dry run."""
+    r = snakemake("-n", *args, cwd=cwd)
+    text = r.stdout + r.stderr
+    block = text[text.index("Job stats:"):]
+    counts = {}
+    for line in block.splitlines()[3:]:
+        m = re.match(r"^(\w+)\s+(\d+)$", line.strip())
+        if not m:
+            break
+        counts[m.group(1)] = int(m.group(2))
+    return counts
+
+
+def test_lint_is_clean():
+    r = snakemake("--lint")
+    assert "Lints for" not in r.stdout + r.stderr
+    assert "good condition" in r.stdout + r.stderr
+
+
+@pytest.mark.parametrize("name", ["default", "paper"])
+def test_dry_run_lists_every_job(name, tmp_path):
+    cfg = yaml.safe_load((ROOT / "config" / f"{name}.yaml").read_text())
+    jobs = planned_jobs("--configfile", ROOT / "config" / f"{name}.yaml", "--directory",
+                        tmp_path, cwd=tmp_path)
+    n_runs = len(cfg["thetas"]) * len(cfg["scenes"]) * len(cfg["seeds"])
+    assert jobs["bed"] == len(cfg["seeds"])
+    assert jobs["run"] == n_runs
+    assert jobs["profile"] == n_runs
+    assert jobs["continuation"] == len(cfg["continuation"]["thetas"]) * len(cfg["seeds"])
+    assert jobs["figures"] == 1 and jobs["aggregate"] == 1
+
+
+def test_a_bad_config_is_one_clear_error_before_any_job(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("thetas: [0.01]\nseeds: [1]\nduration: 1\nparameters: {dt_fractoin: 0.1}\n")
+    r = snakemake("-n", "--configfile", bad, "--directory", tmp_path, cwd=tmp_path, check=False)
+    assert r.returncode != 0
+    assert "dt_fractoin" in r.stderr + r.stdout
+    assert not (tmp_path / "results").exists()
+
+
+@pytest.mark.slow
+def test_tiny_sweep_killed_resumed_and_extended(tmp_path):
+    """About 1.5 minutes: kill the sweep once the first run is finished, resume, add a theta."""
+    cfg = ROOT / "config" / "tiny.yaml"
+    args = ["--configfile", cfg, "--directory", tmp_path, "--cores", "1",
+            "--workflow-profile", ROOT / "workflow" / "profiles" / "default"]
+    proc = subprocess.Popen([*SNAKE, *map(str, args)], cwd=tmp_path, start_new_session=True,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    runs = tmp_path / "results" / "runs" / "plain"
+    deadline = time.time() + 300
+    while not list(runs.glob("theta*/seed1.h5")) and time.time() < deadline:
+        time.sleep(0.2)
+    # Snakemake counts a job as finished once it has started the next one
+    logs = tmp_path / "results" / "logs"
+    seen = set(logs.iterdir())
+    while set(logs.iterdir()) <= seen and time.time() < deadline:
+        time.sleep(0.1)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    done = {p: p.stat().st_mtime for p in runs.glob("theta*/seed1.h5")}
+    assert len(done) == 1, "the sweep should have been killed after its first run"
+    finished = next(iter(done)).parent.name[len("theta"):]
+    # what is left to do: not the bed, not the finished run
+    todo = planned_jobs(*args, cwd=tmp_path)
+    assert "bed" not in todo
+    assert todo["run"] == 1
+    # resume: a hard kill leaves Snakemake's lock behind (`--unlock`, as the README says);
+    # the killed job's partial output is redone; the finished run stays untouched
+    snakemake("--unlock", *args, cwd=tmp_path)
+    snakemake(*args, cwd=tmp_path)
+    for p, mtime in done.items():
+        assert p.stat().st_mtime == mtime, f"{p} was recomputed"
+    rows = (tmp_path / "results" / "summary.csv").read_text().splitlines()
+    assert len(rows) == 1 + 3  # two thetas from rest, one continuation step
+    assert rows[0].startswith("theta,u_star,scene,seed,start,q_sat,q_sat_err,")
+    for n in range(1, 7):
+        fig = next((tmp_path / "results" / "figures").glob(f"fig{n}_*.png"))
+        assert fig.stat().st_size > 10_000 and fig.with_suffix(".pdf").exists()
+    assert (tmp_path / "results" / "study.json").exists()
+    # nothing left to do
+    r = snakemake("-n", *args, cwd=tmp_path)
+    assert "Nothing to be done" in r.stdout + r.stderr
+    # one more theta: its run and its analysis, the tables and figures; no bed, no old run
+    extended = yaml.safe_load(cfg.read_text())
+    extended["thetas"] = [0.005, 0.05, 0.1]
+    (tmp_path / "more.yaml").write_text(yaml.safe_dump(extended))
+    args[1] = tmp_path / "more.yaml"
+    more = planned_jobs(*args, cwd=tmp_path)
+    assert more.get("run") == 1 and more.get("profile") == 1
+    assert "bed" not in more and "continuation" not in more and "strong_wind" not in more
+    assert finished in ("0.005", "0.1")

@@ -1,0 +1,28 @@
+"""Study numbers: onset brackets, theta_t per scene, the flux and settle-time fits,
+the Bagnold focus. Written to results/study.json (heights in m)."""
+import sys
+
+sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (set by Snakemake)
+import json
+import os
+
+import h5py
+
+from saltation import parameters
+from saltation.analysis.aggregate import study_numbers
+from saltation.analysis.results import read_summary
+
+rows = read_summary(snakemake.input.summary)  # noqa: F821
+profiles = []
+for path in snakemake.input.profiles:  # noqa: F821
+    with h5py.File(path) as h5:
+        profiles.append({k: h5[k][:] for k in h5} | dict(h5.attrs))
+p = parameters.resolve(snakemake.config["parameters"])  # noqa: F821
+numbers = study_numbers(rows, profiles, p["diameter"])
+numbers["units"] = {"theta": "1", "q": "q / (rho_s sqrt((s-1) g D^3))", "t_s": "s",
+                    "t0": "s", "focus height": "m above h0"}
+numbers["config"] = snakemake.config  # noqa: F821
+out = snakemake.output[0]  # noqa: F821
+with open(out + ".partial", "w") as fh:
+    json.dump(numbers, fh, indent=1, default=float)
+os.replace(out + ".partial", out)
