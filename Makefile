@@ -4,11 +4,13 @@ VENV    := .venv
 BIN     := $(VENV)/bin
 CORES   ?= 2
 
-.PHONY: setup test study bed run clean help
+.PHONY: setup test study report bench clean help
 
 help:
 	@echo "make study   set up, run the default sweep (about 15 min on 2 cores), draw the figures"
 	@echo "make test    set up and run the test suite (about 5 min)"
+	@echo "make report  the browsable Snakemake report of the last study: results/report.html"
+	@echo "make bench   the benchmarks of docs/benchmarks/ (about 1.5 h on one core)"
 	@echo "make setup   only create .venv and install the project"
 
 $(BIN)/saltation: pyproject.toml
@@ -25,6 +27,15 @@ test: setup
 study: setup
 	$(BIN)/snakemake --cores $(CORES) --workflow-profile workflow/profiles/default
 	@echo "Figures: results/figures/  Table: results/summary.csv"
+
+report: setup
+	$(BIN)/snakemake --report results/report.html
+	@echo "Report: results/report.html"
+
+bench: setup
+	cd benchmarks && ../$(BIN)/python overhead.py && ../$(BIN)/python accuracy.py && \
+		../$(BIN)/python flux_accuracy.py && ../$(BIN)/python stability.py && \
+		../$(BIN)/python savings.py
 
 clean:
 	rm -rf results .snakemake

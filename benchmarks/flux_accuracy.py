@@ -22,6 +22,7 @@ import numpy as np
 
 from common import DOCS, WORK, median, saltating_state, sh, table, write_doc
 
+from saltation import parameters
 from saltation.analysis.results import saturated_flux
 
 REFERENCE = {"contact_time": 2e-5, "dt_fraction": 0.02, "callback_interval": 1,
@@ -30,19 +31,19 @@ REFERENCE = {"contact_time": 2e-5, "dt_fraction": 0.02, "callback_interval": 1,
 SWEEPS = [
     ("dt_fraction", [0.02, 0.1]),
     ("contact_time", [2e-5, 5e-5]),
-    ("callback_interval", [1, 20, 50]),
+    ("callback_interval", [1, 10, 50]),
     ("wind_update_interval", [100, 2000]),
     ("slab_height", [0.25, 1.0]),
 ]
-DEFAULTS = {"dt_fraction": 0.05, "contact_time": 3e-5, "callback_interval": 10,
-            "wind_update_interval": 500, "slab_height": 0.5}
+# every run names all five settings, so a later change of a default does not mix results
+DEFAULTS = {k: parameters.BY_NAME[k].default for k in REFERENCE}
 
 
 def variants():
-    out = [("default", {}), ("reference", dict(REFERENCE))]
+    out = [("default", dict(DEFAULTS)), ("reference", dict(REFERENCE))]
     for name, values in SWEEPS:
         for v in values:
-            ov = {name: v}
+            ov = dict(DEFAULTS, **{name: v})
             if name == "callback_interval" and 500 % v:
                 ov["wind_update_interval"] = 500 // v * v
             out.append((f"{name} = {v:g}", ov))

@@ -19,21 +19,28 @@ from saltation import physics
 from saltation.simulation import check_run, open_system
 
 VARIANTS = {
-    # name: (parameter overrides, wind fix on, overlap check on)
-    "bare LAMMPS": ({}, False, True),
-    "wind fix (defaults)": ({}, True, True),
-    "wind fix, no overlap check": ({}, True, False),
-    "wind fix, callback every 20 steps": ({"callback_interval": 20}, True, True),
-    "wind fix, callback every step": ({"callback_interval": 1}, True, True),
-    "bare LAMMPS, skin 0.5 D": ({"neighbor_skin": 0.5}, False, True),
-    "bare LAMMPS, skin 2 D": ({"neighbor_skin": 2.0}, False, True),
+    # name: (parameter overrides, wind fix on, overlap check on, scene, dump every (s))
+    "bare LAMMPS": ({}, False, True, "plain", 0),
+    "wind fix (defaults)": ({}, True, True, "plain", 0),
+    "wind fix, no overlap check": ({}, True, False, "plain", 0),
+    "wind fix, overlap check every 20 steps": ({"overlap_check_interval": 20}, True, True,
+                                               "plain", 0),
+    "wind fix, callback every 10 steps": ({"callback_interval": 10}, True, True, "plain", 0),
+    "wind fix, callback every step": ({"callback_interval": 1}, True, True, "plain", 0),
+    "wind fix, lift scene (lift on)": ({}, True, True, "lift", 0),
+    "wind fix, dump every 1 ms": ({}, True, True, "plain", 1e-3),
+    "bare LAMMPS, skin 1 D": ({"neighbor_skin": 1.0}, False, True, "plain", 0),
+    "bare LAMMPS, skin 2 D": ({"neighbor_skin": 2.0}, False, True, "plain", 0),
 }
 
 
-def instance(state, overrides, with_fix, overlap):
-    spec = check_run(state, "plain", 1.0, 1, state.with_name("overhead.h5"), theta=0.1,
+def instance(state, overrides, with_fix, overlap, scene, dump_s):
+    spec = check_run(state, scene, 1.0, 1, state.with_name("overhead.h5"), theta=0.1,
                      overrides=overrides, dump=False, release=False)
-    lmp, fix = open_system(spec, flux_every=10**9)
+    dt = physics.contact_coefficients(spec.p).dt
+    dump_every = int(round(dump_s / dt)) if dump_s else 0
+    lmp, fix = open_system(spec, flux_every=10**9, dump_every=dump_every,
+                           dump_file=state.with_name("overhead.dump"))
     fix.overlap_check = overlap
     if not with_fix:
         lmp.command("unfix wind")

@@ -48,6 +48,8 @@ def _parser() -> argparse.ArgumentParser:
 def _ending(summary, p) -> str:
     if summary["settled"]:
         return f"transport died at t_s = {summary['settle_time']:.3f} s"
+    if summary.get("stopped_precise"):
+        return f"saturated flux known to {p['flux_precision']:.3g} (relative standard error)"
     return "transport alive at the end" if p["stop_when_settled"] else "ran to the end"
 
 

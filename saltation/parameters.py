@@ -115,11 +115,13 @@ PARAMETERS: tuple[Parameter, ...] = (
        "(sets the spring stiffness)", "prototype: overlap 0.12 D at theta=0.2 (MODEL.md 8)",
        positive=True),
     _P("dt_fraction", 0.05, "1", "time step over the shortest contact duration of any pair",
-       "prototype: dt = t_c/20", positive=True, maximum=0.1),
+       "prototype: dt = t_c/20", positive=True, maximum=0.6),
     _P("friction", 0.5, "1", "Coulomb friction coefficient (contact_model=friction only)",
        "typical for quartz sand", minimum=0.0),
-    _P("neighbor_skin", 1.0, "D", "neighbour-list skin", "ENGINEERING.md: 0.5-2 D for fast grains",
-       positive=True),
+    _P("neighbor_skin", 0.5, "D", "neighbour-list skin (LAMMPS rebuilds the list whenever a "
+       "grain has moved half of it, so any skin is exact; it only changes the speed)",
+       "benchmarks/overhead.py: 0.5 D is 15 % faster than 1 D and 40 % faster than 2 D at "
+       "theta = 0.1", positive=True),
     # --- fluid forces -----------------------------------------------------
     _P("drag_law", "cheng", "-", "drag coefficient law", "letter: Cheng (1997)",
        choices=("cheng", "schiller_naumann")),
@@ -127,8 +129,9 @@ PARAMETERS: tuple[Parameter, ...] = (
        "the grain's own d", "letter: mean diameter", choices=("mean", "own")),
     _P("lift_ratio", 0.425, "1", "lift coefficient over drag coefficient C_l/C_d (lift scene)",
        "letter", minimum=0.0),
-    _P("callback_interval", 10, "steps", "drag and lift are recomputed every this many steps",
-       "ENGINEERING.md: +1 us/step with a compiled kernel every 10 steps", minimum=1),
+    _P("callback_interval", 20, "steps", "drag and lift are recomputed every this many steps",
+       "benchmarks (docs/benchmarks/): coupling overhead <= 1.10 of bare LAMMPS; flight error "
+       "0.01 D after 0.05 s", minimum=1),
     _P("wind_update_interval", 500, "steps", "N: the wind profile is recomputed every N steps",
        "choice: 0.44 ms at the default dt, far below the 30 ms relaxation time", minimum=1),
     _P("wind_relaxation_time", 0.03, "s", "relaxation time of the wind profile towards the one "
@@ -177,6 +180,11 @@ PARAMETERS: tuple[Parameter, ...] = (
        "as stopped", "about sqrt(g D)", positive=True),
     _P("settle_hold", 0.2, "s", "transport must stay stopped this long (in the perturb scene: "
        "this plus one perturb_period)", "choice", positive=True),
+    _P("flux_precision", 0.0, "1", "stop once the saturated flux is known to this relative "
+       "standard error (second half of the run, 8 blocks); 0: run the full duration",
+       "choice: off, so that runs of a sweep have equal lengths unless asked", minimum=0.0),
+    _P("flux_min_time", 0.5, "s", "the precision stop is not tried before this time",
+       "choice: twice the 0.25 s the flux takes to saturate at theta = 0.1", minimum=0.0),
     # --- bed preparation -----------------------------------------------------
     _P("bed_speed_tolerance", 1.0e-4, "m/s", "pouring stops when the fastest grain is slower",
        "choice: 0.2 % of sqrt(g D)", positive=True),

@@ -208,6 +208,7 @@ def _loop(lmp, fix, spec, p, rng, dt, total, chunk, period, natoms, width, quiet
     t_active = 0.0
     n_seen = 0
     settled = False
+    precise = None  # time at which the saturated flux reached flux_precision
     # with perturbations, transport must stay dead across one perturbation to count as died
     hold = p["settle_hold"] + (p["perturb_period"] if period else 0.0)
     progress = Progress(spec.duration, f"{spec.scene} theta={spec.theta:.4g}", quiet=quiet)
@@ -246,12 +247,27 @@ def _loop(lmp, fix, spec, p, rng, dt, total, chunk, period, natoms, width, quiet
         if p["stop_when_settled"] and t - t_active >= hold:
             settled = True
             break
+        if precise is None and _precise_enough(fix, p, t):
+            precise = t
+            break
     t_end = step * dt
-    progress.done(f"{'transport died at t_s = %.3f s' % t_active if settled else 'done'}, "
-                  f"simulated {t_end:.3f} s")
+    ending = ("transport died at t_s = %.3f s" % t_active if settled else
+              "flux known to %.3g" % p["flux_precision"] if precise else "done")
+    progress.done(f"{ending}, simulated {t_end:.3f} s")
     return {"duration_simulated": t_end, "settled": settled,
+            "stopped_precise": precise is not None,
             "settle_time": t_active if settled else float("nan"),
             "perturb_time": np.array(perturb_t), "perturb_count": np.array(perturb_n, dtype=int)}
+
+
+def _precise_enough(fix, p, t):
+    """True once the saturated flux (rule of analysis.results) has reached flux_precision."""
+    if p["flux_precision"] <= 0 or t < p["flux_min_time"] or len(fix.flux_q) < 16:
+        return False
+    from saltation.analysis.results import saturated_flux
+
+    q, err, _ = saturated_flux(np.asarray(fix.flux_t), np.asarray(fix.flux_q))
+    return q > 0 and err <= p["flux_precision"] * q
 
 
 def _perturb(lmp, fix, p, rng, width):
@@ -283,6 +299,7 @@ def _write_result(spec: RunSpec, fix: WindFix, summary: dict, dump_path):
         "duration_requested": spec.duration,
         "duration_requested.unit": "s", "duration_simulated": summary["duration_simulated"],
         "duration_simulated.unit": "s", "settled": summary["settled"],
+        "stopped_precise": summary["stopped_precise"],
         "settle_time": summary["settle_time"], "settle_time.unit": "s",
         "dt": summary["dt"], "dt.unit": "s", "wall_time": summary["wall_time"],
         "wall_time.unit": "s (LAMMPS and wind fix, without writing this file)", "kn": summary["kn"], "kn.unit": "N/m",

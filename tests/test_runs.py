@@ -140,3 +140,34 @@ def test_lifted_grains_never_overlap_a_neighbour():
     assert y2[0] > 2.0 * D and y2[1] == y[1] and y2[2] == y[2]
     d = np.hypot(x[0] - x[2], y2[0] - y2[2])
     assert d >= D
+
+
+def test_a_continuation_run_keeps_the_grains_in_flight(bed_file, tmp_path):
+    first, state = tmp_path / "first.h5", tmp_path / "first.final.data"
+    run(check_run(bed_file, "plain", 0.06, 2, first, theta=0.1, dump=False,
+                  final_state=state), quiet=True)
+    cont = tmp_path / "cont.h5"
+    run(check_run(state, "plain", 0.02, 2, cont, theta=0.05, dump=False, release=False),
+        quiet=True)
+    with h5py.File(first) as a, h5py.File(cont) as b:
+        q_end, q_start = a["flux/q"][-1], b["flux/q"][0]
+        assert bool(b.attrs["continuation"]) and b["release/id"].size == 0
+    # velocities carry over: the first flux sample (1 ms in) is the saltating one, not
+    # the zero of a bed at rest; within 1 ms the flux changes by a few per cent
+    assert q_end > 5e-3
+    assert q_start == pytest.approx(q_end, rel=0.2)
+
+
+def test_the_precision_stop_ends_a_run_once_the_flux_is_known(bed_file, tmp_path):
+    out = tmp_path / "precise.h5"
+    target = 0.25
+    spec = check_run(bed_file, "plain", 1.0, 2, out, theta=0.1, dump=False,
+                     overrides={"flux_precision": target, "flux_min_time": 0.04})
+    summary = run(spec, quiet=True)
+    assert summary["stopped_precise"] and summary["duration_simulated"] < 0.5
+    from saltation.analysis.results import saturated_flux
+
+    with h5py.File(out) as h5:
+        q, err, _ = saturated_flux(h5["flux/time"][:], h5["flux/q"][:])
+        assert bool(h5.attrs["stopped_precise"])
+    assert err <= target * q  # the rule the run stopped on, recomputed from its file

@@ -104,6 +104,10 @@ def test_tiny_sweep_killed_resumed_and_extended(tmp_path):
         fig = next((tmp_path / "results" / "figures").glob(f"fig{n}_*.png"))
         assert fig.stat().st_size > 10_000 and fig.with_suffix(".pdf").exists()
     assert (tmp_path / "results" / "study.json").exists()
+    snakemake("--configfile", cfg, "--directory", tmp_path, "--report",
+              tmp_path / "report.html", cwd=tmp_path)
+    report = (tmp_path / "report.html").read_text(errors="replace")
+    assert "fig3_onset" in report and "summary.csv" in report
     # nothing left to do
     r = snakemake("-n", *args, cwd=tmp_path)
     assert "Nothing to be done" in r.stdout + r.stderr

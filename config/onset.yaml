@@ -1,0 +1,19 @@
+# The study behind docs/results.md, sized for the 2-core development machine:
+#   snakemake --directory studies/onset --configfile config/onset.yaml \
+#             --workflow-profile workflow/profiles/default
+# (config/paper.yaml holds the full counts for a cluster.)
+name: onset
+thetas: [0.005, 0.0065, 0.008, 0.01, 0.0125, 0.015, 0.02, 0.03, 0.05, 0.1]
+scenes: [plain, perturb, lift]
+seeds: [1, 2]
+duration: 2.0
+dump: true
+continuation:
+  from_theta: 0.02
+  thetas: [0.015, 0.0125, 0.01, 0.008, 0.0065, 0.005]
+  duration: 1.0
+strong_wind:
+  u_star: 1.4
+  duration: 0.5
+parameters:
+  dump_interval: 0.1

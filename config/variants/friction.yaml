@@ -1,0 +1,15 @@
+# Variant study "friction" (docs/results.md): the onset with one change from the defaults.
+#   snakemake --directory studies/friction --configfile config/variants/friction.yaml \
+#             --workflow-profile workflow/profiles/default
+name: friction
+thetas: [0.005, 0.0065, 0.008, 0.01, 0.0125, 0.02]
+scenes: [plain]
+seeds: [1]
+duration: 2.0
+dump: false
+continuation:
+  from_theta: 0.02
+  thetas: [0.0125, 0.01, 0.008, 0.0065, 0.005]
+  duration: 1.0
+parameters:
+  contact_model: friction
