@@ -4,11 +4,12 @@ VENV    := .venv
 BIN     := $(VENV)/bin
 CORES   ?= 2
 
-.PHONY: setup test study report bench clean help
+.PHONY: setup test test-slurm study report bench clean help
 
 help:
 	@echo "make study   set up, run the default sweep (about 15 min on 2 cores), draw the figures"
 	@echo "make test    set up and run the test suite (about 5 min)"
+	@echo "make test-slurm  start a one-node SLURM (apt-get, root), run the slurm profile test (about 2.5 min), stop it"
 	@echo "make report  the browsable Snakemake report of the last study: results/report.html"
 	@echo "make bench   the benchmarks of docs/benchmarks/ (about 1.5 h on one core)"
 	@echo "make setup   only create .venv and install the project"
@@ -23,6 +24,10 @@ setup: $(BIN)/saltation
 
 test: setup
 	$(BIN)/python -m pytest -q
+
+test-slurm: setup
+	bash tests/slurm/start_slurm.sh
+	$(BIN)/python -m pytest -q -m slurm; rc=$$?; bash tests/slurm/stop_slurm.sh; exit $$rc
 
 study: setup
 	$(BIN)/snakemake --cores $(CORES) --workflow-profile workflow/profiles/default
