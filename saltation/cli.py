@@ -41,7 +41,9 @@ def _parser() -> argparse.ArgumentParser:
                    "keep their velocities, none are released)")
     r.add_argument("--quiet", action="store_true")
 
-    sub.add_parser("params", help="print the table of parameters (markdown)")
+    pp = sub.add_parser("params", help="print the table of parameters (markdown)")
+    pp.add_argument("--readme", metavar="FILE",
+                    help="replace the parameter table in FILE (e.g. README.md) instead")
     return ap
 
 
@@ -57,7 +59,10 @@ def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     try:
         if args.command == "params":
-            print(parameters.markdown_table())
+            if args.readme:
+                parameters.update_table_in(args.readme)
+            else:
+                print(parameters.markdown_table())
             return 0
         overrides = parameters.parse_assignments(args.set)
         if args.command == "bed":

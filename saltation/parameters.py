@@ -168,9 +168,10 @@ PARAMETERS: tuple[Parameter, ...] = (
        minimum=0.0),
     _P("check_interval", 0.01, "s", "physical time between health checks and progress updates",
        "choice", positive=True),
-    _P("overlap_check_interval", 50, "steps", "the largest overlap is measured (and checked "
-       "against overlap_abort) every this many steps", "benchmarks/overhead.py: every 10 steps "
-       "cost 2.6 us/step (5 % of a step); an impact lasts about 34 steps", minimum=1),
+    _P("overlap_check_interval", 40, "steps", "the largest overlap is measured (and checked "
+       "against overlap_abort) at the first callback at or after every this many steps",
+       "benchmarks/overhead.py: measured every callback it costs 2.6 us/step (5 % of a "
+       "step); an impact of two mean grains lasts 34 steps", minimum=1),
     _P("overlap_abort", 0.5, "d", "abort when an overlap exceeds this fraction of the pair's "
        "mean diameter", "choice: far above the 0.12 D of strong wind", positive=True, maximum=1.0),
     _P("stop_when_settled", True, "-", "stop the run once transport has died", "MODEL.md 8"),
@@ -255,3 +256,21 @@ def markdown_table() -> str:
         ds = f"{d:.6g}" if isinstance(d, float) else str(d)
         rows.append(f"| `{p.name}` | {p.unit} | {ds} | {p.doc} | {p.source} |")
     return "\n".join(rows)
+
+
+def update_table_in(path) -> None:
+    """Replace the markdown parameter table in the file ``path`` by the current one."""
+    from pathlib import Path
+
+    path = Path(path)
+    lines = path.read_text().split("\n")
+    header = markdown_table().split("\n", 1)[0]
+    try:
+        start = lines.index(header)
+    except ValueError:
+        raise ConfigError(f"{path} has no parameter table (a line {header!r})") from None
+    end = start
+    while end < len(lines) and lines[end].startswith("|"):
+        end += 1
+    lines[start:end] = markdown_table().split("\n")
+    path.write_text("\n".join(lines))

@@ -42,4 +42,4 @@ def test_readme_parameter_table_is_the_generated_one():
     from pathlib import Path
 
     readme = (Path(__file__).parents[1] / "README.md").read_text()
-    assert parameters.markdown_table() in readme, "run `saltation params` and paste it"
+    assert parameters.markdown_table() in readme, "run `saltation params --readme README.md`"
