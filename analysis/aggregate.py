@@ -15,7 +15,9 @@ def by_theta(rows, scene, start="rest"):
     """Per theta of one scene: seeds, mean q_sat and its error, share sustained, settle times.
 
     The error of the mean flux combines the seed-to-seed spread (standard error of
-    the mean) and the block errors of the single runs, whichever is larger.
+    the mean) and the block errors of the single runs, whichever is larger. ``t_s`` is
+    the mean over the seeds in which transport died; seeds still saltating at the end
+    are not in it (``n_settled`` says how many are), which biases t_s low near the onset.
     """
     groups = defaultdict(list)
     for r in rows:
@@ -43,18 +45,23 @@ def onset(points, majority=0.5):
     """Bracket of the onset in theta: the largest theta where transport died in most
     seeds below the smallest theta above which it was sustained in most seeds.
 
-    Returns {"theta": midpoint, "err": half-width, "below", "above"}; NaN where the
-    sweep does not bracket the onset.
+    Returns {"theta": midpoint, "err": half-width, "below", "above", "monotone"}; NaN
+    where the sweep does not bracket the onset. ``monotone`` is False when transport
+    died at some theta above one where it was sustained (the bracket is then the lowest
+    sustained theta and the highest death below it).
     """
-    th = np.array([p["theta"] for p in points])
-    ok = np.array([p["sustained"] > majority for p in points])
+    order = np.argsort([p["theta"] for p in points])
+    th = np.array([points[i]["theta"] for i in order])
+    ok = np.array([points[i]["sustained"] > majority for i in order])
+    monotone = bool(np.all(np.diff(ok.astype(int)) >= 0))
     if ok.all() or not ok.any():
-        return {"theta": math.nan, "err": math.nan, "below": math.nan, "above": math.nan}
+        return {"theta": math.nan, "err": math.nan, "below": math.nan, "above": math.nan,
+                "monotone": monotone}
     above = th[ok].min()
     lower = th[~ok & (th < above)]
     below = lower.max() if lower.size else math.nan
     return {"theta": 0.5 * (below + above), "err": 0.5 * (above - below), "below": float(below),
-            "above": float(above)}
+            "above": float(above), "monotone": monotone}
 
 
 def fit_flux(theta, q, q_err, theta_c):
@@ -187,7 +194,7 @@ def study_numbers(rows, profile_rows, diameter, focus_from=1.0):
     above = [r for r in profile_rows if r["scene"] == "plain" and math.isfinite(tc)
              and float(r["theta"]) > tc]
     if above:
-        grid = np.linspace(0.0, 40.0 * diameter, 801)
+        grid = np.linspace(0.0, 40.0 * diameter, 801)  # also in analysis.figures.wind_focus
         prof = mean_profiles(above, "u", "wind_heights", grid)
         result["focus"] = bagnold_focus(grid, list(prof.values()), focus_from * diameter)
         result["focus"]["thetas"] = list(prof)

@@ -216,13 +216,17 @@ def momentum_transfer(profile_paths, out, diameter):
 
 
 def wind_focus(profile_paths, focus, out, diameter):
-    """Modified wind profiles for theta above the onset and their crossing height."""
+    """Modified wind profiles (seed means) for theta above the onset and their crossing."""
+    from saltation.analysis.aggregate import mean_profiles
+
     rows = _profile_files(profile_paths)
+    grid = np.linspace(0.0, 40.0 * diameter, 801)  # as analysis.aggregate.study_numbers
+    means = mean_profiles(rows, "u", "wind_heights", grid)
     fig, ax = plt.subplots(figsize=(5.5, 4.5))
     cmap = plt.get_cmap("plasma")
-    for i, r in enumerate(rows):
-        ax.plot(r["u"], r["wind_heights"] * 1e3, color=cmap(i / max(len(rows), 1)), lw=1,
-                label=rf"$\theta$ = {float(r['theta']):.3g}")
+    for i, (theta, u) in enumerate(means.items()):
+        ax.plot(u, grid * 1e3, color=cmap(i / max(len(means), 1)), lw=1,
+                label=rf"$\theta$ = {theta:.3g}")
     if np.isfinite(focus.get("height", np.nan)):
         ax.axhspan((focus["height"] - focus["spread"]) * 1e3,
                    (focus["height"] + focus["spread"]) * 1e3, color="0.85", zorder=0)

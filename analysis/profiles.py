@@ -21,29 +21,33 @@ class GrainProfiles(AnalysisBase):
     universe : MDAnalysis Universe of a run's dump (``analysis.dump.open_dump``).
     edges : slab edges (m) relative to the bed level, increasing, evenly spaced.
     width : box length L_x (m).
+    depth : depth of the 2D box (m): one mean diameter, as in the flux q.
     bed_level : float, or (times (s), levels (m)) arrays: h0 at each frame is the level
         recorded nearest in time.
 
     After ``run()``, ``results`` holds (per slab, at ``results.heights``, the slab
     centres relative to h0):
       * ``concentration``: solid (area) fraction of the discs, exact per disc;
-      * ``flux_density``: sum m v_x / (L_x dy) over grains centred in the slab (kg/(m^2 s));
+      * ``flux_density``: sum m v_x / (L_x D dy) over grains centred in the slab, with D
+        the depth of the 2D box (one mean diameter, as in the flux q): kg/(m^2 s); its
+        integral over height is q (kg/(m s));
       * ``n_frames``.
     """
 
-    def __init__(self, universe, edges, width, bed_level=0.0, **kwargs):
+    def __init__(self, universe, edges, width, depth, bed_level=0.0, **kwargs):
         super().__init__(universe.trajectory, **kwargs)
         edges = np.asarray(edges, dtype=float)
         steps = np.diff(edges)
         if edges.ndim != 1 or edges.size < 2 or np.any(steps <= 0) or \
                 not np.allclose(steps, steps[0], rtol=1e-9):
             raise ValueError("edges must be at least two evenly spaced increasing heights")
-        if not width > 0:
-            raise ValueError(f"the box width must be > 0 m, got {width}")
+        if not width > 0 or not depth > 0:
+            raise ValueError(f"the box width and depth must be > 0 m, got {width}, {depth}")
         self._u = universe
         self.edges = edges
         self.dy = float(steps[0])
         self.width = float(width)
+        self.depth = float(depth)
         if np.ndim(bed_level) == 0:
             self._levels = (np.zeros(1), np.full(1, float(bed_level)))
         else:
@@ -79,7 +83,7 @@ class GrainProfiles(AnalysisBase):
         n = max(self.n_frames, 1)
         self.results.heights = 0.5 * (self.edges[1:] + self.edges[:-1])
         self.results.concentration = self._phi_sum / n
-        self.results.flux_density = self._q_sum / (n * self.width * self.dy)
+        self.results.flux_density = self._q_sum / (n * self.width * self.depth * self.dy)
         self.results.n_frames = self.n_frames
 
 
@@ -142,7 +146,7 @@ def analyse_run(h5_path, out, profile_top=40.0, profile_bottom=-5.0, slab=0.5):
         edges = np.arange(profile_bottom, profile_top + 0.5 * slab, slab) * D
         times = np.array([ts.time for ts in u.trajectory])
         first = int(np.searchsorted(times, t_from))
-        prof = GrainProfiles(u, edges, float(a["box_width"]) * D, bed_level=levels)
+        prof = GrainProfiles(u, edges, float(a["box_width"]) * D, D, bed_level=levels)
         prof.run(start=min(first, len(times) - 1))
         fr = read_dump(dump, dt)
         groups.update(grain_heights=prof.results.heights,

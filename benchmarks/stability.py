@@ -48,9 +48,11 @@ def stable_steps():
                 largest = (f, ov)
                 print(f"t_c {tc:g} s, dt_fraction {f}: stable, max overlap {ov:.3f} d", flush=True)
             else:
-                if r.returncode != 3:
-                    raise RuntimeError(f"expected exit code 3, got {r.returncode}: {r.stderr}")
-                message = message or r.stderr.strip()
+                if r.returncode == 3:
+                    message = message or r.stderr.strip()
+                else:  # a crash instead of the clean abort: record it, it is a finding
+                    message = message or (f"exit code {r.returncode} instead of 3 (a crash): "
+                                          f"{r.stderr.strip()[-300:]}")
                 print(f"t_c {tc:g} s, dt_fraction {f}: stopped ({r.stderr.strip()[:120]})",
                       flush=True)
                 rows.append([f"{tc:g}", f"{largest[0]}" if largest else "< 0.1",

@@ -115,18 +115,27 @@ class WindFix:
         self._ptrs = None
 
         def raw(caller, step, nlocal, tag_ptr, x_ptr, f_ptr):
-            key = (nlocal, ctypes.cast(tag_ptr, ctypes.c_void_p).value,
-                   ctypes.cast(x_ptr[0], ctypes.c_void_p).value,
-                   ctypes.cast(f_ptr[0], ctypes.c_void_p).value)
-            if key != self._ptrs:
-                self._ptrs = key
-                self._tag = np.ctypeslib.as_array(tag_ptr, shape=(nlocal,))
-                self._x = np.ctypeslib.as_array(x_ptr[0], shape=(nlocal, 3))
-                self._f = np.ctypeslib.as_array(f_ptr[0], shape=(nlocal, 3))
+            try:
+                key = (nlocal, ctypes.cast(tag_ptr, ctypes.c_void_p).value,
+                       ctypes.cast(x_ptr[0], ctypes.c_void_p).value,
+                       ctypes.cast(f_ptr[0], ctypes.c_void_p).value)
+                if key != self._ptrs:
+                    self._ptrs = key
+                    self._tag = np.ctypeslib.as_array(tag_ptr, shape=(nlocal,))
+                    self._x = np.ctypeslib.as_array(x_ptr[0], shape=(nlocal, 3))
+                    self._f = np.ctypeslib.as_array(f_ptr[0], shape=(nlocal, 3))
+                    self._nlocal = -1  # arrays may have moved: refresh v, radius, mass too
+            except Exception as exc:  # noqa: BLE001 - ctypes would swallow it
+                self.error = (int(step), f"{type(exc).__name__} in the wind fix: {exc}")
+                return
             self.callback(caller, step, nlocal, self._tag, self._x, self._f)
 
         self._cfunc = lmp.FIX_EXTERNAL_CALLBACK_FUNC(raw)  # kept alive with the fix
-        lmp.lib.lammps_set_fix_external_callback(lmp.lmp, fix_id.encode(), self._cfunc, None)
+        from lammps.core import ExceptionCheck
+
+        with ExceptionCheck(lmp):  # a wrong fix id is an error here, not later
+            lmp.lib.lammps_set_fix_external_callback(lmp.lmp, fix_id.encode(), self._cfunc,
+                                                     None)
 
     def callback(self, caller, step, nlocal, tag, x, f):
         if self.error is not None:

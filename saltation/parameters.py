@@ -182,7 +182,8 @@ PARAMETERS: tuple[Parameter, ...] = (
     _P("settle_hold", 0.2, "s", "transport must stay stopped this long (in the perturb scene: "
        "this plus one perturb_period)", "choice", positive=True),
     _P("flux_precision", 0.0, "1", "stop once the saturated flux is known to this relative "
-       "standard error (second half of the run, 8 blocks); 0: run the full duration",
+       "standard error (second half of the run, 8 blocks) at two checks in a row; 0: run the "
+       "full duration",
        "choice: off, so that runs of a sweep have equal lengths unless asked", minimum=0.0),
     _P("flux_min_time", 0.5, "s", "the precision stop is not tried before this time",
        "choice: twice the 0.25 s the flux takes to saturate at theta = 0.1", minimum=0.0),

@@ -129,21 +129,24 @@ def run(spec: RunSpec, quiet: bool = False) -> dict:
     spec.out.parent.mkdir(parents=True, exist_ok=True)
     dump_path = spec.out.with_suffix(".dump")
     dump_tmp = dump_path.with_name(dump_path.name + ".partial")
-    wall0 = time.perf_counter()
     lmp, fix = open_system(spec, flux_every, dump_every, dump_tmp)
     try:
         natoms = lmp.get_natoms()
         release = _release_grains(lmp, p, rng, width) if spec.release else _no_release()
+        carried = not spec.release and _read_wind_state(wind_state_path(spec.bed), fix)
+        wall0 = time.perf_counter()
         summary = _loop(lmp, fix, spec, p, rng, dt, total, chunk, period, natoms, width, quiet)
+        wall = time.perf_counter() - wall0
         if spec.final_state is not None:
             tmp = spec.final_state.with_name(spec.final_state.name + ".partial")
             lmp.command(f"write_data {tmp} nocoeff")
+            _write_wind_state(wind_state_path(spec.final_state), fix, step_time=dt)
             os.replace(tmp, spec.final_state)
     finally:
         lmp.close()
     if dump_every:
         os.replace(dump_tmp, dump_path)
-    summary.update(wall_time=time.perf_counter() - wall0, release=release, dt=dt, dump_every=dump_every, flux_every=flux_every,
+    summary.update(wall_time=wall, wind_carried=bool(carried), release=release, dt=dt, dump_every=dump_every, flux_every=flux_every,
                    kn=cc.kn, t_c_shortest=cc.t_c_shortest)
     _write_result(spec, fix, summary, dump_path if dump_every else None)
     return summary
@@ -167,6 +170,35 @@ def open_system(spec: RunSpec, flux_every: int, dump_every: int = 0, dump_file=N
         lmp.close()
         raise
     return lmp, fix
+
+
+def wind_state_path(data_file) -> Path:
+    """The wind state written beside a --final-state data file (JSON)."""
+    data_file = Path(data_file)
+    return data_file.with_name(data_file.name + ".wind.json")
+
+
+def _write_wind_state(path, fix, step_time):
+    """The relaxed grain stress profile, so that a continuation starts from it."""
+    import json
+
+    state = {"slab_edges": fix.edges()[:-1].tolist(), "slab_edges.unit": "m",
+             "tau_g": fix.tau.tolist(), "tau_g.unit": "Pa", "u_star": fix.u_star,
+             "u_star.unit": "m/s", "time": fix._last_step * step_time, "time.unit": "s"}
+    tmp = path.with_name(path.name + ".partial")
+    tmp.write_text(json.dumps(state))
+    os.replace(tmp, path)
+
+
+def _read_wind_state(path, fix) -> bool:
+    """Start the fix from the grain stress of the run that wrote the bed (if it did)."""
+    import json
+
+    if not path.is_file() or fix.p["wind_mode"] != "feedback":
+        return False
+    state = json.loads(path.read_text())
+    fix.tau[:] = np.interp(fix.edges()[:-1], state["slab_edges"], state["tau_g"], right=0.0)
+    return True
 
 
 def _no_release():
@@ -209,6 +241,7 @@ def _loop(lmp, fix, spec, p, rng, dt, total, chunk, period, natoms, width, quiet
     n_seen = 0
     settled = False
     precise = None  # time at which the saturated flux reached flux_precision
+    hits = 0
     # with perturbations, transport must stay dead across one perturbation to count as died
     hold = p["settle_hold"] + (p["perturb_period"] if period else 0.0)
     progress = Progress(spec.duration, f"{spec.scene} theta={spec.theta:.4g}", quiet=quiet)
@@ -220,7 +253,9 @@ def _loop(lmp, fix, spec, p, rng, dt, total, chunk, period, natoms, width, quiet
             lmp.command(f"run {n} pre {'yes' if setup else 'no'} post no")
         except Exception as exc:  # LAMMPS errors arrive as plain exceptions
             now = int(lmp.get_thermo("step"))
-            raise RunError(f"LAMMPS stopped at step {now} (t = {now * dt:.5f} s): {exc}. "
+            lost = _missing_grains(lmp, natoms)
+            raise RunError(f"LAMMPS stopped at step {now} (t = {now * dt:.5f} s): "
+                           f"{str(exc).splitlines()[0]}{lost}. "
                            "Lost atoms or a blow-up usually mean the time step is too large "
                            "for the contact stiffness (lower dt_fraction) or the contacts are "
                            "too soft (lower contact_time).") from None
@@ -247,7 +282,9 @@ def _loop(lmp, fix, spec, p, rng, dt, total, chunk, period, natoms, width, quiet
         if p["stop_when_settled"] and t - t_active >= hold:
             settled = True
             break
-        if precise is None and _precise_enough(fix, p, t):
+        # two checks in a row: the 8-block error scatters, one dip below target is not enough
+        hits = hits + 1 if _precise_enough(fix, p, t) else 0
+        if hits >= 2:
             precise = t
             break
     t_end = step * dt
@@ -258,6 +295,19 @@ def _loop(lmp, fix, spec, p, rng, dt, total, chunk, period, natoms, width, quiet
             "stopped_precise": precise is not None,
             "settle_time": t_active if settled else float("nan"),
             "perturb_time": np.array(perturb_t), "perturb_count": np.array(perturb_n, dtype=int)}
+
+
+def _missing_grains(lmp, natoms) -> str:
+    """", grains 3, 17 ... left the box" after LAMMPS lost atoms (empty if none or unknown)."""
+    try:
+        ids = set(int(i) for i in mobile_views(lmp)["id"])
+    except Exception:  # noqa: BLE001 - LAMMPS may be past reading after an error
+        return ""
+    gone = sorted(set(range(1, natoms + 1)) - ids)
+    if not gone:
+        return ""
+    more = f" and {len(gone) - 8} more" if len(gone) > 8 else ""
+    return f"; grains {', '.join(map(str, gone[:8]))}{more} left the box"
 
 
 def _precise_enough(fix, p, t):
@@ -302,7 +352,8 @@ def _write_result(spec: RunSpec, fix: WindFix, summary: dict, dump_path):
         "stopped_precise": summary["stopped_precise"],
         "settle_time": summary["settle_time"], "settle_time.unit": "s",
         "dt": summary["dt"], "dt.unit": "s", "wall_time": summary["wall_time"],
-        "wall_time.unit": "s (LAMMPS and wind fix, without writing this file)", "kn": summary["kn"], "kn.unit": "N/m",
+        "wall_time.unit": "s (the time loop only: no set-up, no output)",
+        "wind_carried": summary["wind_carried"], "kn": summary["kn"], "kn.unit": "N/m",
         "t_c_shortest": summary["t_c_shortest"], "t_c_shortest.unit": "s",
         "flux_scale": physics.flux_scale(p), "flux_scale.unit": "kg/(m s)",
         "dump": str(dump_path) if dump_path else "none",

@@ -49,23 +49,26 @@ def test_flux_of_grains_at_known_velocities(tmp_path):
 
 
 def test_concentration_and_flux_density_of_grains_at_known_heights(tmp_path):
-    # slabs of one D; discs of diameter D centred in slabs 2, 2 and 5 lie wholly in them
-    edges = np.arange(0, 11) * D
+    # slabs of 2 D; discs of diameter D centred in slabs 1, 1 and 2 lie wholly in them
+    dy = 2 * D
+    edges = np.arange(0, 11) * dy
     ys = [2.5 * D, 2.5 * D, 5.5 * D]
     rows = grains(ys, [1.0, 3.0, 2.0])
     write_dump(tmp_path / "b.dump", [(0, rows), (10, rows), (20, rows)])
-    prof = GrainProfiles(open_dump(tmp_path / "b.dump", DT), edges, W).run()
+    prof = GrainProfiles(open_dump(tmp_path / "b.dump", DT), edges, W, D).run()
     phi = np.zeros(10)
-    disc = math.pi * (D / 2) ** 2 / (W * D)
-    phi[2], phi[5] = 2 * disc, disc
+    disc = math.pi * (D / 2) ** 2 / (W * dy)
+    phi[1], phi[2] = 2 * disc, disc
     # float32 positions: a disc touching a slab edge leaks ~1e-13 into the next slab
     np.testing.assert_allclose(prof.results.concentration, phi, rtol=1e-6, atol=1e-9)
     m = rows[0][7]
     qd = np.zeros(10)
-    qd[2], qd[5] = m * 4.0 / (W * D), m * 2.0 / (W * D)
+    qd[1], qd[2] = m * 4.0 / (W * D * dy), m * 2.0 / (W * D * dy)
     np.testing.assert_allclose(prof.results.flux_density, qd, rtol=1e-6)
+    # the integral over height is the flux q = sum m v_x / (L_x D)
+    assert np.sum(prof.results.flux_density) * dy == pytest.approx(m * 6.0 / (W * D), rel=1e-6)
     assert prof.results.n_frames == 3
-    np.testing.assert_allclose(prof.results.heights, (np.arange(10) + 0.5) * D)
+    np.testing.assert_allclose(prof.results.heights, (np.arange(10) + 0.5) * dy)
 
 
 def test_profiles_follow_the_bed_level_of_each_frame(tmp_path):
@@ -76,7 +79,8 @@ def test_profiles_follow_the_bed_level_of_each_frame(tmp_path):
     b = grains([7.5 * D, 9.5 * D], [1.0, 1.0])
     write_dump(tmp_path / "c.dump", [(0, a), (1000, b)])
     levels = (np.array([0.0, 1000 * DT]), np.array([2 * D, 5 * D]))
-    prof = GrainProfiles(open_dump(tmp_path / "c.dump", DT), edges, W, bed_level=levels).run()
+    prof = GrainProfiles(open_dump(tmp_path / "c.dump", DT), edges, W, D,
+                         bed_level=levels).run()
     disc = math.pi * (D / 2) ** 2 / (W * D)
     expected = np.zeros(10)
     expected[[4, 6]] = disc  # 2.5 D and 4.5 D above h0, slabs from -2 D
@@ -87,9 +91,9 @@ def test_profile_parameters_are_checked(tmp_path):
     write_dump(tmp_path / "d.dump", [(0, grains([5 * D], [0.0]))])
     u = open_dump(tmp_path / "d.dump", DT)
     with pytest.raises(ValueError, match="evenly spaced"):
-        GrainProfiles(u, [0.0, D, 3 * D], W)
+        GrainProfiles(u, [0.0, D, 3 * D], W, D)
     with pytest.raises(ValueError, match="width"):
-        GrainProfiles(u, [0.0, D], 0.0)
+        GrainProfiles(u, [0.0, D], 0.0, D)
 
 
 def test_momentum_transfer_is_minus_the_stress_gradient(tmp_path):
@@ -110,6 +114,28 @@ def test_momentum_transfer_is_minus_the_stress_gradient(tmp_path):
     inside = w["f_heights"] < 19 * D
     np.testing.assert_allclose(w["f"][inside], 1.0 / (20 * D), rtol=1e-9)
     np.testing.assert_allclose(w["u"], y)
+
+
+def test_wind_profiles_are_averaged_above_each_records_bed_level(tmp_path):
+    import h5py
+
+    # the same profile u = (y - h0) / D m/s above a bed level that moves by 2 D: the mean
+    # on heights above h0 is that profile again, not a smeared one
+    y = np.arange(0, 81) * 0.5 * D
+    h0 = np.array([4 * D, 6 * D])
+    u = np.vstack([np.clip((y - h) / D, 0, None) for h in h0])
+    with h5py.File(tmp_path / "m.h5", "w") as h5:
+        h5["wind/time"] = [0.1, 0.2]
+        h5["wind/heights"] = y
+        h5["wind/h0"] = h0
+        h5["wind/h_grain"] = h0
+        h5["wind/u"] = u
+        h5["wind/tau_g"] = np.zeros((2, y.size - 1))
+    with h5py.File(tmp_path / "m.h5") as h5:
+        w = wind_profiles(h5, 0.0)
+    inside = (w["heights"] > 0) & (w["heights"] < 30 * D)
+    np.testing.assert_allclose(w["u"][inside], w["heights"][inside] / D, rtol=1e-9)
+    assert w["h0_mean"] == pytest.approx(5 * D)
 
 
 def test_flux_fit_returns_the_model_parameters():
@@ -157,3 +183,6 @@ def test_onset_bracket_and_means_over_seeds():
     o = aggregate.onset(pts)
     assert (o["below"], o["above"]) == (0.008, 0.01)
     assert o["theta"] == pytest.approx(0.009)
+    assert o["monotone"]
+    pts[0]["sustained"] = 1.0  # sustained, died, sustained: flagged
+    assert not aggregate.onset(pts)["monotone"]

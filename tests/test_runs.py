@@ -152,8 +152,9 @@ def test_a_continuation_run_keeps_the_grains_in_flight(bed_file, tmp_path):
     with h5py.File(first) as a, h5py.File(cont) as b:
         q_end, q_start = a["flux/q"][-1], b["flux/q"][0]
         assert bool(b.attrs["continuation"]) and b["release/id"].size == 0
-    # velocities carry over: the first flux sample (1 ms in) is the saltating one, not
-    # the zero of a bed at rest; within 1 ms the flux changes by a few per cent
+        assert bool(b.attrs["wind_carried"])  # the grain stress profile came along
+    # velocities carry over: the first flux sample (at the set-up callback) is the
+    # saltating one, not the zero of a bed at rest
     assert q_end > 5e-3
     assert q_start == pytest.approx(q_end, rel=0.2)
 

@@ -1,13 +1,14 @@
 """One grain through the real LAMMPS + wind-fix path against reference solutions.
 
 The reference ODEs are integrated by scipy (DOP853, rtol 1e-11). The wind fix
-computes the fluid force every callback_interval = 10 steps (8.8 us) from the
+computes the fluid force every callback_interval = 20 steps (17.6 us) from the
 half-step velocity and holds it in between. That lag gives an error proportional
-to the interval: measured in the log-wind flight, 1.0 um in y and 2.7e-4 m/s in
-v_x at 10 steps, 0.11 um and 3e-5 m/s at 1 step. The tolerances (1e-3 relative,
-1e-3 m/s) sit a few times above that, while a wrong coefficient (a factor 2 in
-the area, a sign, the wrong Reynolds number) misses by orders of magnitude.
-Velocities are read from the dump by MDAnalysis (float32, ~1e-7 relative).
+to the hold time: measured in the log-wind flight (docs/benchmarks/accuracy.md),
+2.0 um in y and 5.4e-4 m/s in v_x at 20 steps, 0.11 um and 3e-5 m/s at 1 step. The
+tolerances (1e-3 relative, 1e-3 m/s) sit about twice above that, while a wrong
+coefficient (a factor 2 in the area, a sign, the wrong Reynolds number) misses by
+orders of magnitude. Velocities are read from the dump by MDAnalysis (float32, ~1e-7
+relative).
 """
 
 import h5py

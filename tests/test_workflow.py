@@ -65,6 +65,25 @@ def test_a_bad_config_is_one_clear_error_before_any_job(tmp_path):
     assert not (tmp_path / "results").exists()
 
 
+def _recorded_runs(workdir):
+    """Runs Snakemake has recorded as finished: metadata written, no incomplete marker."""
+    import base64
+
+    snake = workdir / ".snakemake"
+    out = []
+    folder = snake / "metadata"
+    if folder.is_dir():
+        for f in folder.iterdir():
+            try:
+                path = base64.urlsafe_b64decode(f.name).decode()
+            except ValueError:
+                continue
+            if path.startswith("results/runs/") and path.endswith(".h5") and \
+                    not (snake / "incomplete" / f.name).exists():
+                out.append(path)
+    return out
+
+
 @pytest.mark.slow
 def test_tiny_sweep_killed_resumed_and_extended(tmp_path):
     """About 1.5 minutes: kill the sweep once the first run is finished, resume, add a theta."""
@@ -75,12 +94,7 @@ def test_tiny_sweep_killed_resumed_and_extended(tmp_path):
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     runs = tmp_path / "results" / "runs" / "plain"
     deadline = time.time() + 300
-    while not list(runs.glob("theta*/seed1.h5")) and time.time() < deadline:
-        time.sleep(0.2)
-    # Snakemake counts a job as finished once it has started the next one
-    logs = tmp_path / "results" / "logs"
-    seen = set(logs.iterdir())
-    while set(logs.iterdir()) <= seen and time.time() < deadline:
+    while not _recorded_runs(tmp_path) and time.time() < deadline and proc.poll() is None:
         time.sleep(0.1)
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()

@@ -5,6 +5,7 @@
 rule profile:
     input:
         h5="results/runs/{scene}/theta{theta}/seed{seed}.h5",
+        **({"dump": "results/runs/{scene}/theta{theta}/seed{seed}.dump"} if DUMPS else {}),
     output:
         "results/profiles/{scene}/theta{theta}/seed{seed}.h5",
     log:

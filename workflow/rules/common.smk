@@ -1,12 +1,18 @@
 # Configuration checked before any job starts, and the lists of runs.
 import sys
 
+from saltation.parameters import resolve as resolve_parameters
 from saltation.study_config import theta_label, validate
 
 validate(config)
 
-# the command line of this Python environment (no need for it to be on PATH)
-SALTATION = f"{sys.executable} -m saltation.cli"
+# the command line of this Python environment (no need for it to be on PATH); with
+# --software-deployment-method conda, the `python` of the rule's environment
+_CONDA = "conda" in str(getattr(workflow.deployment_settings, "deployment_method", "")).lower()
+SALTATION = f"{'python' if _CONDA else sys.executable} -m saltation.cli"
+
+# a dump per run only when asked and with a dump interval
+DUMPS = bool(config["dump"]) and resolve_parameters(config["parameters"])["dump_interval"] > 0
 
 THETAS = [theta_label(t) for t in config["thetas"]]
 SCENES = config["scenes"]
@@ -67,5 +73,5 @@ FIGURES = ["fig1_snapshot", "fig2_flux_vs_time", "fig3_onset", "fig4_momentum_tr
 
 def figure_outputs():
     names = [f for f in FIGURES if (f != "fig6_feedback" or STRONG)
-             and (config["dump"] or f != "fig1_snapshot")]
+             and (DUMPS or f != "fig1_snapshot")]
     return {n: f"results/figures/{n}.png" for n in names}

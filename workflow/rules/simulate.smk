@@ -25,11 +25,13 @@ rule run:
     output:
         h5="results/runs/{scene}/theta{theta}/seed{seed}.h5",
         state="results/runs/{scene}/theta{theta}/seed{seed}.final.data",
+        wind="results/runs/{scene}/theta{theta}/seed{seed}.final.data.wind.json",
+        **({"dump": "results/runs/{scene}/theta{theta}/seed{seed}.dump"} if DUMPS else {}),
     params:
         cli=SALTATION,
         sets=set_args(),
         duration=config["duration"],
-        dump="" if config["dump"] else "--no-dump",
+        dump="" if DUMPS else "--no-dump",
     log:
         "results/logs/{scene}_theta{theta}_seed{seed}.log",
     benchmark:
@@ -45,9 +47,11 @@ rule run:
 rule continuation:
     input:
         state=continuation_start,
+        wind=lambda wc: continuation_start(wc) + ".wind.json",
     output:
         h5="results/continuation/{scene}/theta{theta}/seed{seed}.h5",
         state="results/continuation/{scene}/theta{theta}/seed{seed}.final.data",
+        wind="results/continuation/{scene}/theta{theta}/seed{seed}.final.data.wind.json",
     params:
         cli=SALTATION,
         sets=set_args(),
@@ -82,5 +86,5 @@ rule strong_wind:
         "../envs/saltation.yaml"
     shell:
         "{params.cli} run --bed {input.bed} --u-star {params.u_star} --scene plain "
-        "--duration {params.duration} --seed 1 --out {output.h5} --no-dump "
-        "--set stop_when_settled=false {params.sets} > {log} 2>&1"
+        "--duration {params.duration} --seed 1 --out {output.h5} --no-dump {params.sets} "
+        "--set stop_when_settled=false --set flux_precision=0 > {log} 2>&1"

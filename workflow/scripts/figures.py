@@ -27,22 +27,24 @@ def attrs(path):
 
 meta = [(path, attrs(path)) for path in runs]
 if "fig1_snapshot" in out.keys():
-    # the strongest sustained run of the first seed, its last frame
+    # the strongest sustained run (any scene, any seed), its last frame
     path, a = max(((pa, a) for pa, a in meta if not a["settled"]), default=meta[-1],
                   key=lambda x: float(x[1]["theta"]))
     figures.snapshot(a["dump"], float(a["dt"]), out.fig1_snapshot, D,
                      title=f"{a['scene']}, theta = {float(a['theta']):.3g}, last frame")
-# figure 2: the runs nearest the onset (two on each side), perturbed scene first
+# figure 2: the four runs nearest the onset, those of the perturb scene first
 order = sorted(meta, key=lambda x: (x[1]["scene"] != "perturb",
                                     abs(float(x[1]["theta"]) - (tc if np.isfinite(tc) else 0))))
 figures.flux_vs_time([pa for pa, _ in order[:4]], out.fig2_flux_vs_time)
 figures.onset(study["branches"], study, out.fig3_onset)
 profiles = list(smk.input.profiles)
 if "fig4_momentum_transfer" in out.keys():
+    # one seed's profiles (the first); figure 5 draws the seed means its focus is made of
     seed0 = [pa for pa in profiles if pa.endswith(f"seed{smk.config['seeds'][0]}.h5")
              and "/plain/" in pa]
     figures.momentum_transfer(seed0 or profiles, out.fig4_momentum_transfer, D)
-    above = [pa for pa in seed0 if not np.isfinite(tc) or attrs(pa)["theta"] > tc]
-    figures.wind_focus(above or seed0, study.get("focus", {}), out.fig5_wind_focus, D)
+    plain = [pa for pa in profiles if "/plain/" in pa]
+    above = [pa for pa in plain if not np.isfinite(tc) or attrs(pa)["theta"] > tc]
+    figures.wind_focus(above or plain, study.get("focus", {}), out.fig5_wind_focus, D)
 if "fig6_feedback" in out.keys():
     figures.feedback(smk.input.strong[0], out.fig6_feedback, p)
