@@ -102,7 +102,9 @@ def main():
              f"{np.mean(r):.4f} (std {np.std(r, ddof=1) if len(r) > 1 else math.nan:.4f}); "
              f"mean default - reference = {100 * (np.mean(d) - np.mean(r)) / np.mean(r):+.1f} %.\n"
              f"Each run continues the state of its seed for {args.duration} s; q_sat after "
-             "the first 0.2 s; errors are block-average standard errors.\n\n"
+             "the first 0.2 s; errors are block-average standard errors. Wall times come "
+             "from runs taken one after another while other work used the second core: read "
+             "them to +-20 %; overhead.md has side-by-side per-step costs.\n\n"
              "![flux error against wall time](flux_accuracy.png)\n")
     _plot(points, DOCS / "flux_accuracy.png")
     (WORK / "flux" / "table.json").write_text(json.dumps(
