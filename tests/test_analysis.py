@@ -186,3 +186,19 @@ def test_onset_bracket_and_means_over_seeds():
     assert o["monotone"]
     pts[0]["sustained"] = 1.0  # sustained, died, sustained: flagged
     assert not aggregate.onset(pts)["monotone"]
+
+
+def test_measured_flux_laws_at_a_worked_point():
+    from saltation.analysis import field
+
+    p = parameters.resolve({"diameter": 2.5e-4})  # Bagnold's reference size: no size factor
+    laws = {r["name"]: r for r in field.read_laws()}
+    ut = field.threshold(p)
+    # u*_t = 0.082 sqrt((2650 - 1.174)/1.174 * 9.81 * 2.5e-4) = 0.193 m/s
+    assert ut == pytest.approx(0.082 * math.sqrt(2648.826 / 1.174 * 9.81 * 2.5e-4), rel=1e-12)
+    u = 0.4
+    q_b = field.law_flux("bagnold", u, p, laws["bagnold"]["constant"], laws["bagnold"]["d_ref"])
+    assert q_b == pytest.approx(1.8 * 1.174 / 9.81 * u**3, rel=1e-12)  # 0.0138 kg/(m s)
+    q_k = field.law_flux("kawamura", u, p, laws["kawamura"]["constant"])
+    assert q_k == pytest.approx(2.78 * 1.174 / 9.81 * (u - ut) * (u + ut) ** 2, rel=1e-12)
+    assert field.law_flux("lettau", 0.9 * ut, p, 4.2, 2.5e-4) == 0.0  # nothing below threshold

@@ -68,7 +68,7 @@ def strong_files():
 
 
 FIGURES = ["fig1_snapshot", "fig2_flux_vs_time", "fig3_onset", "fig4_momentum_transfer",
-           "fig5_wind_focus", "fig6_feedback"]
+           "fig5_wind_focus", "fig6_feedback", "fig7_field_comparison"]
 
 
 def figure_outputs():

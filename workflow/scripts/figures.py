@@ -48,3 +48,9 @@ if "fig4_momentum_transfer" in out.keys():
     figures.wind_focus(above or plain, study.get("focus", {}), out.fig5_wind_focus, D)
 if "fig6_feedback" in out.keys():
     figures.feedback(smk.input.strong[0], out.fig6_feedback, p)
+# figure 7 (not in MODEL.md 9): the flux in physical units beside measured-flux laws
+from saltation.analysis.field import comparison_figure
+from saltation.analysis.results import read_summary
+
+comparison_figure([r for r in read_summary(smk.input.summary) if r["start"] == "rest"], p,
+                  out.fig7_field_comparison)
