@@ -4,12 +4,14 @@ VENV    := .venv
 BIN     := $(VENV)/bin
 CORES   ?= 2
 
-.PHONY: setup test test-slurm study report bench clean help
+.PHONY: setup test test-slurm study onset variants report bench clean help
 
 help:
 	@echo "make study   set up, run the default sweep (about 15 min on 2 cores), draw the figures"
 	@echo "make test    set up and run the test suite (about 5 min)"
 	@echo "make test-slurm  start a one-node SLURM (apt-get, root), run the slurm profile test (about 2.5 min), stop it"
+	@echo "make onset   the study of docs/results.md in studies/onset (about 1 h on 2 cores)"
+	@echo "make variants  the variant studies of config/variants/ in studies/ and their comparison"
 	@echo "make report  the browsable Snakemake report of the last study: results/report.html"
 	@echo "make bench   the benchmarks of docs/benchmarks/ (about 1.5 h on one core)"
 	@echo "make setup   only create .venv and install the project"
@@ -32,6 +34,18 @@ test-slurm: setup
 study: setup
 	$(BIN)/snakemake --cores $(CORES) --workflow-profile workflow/profiles/default
 	@echo "Figures: results/figures/  Table: results/summary.csv"
+
+onset: setup
+	$(BIN)/snakemake --directory studies/onset --configfile config/onset.yaml \
+		--workflow-profile workflow/profiles/default
+
+VARIANTS ?= $(basename $(notdir $(wildcard config/variants/*.yaml)))
+variants: setup
+	for v in $(VARIANTS); do \
+		$(BIN)/snakemake --directory studies/$$v --configfile config/variants/$$v.yaml \
+			--workflow-profile workflow/profiles/default || exit 1; done
+	$(BIN)/python -m saltation.analysis.compare studies/* --out docs/variants.md \
+		--figure docs/figures/variants.png
 
 report: setup
 	$(BIN)/snakemake --report results/report.html

@@ -121,7 +121,8 @@ def run(spec: RunSpec, quiet: bool = False) -> dict:
     total = _steps(spec.duration, dt, n_cb)
     chunk = _steps(p["check_interval"], dt, n_cb)
     flux_every = _steps(p["flux_interval"], dt, n_cb)
-    dump_every = _steps(p["dump_interval"], dt, flux_every) if (spec.dump and p["dump_interval"] > 0) else 0
+    dumping = spec.dump and p["dump_interval"] > 0
+    dump_every = _steps(p["dump_interval"], dt, flux_every) if dumping else 0
     period = _steps(p["perturb_period"], dt, n_cb) if spec.scene == "perturb" else 0
     width = p["box_width"] * D
     rng = np.random.default_rng(spec.seed)
@@ -146,8 +147,9 @@ def run(spec: RunSpec, quiet: bool = False) -> dict:
         lmp.close()
     if dump_every:
         os.replace(dump_tmp, dump_path)
-    summary.update(wall_time=wall, wind_carried=bool(carried), release=release, dt=dt, dump_every=dump_every, flux_every=flux_every,
-                   kn=cc.kn, t_c_shortest=cc.t_c_shortest)
+    summary.update(wall_time=wall, wind_carried=bool(carried), release=release, dt=dt,
+                   dump_every=dump_every, flux_every=flux_every, kn=cc.kn,
+                   t_c_shortest=cc.t_c_shortest)
     _write_result(spec, fix, summary, dump_path if dump_every else None)
     return summary
 
