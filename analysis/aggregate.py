@@ -29,11 +29,12 @@ def by_theta(rows, scene, start="rest"):
         q = np.array([r["q_sat"] for r in g], dtype=float)
         err = np.array([r["q_sat_err"] for r in g], dtype=float)
         settled = np.array([bool(r["settled"]) for r in g])
+        alive = np.array([bool(r.get("sustained", not r["settled"])) for r in g])
         ts = np.array([r["settle_time"] for r in g if r["settled"]], dtype=float)
         sem = q.std(ddof=1) / math.sqrt(q.size) if q.size > 1 else 0.0
         block = math.sqrt(np.nansum(err**2)) / q.size
         out.append({"theta": theta, "n": len(g), "q": float(q.mean()),
-                    "q_err": float(max(sem, block)), "sustained": float(np.mean(~settled)),
+                    "q_err": float(max(sem, block)), "sustained": float(np.mean(alive)),
                     "n_settled": int(settled.sum()),
                     "t_s": float(ts.mean()) if ts.size else math.nan,
                     "t_s_err": float(ts.std(ddof=1) / math.sqrt(ts.size)) if ts.size > 1

@@ -39,7 +39,7 @@ def flux_vs_theta(summary_csv, out):
         th = np.array([r["theta"] for r in sel])
         q = np.array([r["q_sat"] for r in sel])
         e = np.array([r["q_sat_err"] for r in sel])
-        died = np.array([r["settled"] for r in sel], dtype=bool)
+        died = ~np.array([r.get("sustained", not r["settled"]) for r in sel], dtype=bool)
         ax.errorbar(th[~died], q[~died], yerr=np.nan_to_num(e[~died]), fmt="o", capsize=3,
                     label=f"{scene}: transport sustained")
         if died.any():

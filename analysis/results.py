@@ -45,6 +45,9 @@ def summarise(path) -> dict:
             "start": "continued" if bool(a.get("continuation", False)) else "rest",
             "q_sat": qs, "q_sat_err": err, "steady_from": t0,
             "settle_time": float(a["settle_time"]), "settled": settled,
+            # perturbations keep a run going to its end even where transport dies between
+            # them: sustained means alive at the end with a saturated flux above threshold
+            "sustained": (not settled) and qs > float(a["settle_flux_threshold"]),
             "duration": float(a["duration_simulated"]),
             "lid_contact_share": float(a["health.lid_contact_share"]),
             "max_overlap": float(a["health.max_overlap"]),
