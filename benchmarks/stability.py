@@ -35,10 +35,10 @@ def stable_steps():
     rows, message = [], None
     for tc in (2e-5, 3e-5, 5e-5):
         largest = None
-        for f in (0.1, 0.2, 0.3, 0.4, 0.5, 0.6):
+        for f in (0.1, 0.2, 0.4, 0.6, 0.8, 1.0, 1.5, 2.0):
             out = WORK / "stability" / f"dt_tc{tc:g}_f{f}.h5"
             r = subprocess.run([*CLI, "run", "--bed", str(state), "--continue", "--theta", "0.1",
-                                "--duration", "0.05", "--seed", "1", "--out", str(out),
+                                "--duration", "0.1", "--seed", "1", "--out", str(out),
                                 "--no-dump", "--quiet", "--set", f"contact_time={tc}",
                                 "--set", f"dt_fraction={f}", "--set", "stop_when_settled=false"],
                                capture_output=True, text=True)
@@ -59,8 +59,14 @@ def stable_steps():
                              f"{largest[1]:.3f}" if largest else "-", f"{f}"])
                 break
         else:
-            rows.append([f"{tc:g}", f"{largest[0]}", f"{largest[1]:.3f}", "> 0.6"])
-    return rows, message
+            rows.append([f"{tc:g}", f"{largest[0]}", f"{largest[1]:.3f}", "> 2"])
+    # the other abort path: contacts far too soft for the grains' weight (as in the tests)
+    soft = subprocess.run([*CLI, "run", "--bed", str(state), "--continue", "--theta", "0.1",
+                           "--duration", "0.1", "--seed", "1", "--out",
+                           str(WORK / "stability" / "soft.h5"), "--no-dump", "--quiet",
+                           "--set", "contact_time=0.01"], capture_output=True, text=True)
+    soft_msg = f"exit code {soft.returncode}: {soft.stderr.strip()}"
+    return rows, message, soft_msg
 
 
 def energy(lmp, g):
@@ -122,14 +128,16 @@ def overlap_distribution(u_star=1.4, duration=0.3, every=20):
 def main():
     (WORK / "stability").mkdir(parents=True, exist_ok=True)
     body = "## 1. Largest stable time step\n\n"
-    rows, message = stable_steps()
-    body += table(["contact_time (s)", "largest stable dt_fraction (0.05 s at theta = 0.1)",
+    rows, message, soft_msg = stable_steps()
+    body += table(["contact_time (s)", "largest stable dt_fraction (0.1 s at theta = 0.1)",
                    "its max overlap (d)", "first unstable"], rows)
     body += ("\n\nVelocity Verlet on a linear spring is stable for dt < 2/omega, i.e. "
-             "dt_fraction < 2/pi = 0.64 for an undamped contact; the dashpot and "
-             "many simultaneous contacts lower it. The abort path of an unstable setting "
-             f"(exit code 3):\n\n```\n{message}\n```\n" if message else
-             "\n\nNo setting up to 0.6 was unstable.\n")
+             "dt_fraction < 2/pi = 0.64 for an undamped contact (dt_fraction is taken "
+             "against the shortest contact, so most contacts are resolved more finely). "
+             "The abort path of the first unstable setting (exit code 3):\n\n"
+             f"```\n{message}\n```\n" if message else "\n\nNo setting up to 2 was unstable.\n")
+    body += ("\nContacts 300 times too soft (contact_time = 0.01 s), the other way a run goes "
+             f"wrong:\n\n```\n{soft_msg}\n```\n")
     ke, pe, ds = undriven(0.5, saltating_state())
     e = ke + pe
     rise = np.max(np.diff(e)) if e.size > 1 else math.nan
@@ -162,16 +170,20 @@ def main():
             a = dict(h5.attrs)
             q = h5["flux/q"][:]
             t = h5["flux/time"][:]
-            bal = h5["wind/tau_bed_ratio"][:] + h5["wind/fluid_bed_ratio"][:]
+            tau_bed = h5["wind/tau_bed_ratio"][:]
         windows = [f"{np.mean(q[(t >= s) & (t < s + 10)]):.4f}" for s in range(0, 60, 10)]
+        # momentum: the wind's stress at the bed is carried by the grains in the steady
+        # state (tau_g(h0) -> rho_a u*^2 at saturation); the fluid share there is the rest
         body += table(["quantity", "value"], [
             ["simulated", f"{a['duration_simulated']:.2f} s at theta = 0.1 "
                           f"({a['wall_time'] / 60:.0f} min wall)"],
             ["non-finite values in the flux series", f"{int(np.sum(~np.isfinite(q)))}"],
             ["grains lost", "0 (the run checks the atom count every check_interval)"],
             ["mean q~ in 10 s windows", ", ".join(windows)],
-            ["stress balance (tau_g + tau_fluid at the bed) / rho_a u*^2",
-             f"mean {np.mean(bal):.4f}, range {bal.min():.4f} - {bal.max():.4f}"],
+            ["grain stress at the bed tau_g(h0) / rho_a u*^2 (time mean, and its range)",
+             f"{np.mean(tau_bed):.3f} ({tau_bed.min():.3f} - {tau_bed.max():.3f})"],
+            ["slabs clipped (grain stress above rho_a u*^2), mean share",
+             f"{a['health.clipped_fraction_mean']:.4f}"],
             ["largest overlap", f"{a['health.max_overlap']:.3f} d"],
             ["lid contact share", f"{a['health.lid_contact_share']:.3f}"],
         ])

@@ -115,7 +115,7 @@ PARAMETERS: tuple[Parameter, ...] = (
        "(sets the spring stiffness)", "prototype: overlap 0.12 D at theta=0.2 (MODEL.md 8)",
        positive=True),
     _P("dt_fraction", 0.05, "1", "time step over the shortest contact duration of any pair",
-       "prototype: dt = t_c/20", positive=True, maximum=0.6),
+       "prototype: dt = t_c/20", positive=True, maximum=2.0),
     _P("friction", 0.5, "1", "Coulomb friction coefficient (contact_model=friction only)",
        "typical for quartz sand", minimum=0.0),
     _P("neighbor_skin", 0.5, "D", "neighbour-list skin (LAMMPS rebuilds the list whenever a "

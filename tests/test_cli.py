@@ -16,7 +16,7 @@ def _args(bed, out, *extra):
     (["--theta", "-0.1"], "theta must be > 0"),
     (["--theta", "0.1", "--scene", "windy"], "unknown scene 'windy'"),
     (["--theta", "0.1", "--set", "restitutoin=0.3"], "unknown parameter 'restitutoin'"),
-    (["--theta", "0.1", "--set", "dt_fraction=0.7"], "dt_fraction"),
+    (["--theta", "0.1", "--set", "dt_fraction=2.5"], "dt_fraction"),
     (["--theta", "0.1", "--set", "n_grains=400"], "has 500 mobile grains but n_grains = 400"),
     (["--theta", "0.1", "--set", "box_width=300"], "wide but box_width"),
 ])

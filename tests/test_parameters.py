@@ -21,7 +21,7 @@ def test_resolve_converts_strings_and_keeps_defaults():
     ({"restitutoin": "0.3"}, "unknown parameter 'restitutoin'"),
     ({"restitution": "abc"}, "not a valid float"),
     ({"restitution": "1.5"}, "must be <= 0.99"),
-    ({"dt_fraction": "0.7"}, "time step over the shortest contact duration"),
+    ({"dt_fraction": "2.5"}, "time step over the shortest contact duration"),
     ({"contact_model": "sticky"}, "not one of normal, viscous, friction"),
     ({"callback_interval": "2.5"}, "not a valid int"),
     ({"release_height_min": "30"}, "release_height_max must be >= release_height_min"),
@@ -35,7 +35,7 @@ def test_schema_properties_cover_every_parameter():
     props = parameters.json_schema_properties()
     assert set(props) == set(parameters.BY_NAME)
     assert props["contact_model"]["enum"] == ["normal", "viscous", "friction"]
-    assert props["dt_fraction"]["maximum"] == 0.6
+    assert props["dt_fraction"]["maximum"] == 2.0
 
 
 def test_readme_parameter_table_is_the_generated_one():
