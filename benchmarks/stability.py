@@ -23,7 +23,6 @@ import numpy as np
 from common import CLI, WORK, bed, saltating_state, sh, table, write_doc
 
 from saltation import datafile, parameters, physics
-from saltation.plugins import wind
 from saltation.simulation import check_run, open_system
 from saltation.system import mobile_views
 
@@ -104,20 +103,12 @@ def overlap_distribution(u_star=1.4, duration=0.3, every=20):
     p = spec.p
     dt = physics.contact_coefficients(p).dt
     lmp, fix = open_system(spec, flux_every=10**9)
-    lmp.command("run 0 post no")
-    width = p["box_width"] * p["diameter"]
+    lmp.command("run 0 post no")  # the set-up callback prepares the fix's work arrays
     samples = []
     for k in range(int(duration / (every * dt))):
         lmp.command(f"run {every} pre no post no")
         a = mobile_views(lmp)
-        n = a["x"].shape[0]
-        cell = 2 * float(a["radius"].max())
-        ncx = max(int(width / cell), 1)
-        cell = width / ncx
-        head = np.empty(ncx * int(p["box_height"] * p["diameter"] / cell + 2), dtype=np.int64)
-        ov, _, _ = wind.max_overlap(a["x"], a["radius"], n, width, cell, head,
-                                    np.empty(n, np.int64), np.empty(n, np.int64))
-        samples.append(ov)
+        samples.append(fix.largest_overlap(a["x"], a["radius"], a["x"].shape[0])[0])
     err = fix.error
     lmp.close()
     if err:

@@ -192,8 +192,7 @@ class WindFix:
         self.n_callbacks += 1
         self.n_lid += lid
         if self.overlap_check and step % self.n_overlap < self.n_cb:
-            ov, i, j = wind.max_overlap(x, radius, nlocal, self.width, self._cell, self._head,
-                                        self._nxt, self._cidx)
+            ov, i, j = self.largest_overlap(x, radius, nlocal)
             if ov > self.max_overlap:
                 self.max_overlap = ov
                 self.max_overlap_step = step
@@ -211,6 +210,12 @@ class WindFix:
         if step % self.n_wind == 0 and self.weight > 0:
             self.update_profile(x, radius, nlocal)
             self.record_profile(step * self.dt)
+
+    def largest_overlap(self, x, radius, nlocal):
+        """(overlap / mean diameter, i, j) of the most overlapping pair, with the fix's
+        cell-list work arrays (set at the first callback)."""
+        return wind.max_overlap(x, radius, nlocal, self.width, self._cell, self._head,
+                                self._nxt, self._cidx)
 
     # -- the profile ---------------------------------------------------------------------
     def update_profile(self, x, radius, nlocal, first=False):
