@@ -55,21 +55,23 @@ def perturbation_cost(n=5):
     return median(with_p) - median(without)
 
 
+def with_and_without(name, theta, duration, without, with_skip):
+    """The same run from rest on the seed-1 bed without and with a skip (cached)."""
+    base = ["--bed", bed(1), "--theta", theta, "--duration", duration, "--seed", 1]
+    return (timed_run(f"{name}_full", [*base, *without]),
+            timed_run(f"{name}_stop", [*base, *with_skip]))
+
+
 def main():
-    b = bed(1)
     rows = []
-    stop = timed_run("settle_stop", ["--bed", b, "--theta", 0.005, "--duration", 1.0,
-                                     "--seed", 1])
-    full = timed_run("settle_full", ["--bed", b, "--theta", 0.005, "--duration", 1.0,
-                                     "--seed", 1, "--set", "stop_when_settled=false"])
+    full, stop = with_and_without("settle", 0.005, 1.0, ["--set", "stop_when_settled=false"],
+                                  [])
     rows.append(["settle detection (theta = 0.005, 1 s asked)",
                  f"{full['wall']:.1f} s wall, {full['sim']:.2f} s simulated",
                  f"{stop['wall']:.1f} s wall, {stop['sim']:.2f} s simulated",
                  f"{100 * (1 - stop['wall'] / full['wall']):.0f} %"])
-    fullq = timed_run("precision_full", ["--bed", b, "--theta", 0.1, "--duration", 2.0,
-                                         "--seed", 1])
-    prec = timed_run("precision_stop", ["--bed", b, "--theta", 0.1, "--duration", 2.0,
-                                        "--seed", 1, "--set", "flux_precision=0.03"])
+    fullq, prec = with_and_without("precision", 0.1, 2.0, [],
+                                   ["--set", "flux_precision=0.03"])
     rows.append(["precision stop (theta = 0.1, 2 s asked, flux_precision = 0.03)",
                  f"{fullq['wall']:.1f} s wall; q_sat = {fullq['q']:.4f} +- {fullq['err']:.4f}",
                  f"{prec['wall']:.1f} s wall, {prec['sim']:.2f} s; q_sat = {prec['q']:.4f} +- "
