@@ -155,6 +155,11 @@ def branches(rows):
     return out
 
 
+def focus_grid(diameter):
+    """Heights (m above h0) on which wind profiles are averaged and crossed: 0-40 D."""
+    return np.linspace(0.0, 40.0 * diameter, 801)
+
+
 def mean_profiles(profile_rows, key, heights_key, grid):
     """Per theta, the seed mean of one profile interpolated onto ``grid`` (m)."""
     groups = defaultdict(list)
@@ -195,7 +200,7 @@ def study_numbers(rows, profile_rows, diameter, focus_from=1.0):
     above = [r for r in profile_rows if r["scene"] == "plain" and math.isfinite(tc)
              and float(r["theta"]) > tc]
     if above:
-        grid = np.linspace(0.0, 40.0 * diameter, 801)  # also in analysis.figures.wind_focus
+        grid = focus_grid(diameter)
         prof = mean_profiles(above, "u", "wind_heights", grid)
         result["focus"] = bagnold_focus(grid, list(prof.values()), focus_from * diameter)
         result["focus"]["thetas"] = list(prof)

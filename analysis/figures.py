@@ -217,10 +217,10 @@ def momentum_transfer(profile_paths, out, diameter):
 
 def wind_focus(profile_paths, focus, out, diameter):
     """Modified wind profiles (seed means) for theta above the onset and their crossing."""
-    from saltation.analysis.aggregate import mean_profiles
+    from saltation.analysis.aggregate import focus_grid, mean_profiles
 
     rows = _profile_files(profile_paths)
-    grid = np.linspace(0.0, 40.0 * diameter, 801)  # as analysis.aggregate.study_numbers
+    grid = focus_grid(diameter)
     means = mean_profiles(rows, "u", "wind_heights", grid)
     fig, ax = plt.subplots(figsize=(5.5, 4.5))
     cmap = plt.get_cmap("plasma")
