@@ -23,6 +23,13 @@ import math
 import numpy as np
 from numba import njit
 
+# Compiled with numpy's error model: a division by zero gives inf/nan instead of
+# raising. No kernel here divides by a quantity that can be zero (heights above the
+# log-law origin are at least y0 > 0, pair distances sum two radii), and without the
+# check numba can keep the loops tight: the force kernel runs in half the time with
+# bit-identical forces (docs/benchmarks/overhead.md).
+jit = njit(cache=True, error_model="numpy")
+
 CHENG = 0
 SCHILLER_NAUMANN = 1
 DRAG_LAWS = {"cheng": CHENG, "schiller_naumann": SCHILLER_NAUMANN}
@@ -31,7 +38,7 @@ DRAG_LAWS = {"cheng": CHENG, "schiller_naumann": SCHILLER_NAUMANN}
 # --- drag and lift ---------------------------------------------------------------------
 
 
-@njit(cache=True)
+@jit
 def drag_speed_coefficient(speed, visc_speed, law, a=-1.0):
     """C_d |v_r| (m/s) for relative speed |v_r| (m/s).
 
@@ -52,7 +59,7 @@ def drag_speed_coefficient(speed, visc_speed, law, a=-1.0):
     return 0.44 * speed
 
 
-@njit(cache=True)
+@jit
 def drag_force(vrx, vry, d, rho_a, visc_speed, law, a=-1.0):
     """Drag (N) on a sphere of diameter d moving at v_r relative to the air:
     F = -(pi d^2 / 8) rho_a C_d |v_r| v_r."""
@@ -61,7 +68,7 @@ def drag_force(vrx, vry, d, rho_a, visc_speed, law, a=-1.0):
     return c * vrx, c * vry
 
 
-@njit(cache=True)
+@jit
 def lift_force(vrx, vry, u, dudy, vx, d, rho_a, visc_speed, law, lift_ratio, a=-1.0):
     """Vertical lift (N): (pi d^3/4) rho_a C_l (u - v_x) du/dy with C_l = lift_ratio C_d."""
     speed = math.sqrt(vrx * vrx + vry * vry)
@@ -74,7 +81,7 @@ def lift_force(vrx, vry, u, dudy, vx, d, rho_a, visc_speed, law, lift_ratio, a=-
 # --- evaluating a profile ------------------------------------------------------------------
 
 
-@njit(cache=True)
+@jit
 def wind_at(y, ut, ub, yl, origin, y0, h0, kappa, dy):
     """Wind speed u (m/s) and shear du/dy (1/s) at height y (m)."""
     if y < h0 or y < origin + y0:
@@ -88,7 +95,7 @@ def wind_at(y, ut, ub, yl, origin, y0, h0, kappa, dy):
     return u, ut[k] / (kappa * z)
 
 
-@njit(cache=True)
+@jit
 def winds_at(ys, ut, ub, yl, origin, y0, h0, kappa, dy, out):
     """wind_at for an array of heights; fills out (m/s)."""
     for i in range(ys.shape[0]):
@@ -99,7 +106,7 @@ def winds_at(ys, ut, ub, yl, origin, y0, h0, kappa, dy, out):
 # --- computing a profile from the grain stress ----------------------------------------------------
 
 
-@njit(cache=True)
+@jit
 def integrate_profile(tau, u_star, rho_a, kappa, y0, origin, dy, ut, ub, yl):
     """Fill ut, ub, yl (length n) from the grain stress tau (Pa) at the slab lower edges.
 
@@ -134,7 +141,7 @@ def integrate_profile(tau, u_star, rho_a, kappa, y0, origin, dy, ut, ub, yl):
     return clipped
 
 
-@njit(cache=True)
+@jit
 def wind_threshold_height(threshold, ut, ub, yl, origin, y0, kappa, dy):
     """Lowest height (m) where the profile reaches ``threshold`` (m/s); top if never."""
     n = ut.shape[0]
@@ -174,7 +181,7 @@ def relaxation_fraction(interval, relaxation_time):
 # --- the grain surface ---------------------------------------------------------------------------
 
 
-@njit(cache=True)
+@jit
 def _disc_area_below(z, r):
     """Area of a disc of radius r below the line at height z from its centre."""
     if z <= -r:
@@ -184,7 +191,7 @@ def _disc_area_below(z, r):
     return z * math.sqrt(r * r - z * z) + r * r * math.asin(z / r) + 0.5 * math.pi * r * r
 
 
-@njit(cache=True)
+@jit
 def solid_fraction(y, radius, n, dy, width, out):
     """Area fraction of grains (discs through their centres) in each slab, exact per disc."""
     out[:] = 0.0
@@ -232,7 +239,7 @@ def surface_of_grains(y, radius, dy, width, diameter, phi):
 # --- the per-callback kernel -------------------------------------------------------------------
 
 
-@njit(cache=True)
+@jit
 def apply_fluid_forces(x, v, radius, mass, types, mobile_type, f, re_visc, rho_a, law,
                        lift_ratio, ut, ub, yl, origin, y0, h0, kappa, dy, binned_force,
                        weight, lid_y):
@@ -293,7 +300,7 @@ def apply_fluid_forces(x, v, radius, mass, types, mobile_type, f, re_visc, rho_a
     return px, math.sqrt(vmax), bad, lid
 
 
-@njit(cache=True)
+@jit
 def max_overlap(x, radius, n, width, cell, head, nxt, cidx):
     """Largest overlap over the pair's mean diameter among n discs (periodic in x).
 

@@ -36,6 +36,11 @@ import numpy as np
 from saltation.plugins import wind
 
 
+def _view(address, shape, ctype):
+    """A numpy array over LAMMPS's memory at ``address`` (no copy)."""
+    return np.ctypeslib.as_array(ctypes.cast(address, ctypes.POINTER(ctype)), shape=shape)
+
+
 class WindFix:
     """State and callback of the wind fix. Construct, then ``register(lmp, "wind")``."""
 
@@ -108,34 +113,44 @@ class WindFix:
 
         The LAMMPS module's own wrapper builds three new ctypes array types and numpy
         arrays at every call (about 60 us, half the cost of a callback, measured in
-        benchmarks/overhead.py). This one keeps its numpy views of tag, x and f and
-        builds them anew only when LAMMPS hands over different pointers.
+        benchmarks/overhead.py). This one declares every pointer argument as a plain
+        address (so ctypes builds no pointer objects either), keeps numpy views of tag,
+        x and f and builds them anew only when LAMMPS hands over different arrays.
         """
         self._lmp = lmp
         self._ptrs = None
+        addr = ctypes.c_void_p
+        read_addr = addr.from_address  # the data address a double** points to
 
-        def raw(caller, step, nlocal, tag_ptr, x_ptr, f_ptr):
+        def raw(caller, step, nlocal, tag_ptr, x_pp, f_pp):
             try:
-                key = (nlocal, ctypes.cast(tag_ptr, ctypes.c_void_p).value,
-                       ctypes.cast(x_ptr[0], ctypes.c_void_p).value,
-                       ctypes.cast(f_ptr[0], ctypes.c_void_p).value)
+                key = (nlocal, tag_ptr, read_addr(x_pp).value, read_addr(f_pp).value)
                 if key != self._ptrs:
                     self._ptrs = key
-                    self._tag = np.ctypeslib.as_array(tag_ptr, shape=(nlocal,))
-                    self._x = np.ctypeslib.as_array(x_ptr[0], shape=(nlocal, 3))
-                    self._f = np.ctypeslib.as_array(f_ptr[0], shape=(nlocal, 3))
+                    self._tag = _view(key[1], (nlocal,), lmp.c_tagint)
+                    self._x = _view(key[2], (nlocal, 3), ctypes.c_double)
+                    self._f = _view(key[3], (nlocal, 3), ctypes.c_double)
                     self._nlocal = -1  # arrays may have moved: refresh v, radius, mass too
             except Exception as exc:  # noqa: BLE001 - ctypes would swallow it
                 self.error = (int(step), f"{type(exc).__name__} in the wind fix: {exc}")
                 return
             self.callback(caller, step, nlocal, self._tag, self._x, self._f)
 
-        self._cfunc = lmp.FIX_EXTERNAL_CALLBACK_FUNC(raw)  # kept alive with the fix
+        # the caller object must not be NULL (LAMMPS then counts the callback as unset)
+        func_type = ctypes.CFUNCTYPE(None, ctypes.py_object, lmp.c_bigint, ctypes.c_int, addr,
+                                     addr, addr)
+        self._cfunc = func_type(raw)
+        # LAMMPS holds only the bare function pointer: the fix (and with it _cfunc) must
+        # live as long as this LAMMPS instance, or a later callback jumps into freed memory
+        lmp._saltation_wind_fix = self
+        # a fresh handle of the C function, so that its argument types can be ours
+        setter = lmp.lib["lammps_set_fix_external_callback"]
+        setter.argtypes = [addr, ctypes.c_char_p, func_type, ctypes.py_object]
+        setter.restype = None
         from lammps.core import ExceptionCheck
 
         with ExceptionCheck(lmp):  # a wrong fix id is an error here, not later
-            lmp.lib.lammps_set_fix_external_callback(lmp.lmp, fix_id.encode(), self._cfunc,
-                                                     None)
+            setter(lmp.lmp, fix_id.encode(), self._cfunc, None)
 
     def callback(self, caller, step, nlocal, tag, x, f):
         if self.error is not None:
