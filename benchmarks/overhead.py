@@ -10,8 +10,9 @@ and the physical seconds simulated per wall second.
 
 A second, noise-free measure of the same thing: inside the default instance, the
 share of the wall time spent in the wind-fix callback (timed around it), and the
-ratio that share implies, 1 / (1 - share). It leaves out only the call from LAMMPS
-into Python (measured separately, "empty callback every step").
+ratio that share implies, 1 / (1 - share). It leaves out the call from LAMMPS into
+Python (measured separately, "empty callback every step") and the cost of the grains
+moving differently with wind than without (more of them in flight and colliding).
 
     python benchmarks/overhead.py [--rounds 40] [--steps 1000]
 """
@@ -28,18 +29,16 @@ from common import DOCS, Timer, median, saltating_state, table, write_doc
 from saltation import physics
 from saltation.simulation import check_run, open_system
 
-NEVER = {"callback_interval": 10**6, "wind_update_interval": 10**6}
 VARIANTS = {
     # name: (parameter overrides, wind fix on, overlap check on, scene, dump every (s))
     "bare LAMMPS": ({}, False, True, "plain", 0),
     "wind fix (defaults)": ({}, True, True, "plain", 0),
     "wind fix, no overlap check": ({}, True, False, "plain", 0),
-    "wind fix, overlap check every 20 steps": ({"overlap_check_interval": 20}, True, True,
+    "wind fix, overlap check every 40 steps": ({"overlap_check_interval": 40}, True, True,
                                                "plain", 0),
     "wind fix, callback every 10 steps": ({"callback_interval": 10}, True, True, "plain", 0),
     "wind fix, callback every step": ({"callback_interval": 1}, True, True, "plain", 0),
     "empty callback every step": ({"callback_interval": 1}, True, True, "empty", 0),
-    "fix present, never called": (NEVER, True, True, "plain", 0),
     "wind fix, lift scene (lift on)": ({}, True, True, "lift", 0),
     "wind fix, dump every 1 ms": ({}, True, True, "plain", 1e-3),
     "bare LAMMPS, skin 1 D": ({"neighbor_skin": 1.0}, False, True, "plain", 0),
@@ -151,7 +150,7 @@ def main():
     total = sum(times["wind fix (defaults)"]) * args.steps
     share = timer.s / total
     _, empty, _ = runs["empty callback every step"]
-    entry = (median(times["empty callback every step"]) - median(times["fix present, never called"])
+    entry = (median(times["empty callback every step"]) - median(times["bare LAMMPS"])
              - empty.s / (args.rounds * args.steps))
     n_cb = VARIANTS["wind fix (defaults)"][0].get("callback_interval", 20)
     body += (f"\n\n{args.rounds} rounds of {args.steps} steps, instances in a new random order "
@@ -160,8 +159,8 @@ def main():
              f"Inside the default instance: {timer.calls} callbacks took {timer.s * 1e3:.1f} ms "
              f"of {total * 1e3:.0f} ms, {1e6 * timer.s / timer.calls:.1f} us per callback, a share "
              f"of {100 * share:.1f} %, which alone makes a ratio of {1 / (1 - share):.3f}. The call "
-             f"from LAMMPS into Python (empty callback every step against a fix that is never "
-             f"called) costs about {entry * 1e6:.1f} us, {entry * 1e6 / n_cb:.2f} us per step at "
+             f"from LAMMPS into Python (an empty callback every step, whose zero forces leave "
+             f"the grains moving as in bare LAMMPS) costs about {entry * 1e6:.1f} us, {entry * 1e6 / n_cb:.2f} us per step at "
              f"one callback every {n_cb} steps.\n\n![ratios](overhead.png)\n")
     for lmp, _, _ in runs.values():
         lmp.close()

@@ -304,13 +304,15 @@ def apply_fluid_forces(x, v, radius, mass, types, mobile_type, f, re_visc, rho_a
 def max_overlap(x, radius, n, width, cell, head, nxt, cidx):
     """Largest overlap over the pair's mean diameter among n discs (periodic in x).
 
-    Cell list with square cells of side ``cell`` (>= the largest diameter); head,
-    nxt and cidx are work arrays (len(head) >= cells, len(nxt), len(cidx) >= n).
+    Cell list with square cells of side ``cell`` (>= the largest diameter); grains
+    above the top row of cells count in the top row (still exact: a pair closer than
+    one cell stays within neighbouring rows). Work arrays: head (one entry per cell,
+    all -1 on entry, and left so: only the cells used are cleared afterwards, which
+    costs n operations instead of one per cell), nxt and cidx (length >= n).
     Returns (ratio, i, j) with -1 indices when nothing overlaps.
     """
     ncx = max(int(width / cell), 1)
     ncy = head.shape[0] // ncx
-    head[:ncx * ncy] = -1
     inv = ncx / width
     for i in range(n):
         a = int(x[i, 0] * inv)
@@ -367,4 +369,6 @@ def max_overlap(x, radius, n, width, cell, head, nxt, cidx):
                                 bi = i
                                 bj = j
                     j = nxt[j]
+    for i in range(n):
+        head[cidx[i]] = -1
     return best, bi, bj

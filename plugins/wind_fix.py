@@ -174,7 +174,7 @@ class WindFix:
         self._re_visc = np.full(nlocal, self.p["air_viscosity"] / (self.rho_a * self.D))
         ncell_x = max(int(self.width / (2.0 * float(self._radius.max()))), 1)
         self._cell = self.width / ncell_x  # >= the largest diameter
-        self._head = np.empty(ncell_x * int(self.lid_y / self._cell + 2), dtype=np.int64)
+        self._head = np.full(ncell_x * int(self.lid_y / self._cell + 2), -1, dtype=np.int64)
         self._nxt = np.empty(nlocal, dtype=np.int64)
         self._cidx = np.empty(nlocal, dtype=np.int64)
 

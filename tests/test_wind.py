@@ -134,6 +134,33 @@ def test_max_overlap_finds_the_worst_pair_across_the_periodic_edge():
     x = np.array([[0.1 * D, D, 0], [width - 0.3 * D, D, 0], [10 * D, D, 0], [10.9 * D, D, 0.0]])
     r = np.full(4, D / 2)
     cell = width / 19
-    head = np.empty(19 * 12, dtype=np.int64)
+    head = np.full(19 * 12, -1, dtype=np.int64)
     ov, i, j = wind.max_overlap(x, r, 4, width, cell, head, np.empty(4, np.int64), np.empty(4, np.int64))
     assert ov == pytest.approx(0.6, rel=1e-9) and {i, j} == {0, 1}
+    assert (head == -1).all()  # left ready for the next call
+
+
+@pytest.mark.parametrize("rows", [3, 40])  # 3: most grains sit above the top row of cells
+def test_max_overlap_matches_all_pairs_on_random_discs(rows):
+    """Cell list against the brute-force largest overlap, twice on the same work arrays
+    (the second call relies on the first having cleared its cells). Exact: same pairs,
+    same arithmetic, so the tolerance is rounding (1e-12)."""
+    rng = np.random.default_rng(3)
+    width, n = 30 * D, 120
+    ncx = 25
+    head = np.full(ncx * rows, -1, dtype=np.int64)
+    nxt, cidx = np.empty(n, np.int64), np.empty(n, np.int64)
+    for _ in range(2):
+        x = np.zeros((n, 3))
+        x[:, 0] = rng.uniform(0, width, n)
+        x[:, 1] = rng.uniform(0, 12 * D, n)
+        r = rng.uniform(0.35, 0.6, n) * D
+        best = 0.0
+        for a in range(n):
+            for b in range(a + 1, n):
+                dx = (x[b, 0] - x[a, 0] + width / 2) % width - width / 2
+                rs = r[a] + r[b]
+                best = max(best, (rs - np.hypot(dx, x[b, 1] - x[a, 1])) / rs)
+        ov, i, j = wind.max_overlap(x, r, n, width, width / ncx, head, nxt, cidx)
+        assert ov == pytest.approx(best, abs=1e-12) and best > 0.1
+        assert (head == -1).all()
