@@ -96,7 +96,8 @@ def collide(workdir, grains, types, normal_speed, gap_axis, p, box=(20, 75)):
                         box_height=box[1] * D)
     lmp = new_lammps()
     try:
-        run_template(lmp, "bed.lmp", system_variables(p, str(path)))
+        run_template(lmp, "bed.lmp", system_variables(
+            p, str(path), floor=datafile.FLOOR in np.asarray(types)))
         lmp.command("run 0")
         # far longer than any contact here (the longest: two 1.3 D grains at e_wall)
         n_steps = int(3 * 7.3e-5 * (p["contact_time"] / 3e-5) / cc.dt)

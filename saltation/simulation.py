@@ -42,6 +42,7 @@ class RunSpec:
     dump: bool = True
     final_state: Path | None = None
     release: bool = True  # False for a continuation run (the bed is a saltating state)
+    floor: bool = True  # the bed has floor grains
 
 
 def check_run(bed, scene, duration, seed, out, theta=None, u_star=None, overrides=None,
@@ -92,7 +93,8 @@ def check_run(bed, scene, duration, seed, out, theta=None, u_star=None, override
     return RunSpec(bed=bed, theta=theta, u_star=u_star, scene=scene, duration=duration,
                    seed=int(seed), out=out, p=p, dump=dump,
                    final_state=Path(final_state) if final_state else None,
-                   release=bool(release))
+                   release=bool(release),
+                   floor=head["types"].get(datafile.FLOOR, 0) > 0)
 
 
 def _steps(interval, dt, multiple):
@@ -158,7 +160,7 @@ def open_system(spec: RunSpec, flux_every: int, dump_every: int = 0, dump_file=N
     """LAMMPS with the run template read and the wind fix registered (nothing run yet)."""
     p = spec.p
     dt = physics.contact_coefficients(p).dt
-    variables = system_variables(p, str(spec.bed))
+    variables = system_variables(p, str(spec.bed), floor=spec.floor)
     variables.update(callback_interval=p["callback_interval"], dump_every=dump_every,
                      dump_file=str(dump_file))
     lmp = new_lammps(log_file=spec.out.with_suffix(".lammps.log"))

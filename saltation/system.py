@@ -16,8 +16,9 @@ TANGENTIAL = {
 INTEGRATOR = {"normal": "nve", "viscous": "nve", "friction": "nve/sphere"}
 
 
-def system_variables(p: dict, data_file: str) -> dict:
-    """The LAMMPS variables of lammps_inputs/system.lmp."""
+def system_variables(p: dict, data_file: str, floor: bool = True) -> dict:
+    """The LAMMPS variables of lammps_inputs/system.lmp. ``floor``: the data file has
+    floor grains (then no bottom wall is needed under them)."""
     cc = physics.contact_coefficients(p)
     model = p["contact_model"]
     return {
@@ -31,6 +32,7 @@ def system_variables(p: dict, data_file: str) -> dict:
         "skin": p["neighbor_skin"] * p["diameter"],
         "gravity": p["gravity"],
         "lid_height": p["box_height"] * p["diameter"],
+        "bottom_wall": 0 if floor else 1,
     }
 
 

@@ -172,3 +172,23 @@ def test_the_precision_stop_ends_a_run_once_the_flux_is_known(bed_file, tmp_path
         q, err, _ = saturated_flux(h5["flux/time"][:], h5["flux/q"][:])
         assert bool(h5.attrs["stopped_precise"])
     assert err <= target * q  # the rule the run stopped on, recomputed from its file
+
+
+def test_no_grain_fits_through_the_floor():
+    """Runs over a floor have no bottom wall (lammps_inputs/system.lmp): that holds only if
+    the floor's gaps are far narrower than the smallest grain. Between two floor grains
+    side by side, a grain of diameter d would have to overlap each of them by about d/2
+    to reach y = 0; the overlap abort stops a run at half a diameter long before."""
+    import numpy as np
+
+    from saltation import parameters
+    from saltation.bed import floor_layer
+
+    p = parameters.resolve({})
+    for seed in range(1, 6):
+        d, x, _ = floor_layer(p, np.random.default_rng(seed))
+        width = p["box_width"] * D
+        gaps = np.diff(np.r_[x - d / 2, width + x[0] - d[0] / 2]) - np.r_[d[:-1], d[-1]]
+        smallest = (1 - p["diameter_cutoff"] * p["diameter_spread"]) * D
+        assert gaps.min() > -1e-12 * D  # side by side, not overlapping
+        assert gaps.max() < 0.01 * smallest  # the comment in system.lmp says so
