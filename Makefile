@@ -4,7 +4,7 @@ VENV    := .venv
 BIN     := $(VENV)/bin
 CORES   ?= 2
 
-.PHONY: setup test test-slurm study onset variants report bench clean help
+.PHONY: setup test test-slurm study onset variants claim7 report bench clean help
 
 help:
 	@echo "make study   set up, run the default sweep (about 15 min on 2 cores), draw the figures"
@@ -12,6 +12,7 @@ help:
 	@echo "make test-slurm  start a one-node SLURM (apt-get, root), run the slurm profile test (about 2.5 min), stop it"
 	@echo "make onset   the study of docs/results.md in studies/onset (about 1 h on 2 cores)"
 	@echo "make variants  the variant studies of config/variants/ in studies/ and their comparison"
+	@echo "make claim7  claim 7: the reference and the scaled-grain studies and docs/claim7.md (about 25 min on 2 cores)"
 	@echo "make report  the browsable Snakemake report of the last study: results/report.html"
 	@echo "make bench   the benchmarks of docs/benchmarks/ (about 1.5 h on one core)"
 	@echo "make setup   only create .venv and install the project"
@@ -44,8 +45,16 @@ variants: setup
 	for v in $(VARIANTS); do \
 		$(BIN)/snakemake --directory studies/$$v --configfile config/variants/$$v.yaml \
 			--workflow-profile workflow/profiles/default || exit 1; done
-	$(BIN)/python -m saltation.analysis.compare studies/* --out docs/variants.md \
+	$(BIN)/python -m saltation.analysis.compare studies/onset $(addprefix studies/,$(VARIANTS)) \
+		--out docs/variants.md \
 		--figure docs/figures/variants.png
+
+claim7: setup
+	for v in reference scaled; do \
+		$(BIN)/snakemake --directory studies/claim7_$$v --configfile config/claim7/$$v.yaml \
+			--workflow-profile workflow/profiles/default || exit 1; done
+	$(BIN)/python -m saltation.analysis.compare --scaling studies/claim7_reference \
+		studies/claim7_scaled --out docs/claim7.md --figure docs/figures/claim7.png
 
 report: setup
 	$(BIN)/snakemake --report results/report.html

@@ -3,7 +3,14 @@
 For each study: where transport is sustained from rest, where it survives when
 theta is stepped down (continuation), and the flux just above the onset.
 
-    python -m saltation.analysis.compare studies/* --out docs/results_variants.md
+    python -m saltation.analysis.compare studies/* --out docs/variants.md
+
+With ``--scaling REFERENCE SCALED`` it instead compares the dimensionless saturated
+flux of two studies at the same theta (claim 7: same Shields and Reynolds numbers,
+different physical parameters):
+
+    python -m saltation.analysis.compare --scaling studies/claim7_reference \
+        studies/claim7_scaled --out docs/claim7.md --figure docs/figures/claim7.png
 """
 from __future__ import annotations
 
@@ -36,6 +43,69 @@ def study_row(study_dir):
         "q_there_err": first["q_err"] if first else math.nan,
         "rest": rest, "continued": cont,
     }
+
+
+def scaling_rows(reference_dir, scaled_dir):
+    """Per theta run in both studies (from rest, plain scene): both fluxes, their ratio
+    and the difference in units of its combined error."""
+    ref = {p["theta"]: p for p in by_theta(
+        read_summary(Path(reference_dir) / "results" / "summary.csv"), "plain", "rest")}
+    sca = {p["theta"]: p for p in by_theta(
+        read_summary(Path(scaled_dir) / "results" / "summary.csv"), "plain", "rest")}
+    rows = []
+    for theta in sorted(set(ref) & set(sca)):
+        a, b = ref[theta], sca[theta]
+        err = math.hypot(a["q_err"], b["q_err"])
+        rows.append({"theta": theta, "n_ref": a["n"], "n_scaled": b["n"],
+                     "q_ref": a["q"], "q_ref_err": a["q_err"], "q_scaled": b["q"],
+                     "q_scaled_err": b["q_err"], "ratio": b["q"] / a["q"],
+                     "ratio_err": abs(b["q"] / a["q"]) * math.hypot(a["q_err"] / a["q"],
+                                                                    b["q_err"] / b["q"]),
+                     "sigma": (b["q"] - a["q"]) / err if err > 0 else math.nan})
+    return rows
+
+
+def scaling_markdown(rows, ref_changes, scaled_changes):
+    ch = ", ".join(f"{k} = {v}" for k, v in scaled_changes.items()) or "defaults"
+    head = (f"Reference: {', '.join(f'{k} = {v}' for k, v in ref_changes.items()) or 'defaults'}."
+            f" Scaled: {ch}.\n\n"
+            "| theta | seeds (ref / scaled) | q~ reference | q~ scaled | ratio | difference "
+            "/ error |\n|---|---|---|---|---|---|\n")
+    body = "".join(
+        f"| {r['theta']:.4g} | {r['n_ref']} / {r['n_scaled']} | {r['q_ref']:.4f} +- "
+        f"{r['q_ref_err']:.4f} | {r['q_scaled']:.4f} +- {r['q_scaled_err']:.4f} | "
+        f"{r['ratio']:.3f} +- {r['ratio_err']:.3f} | {r['sigma']:+.1f} |\n" for r in rows)
+    return head + body
+
+
+def scaling_figure(rows, out):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    th = [r["theta"] for r in rows]
+    ax.errorbar(th, [r["q_ref"] for r in rows], [r["q_ref_err"] for r in rows], fmt="o-",
+                ms=5, capsize=3, label="reference (D = 0.2 mm)")
+    ax.errorbar([t * 1.03 for t in th], [r["q_scaled"] for r in rows],
+                [r["q_scaled_err"] for r in rows], fmt="s--", ms=5, capsize=3,
+                label="scaled (D = 0.4 mm, same Shields and Galileo numbers)")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(r"$\theta$")
+    ax.set_ylabel(r"$q_s/(\rho_s\sqrt{(s-1)gD^3})$")
+    ax.set_title("Claim 7: dimensionless flux under a change of units", fontsize=10)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    Path(out).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=130)
+    fig.savefig(Path(out).with_suffix(".pdf"))
+    plt.close(fig)
+
+
+def _changes(study_dir):
+    with open(Path(study_dir) / "results" / "study.json") as fh:
+        return json.load(fh)["config"].get("parameters", {})
 
 
 def _bracket(o):
@@ -89,10 +159,28 @@ def figure(rows, out):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("studies", nargs="+")
+    ap.add_argument("studies", nargs="*")
+    ap.add_argument("--scaling", nargs=2, metavar=("REFERENCE", "SCALED"),
+                    help="compare the flux of two studies theta by theta (claim 7)")
     ap.add_argument("--out", required=True, help="markdown table to write")
     ap.add_argument("--figure", help="PNG figure to write (and a PDF beside it)")
     args = ap.parse_args(argv)
+    if args.scaling:
+        ref, sca = args.scaling
+        for d in (ref, sca):
+            if not (Path(d) / "results" / "summary.csv").exists():
+                ap.error(f"{d} has no results/summary.csv: run its study first (make claim7)")
+        rows = scaling_rows(ref, sca)
+        if not rows:
+            ap.error(f"{ref} and {sca} have no theta in common")
+        text = scaling_markdown(rows, _changes(ref), _changes(sca))
+        Path(args.out).write_text(text)
+        if args.figure:
+            scaling_figure(rows, args.figure)
+        print(text)
+        return
+    if not args.studies:
+        ap.error("name the study directories to compare (or use --scaling)")
     rows = [study_row(s) for s in args.studies
             if (Path(s) / "results" / "study.json").exists()]
     Path(args.out).write_text(markdown(rows))

@@ -202,3 +202,36 @@ def test_measured_flux_laws_at_a_worked_point():
     q_k = field.law_flux("kawamura", u, p, laws["kawamura"]["constant"])
     assert q_k == pytest.approx(2.78 * 1.174 / 9.81 * (u - ut) * (u + ut) ** 2, rel=1e-12)
     assert field.law_flux("lettau", 0.9 * ut, p, 4.2, 2.5e-4) == 0.0  # nothing below threshold
+
+
+def test_scaling_table_compares_the_flux_theta_by_theta(tmp_path):
+    """Claim 7's table from two study directories: only common theta, ratio and the
+    difference in units of the combined error, all by hand (to 1e-12: exact arithmetic)."""
+    import json
+
+    from saltation.analysis import compare
+    from saltation.analysis.results import write_summary
+
+    def study(name, fluxes, changes):
+        d = tmp_path / name / "results"
+        d.mkdir(parents=True)
+        rows = [{"theta": th, "scene": "plain", "start": "rest", "seed": seed, "q_sat": q,
+                 "q_sat_err": 0.0001, "settled": False, "sustained": True,
+                 "settle_time": math.nan}
+                for th, qs in fluxes.items() for seed, q in enumerate(qs, 1)]
+        write_summary(rows, d / "summary.csv")
+        (d / "study.json").write_text(json.dumps({"config": {"parameters": changes}}))
+        return tmp_path / name
+
+    ref = study("ref", {0.02: [0.004, 0.006], 0.1: [0.040, 0.044]}, {})
+    sca = study("sca", {0.02: [0.0055, 0.0065], 0.05: [0.02, 0.02]}, {"diameter": 0.0004})
+    rows = compare.scaling_rows(ref, sca)
+    assert [r["theta"] for r in rows] == [0.02]
+    r = rows[0]
+    err_ref, err_sca = 0.001, 0.0005  # std / sqrt(2) of each pair of seeds
+    assert r["q_ref_err"] == pytest.approx(err_ref, rel=1e-12)
+    assert r["ratio"] == pytest.approx(0.006 / 0.005, rel=1e-12)
+    assert r["sigma"] == pytest.approx(0.001 / math.hypot(err_ref, err_sca), rel=1e-12)
+    compare.main(["--scaling", str(ref), str(sca), "--out", str(tmp_path / "c7.md")])
+    text = (tmp_path / "c7.md").read_text()
+    assert "diameter = 0.0004" in text and "| 0.02 | 2 / 2 |" in text
