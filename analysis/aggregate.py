@@ -65,6 +65,34 @@ def onset(points, majority=0.5):
             "above": float(above), "monotone": monotone}
 
 
+def jump_test(points, z=2.0):
+    """Is the flux at the lowest sustained theta too large for a continuous onset?
+
+    A continuous onset inside the bracket (below, theta_1] that grows no faster than
+    linearly gives at most q_allowed = s (theta_1 - below) at theta_1, with s the slope
+    between the two lowest sustained theta (theta_1, theta_2). "jump" if the measured
+    q_1 exceeds q_allowed by z of its errors; "undecided" otherwise. ``spacing_needed``
+    is the bracket width below theta_1 at which the same q_1 would decide it,
+    (q_1 - z err_1) / s. (A continuous onset steeper than linear near theta_c, such as
+    a square root, is not excluded by this test.)
+    """
+    o = onset(points)
+    up = sorted((p for p in points if p["sustained"] > 0.5 and p["theta"] >= o["above"]),
+                key=lambda p: p["theta"])
+    out = {"verdict": "undecided", "theta_1": math.nan, "q_1": math.nan, "q_1_err": math.nan,
+           "q_allowed": math.nan, "spacing": o["above"] - o["below"], "spacing_needed": math.nan}
+    if not math.isfinite(o["theta"]) or len(up) < 2:
+        return out
+    p1, p2 = up[0], up[1]
+    slope = max((p2["q"] - p1["q"]) / (p2["theta"] - p1["theta"]), 0.0)
+    allowed = slope * (p1["theta"] - o["below"])
+    margin = p1["q"] - z * p1["q_err"]
+    out.update(theta_1=p1["theta"], q_1=p1["q"], q_1_err=p1["q_err"], q_allowed=allowed,
+               spacing_needed=margin / slope if slope > 0 else math.inf,
+               verdict="jump" if margin > allowed else "undecided")
+    return out
+
+
 def fit_flux(theta, q, q_err, theta_c):
     """Weighted least squares of q_s = q_0 + A (theta - theta_c) theta^(1/2), theta_c fixed.
 
@@ -181,6 +209,7 @@ def study_numbers(rows, profile_rows, diameter, focus_from=1.0):
     result["theta_t"] = {s: result["onset"][f"{s} from rest"]["theta"]
                          for s in ("perturb", "lift") if f"{s} from rest" in br}
     plain = br.get("plain from rest", [])
+    result["jump"] = jump_test(plain)
     sus = [p for p in plain if p["sustained"] > 0.5 and p["theta"] > tc]
     try:
         result["flux_fit"] = fit_flux([p["theta"] for p in sus], [p["q"] for p in sus],

@@ -19,7 +19,7 @@ import json
 import math
 from pathlib import Path
 
-from saltation.analysis.aggregate import by_theta, onset
+from saltation.analysis.aggregate import by_theta, jump_test, onset
 from saltation.analysis.results import read_summary
 
 
@@ -41,7 +41,7 @@ def study_row(study_dir):
         "lowest_sustained_theta": first["theta"] if first else math.nan,
         "q_there": first["q"] if first else math.nan,
         "q_there_err": first["q_err"] if first else math.nan,
-        "rest": rest, "continued": cont,
+        "jump": jump_test(rest), "rest": rest, "continued": cont,
     }
 
 
@@ -108,25 +108,41 @@ def _changes(study_dir):
         return json.load(fh)["config"].get("parameters", {})
 
 
-def _bracket(o):
-    if not math.isfinite(o["theta"]):
-        return "not bracketed"
-    return f"{o['below']:.4g} - {o['above']:.4g}"
+def _bracket(o, points):
+    if math.isfinite(o["theta"]):
+        return f"{o['below']:.4g} - {o['above']:.4g}"
+    if not points:
+        return "not run"
+    th = [p["theta"] for p in points]
+    if any(p["sustained"] > 0.5 for p in points):
+        return f"sustained at every theta ({min(th):.4g} - {max(th):.4g})"
+    return f"died at every theta ({min(th):.4g} - {max(th):.4g})"
+
+
+def _jump(j):
+    if not math.isfinite(j["q_1"]):
+        return "-"
+    need = (f"; decided at a bracket under {j['spacing_needed']:.2g}"
+            if j["verdict"] == "undecided" and j["spacing_needed"] > 0 else "")
+    return (f"{j['verdict']}: {j['q_1']:.4f} +- {j['q_1_err']:.4f} against <= "
+            f"{j['q_allowed']:.4f} if continuous (bracket {j['spacing']:.2g}{need})")
 
 
 def markdown(rows):
     head = ("| study | change | seeds | onset from rest (died - sustained) | stepped down: "
-            "died - survived | lowest theta sustained from rest | q~ there |\n"
-            "|---|---|---|---|---|---|---|\n")
+            "died - survived | flux at the lowest sustained theta: jump or undecided |\n"
+            "|---|---|---|---|---|---|\n")
     body = ""
     for r in rows:
         ch = ", ".join(f"{k} = {v}" for k, v in r["changes"].items()
                        if k not in ("dump_interval",)) or "defaults"
-        q = (f"{r['q_there']:.4f} +- {r['q_there_err']:.4f}" if math.isfinite(r["q_there"])
-             else "-")
-        body += (f"| {r['study']} | {ch} | {r['seeds']} | {_bracket(r['onset_rest'])} | "
-                 f"{_bracket(r['onset_continued'])} | {r['lowest_sustained_theta']:.4g} | {q} |\n")
-    return head + body
+        body += (f"| {r['study']} | {ch} | {r['seeds']} | {_bracket(r['onset_rest'], r['rest'])} | "
+                 f"{_bracket(r['onset_continued'], r['continued'])} | {_jump(r['jump'])} |\n")
+    return head + body + (
+        "\nJump test (`aggregate.jump_test`): a continuous onset inside the bracket that "
+        "grows no faster than linearly, with the slope between the two lowest sustained "
+        "theta, allows at most the flux after \"against\" at the lowest sustained theta; "
+        "\"jump\" when the measured flux exceeds it by two errors.\n")
 
 
 def figure(rows, out):

@@ -235,3 +235,26 @@ def test_scaling_table_compares_the_flux_theta_by_theta(tmp_path):
     compare.main(["--scaling", str(ref), str(sca), "--out", str(tmp_path / "c7.md")])
     text = (tmp_path / "c7.md").read_text()
     assert "diameter = 0.0004" in text and "| 0.02 | 2 / 2 |" in text
+
+
+def test_jump_test_tells_a_finite_flux_from_a_continuous_onset():
+    """Died at 0.007, sustained from 0.008: a linear continuous law through the slope
+    between 0.008 and 0.01 allows s * 0.001 at 0.008 (numbers chosen by hand)."""
+    def pts(q_at):
+        return [{"theta": th, "q": q, "q_err": 0.0001, "sustained": float(q > 0)}
+                for th, q in q_at.items()]
+
+    jump = aggregate.jump_test(pts({0.006: 0.0, 0.007: 0.0, 0.008: 0.0010, 0.01: 0.0015}))
+    assert jump["verdict"] == "jump"
+    assert jump["q_allowed"] == pytest.approx(0.25 * 0.001, rel=1e-9)  # slope 0.25
+    assert jump["spacing_needed"] == pytest.approx(0.0008 / 0.25, rel=1e-9)
+    # the same fluxes on a coarse grid (died at 0.005): 0.25 * 0.003 = 0.00075 allowed,
+    # 0.0010 - 2 * 0.0001 = 0.0008 still exceeds it; with 0.004 it no longer does
+    assert aggregate.jump_test(pts({0.005: 0.0, 0.008: 0.001, 0.01: 0.0015}))["verdict"] == "jump"
+    coarse = aggregate.jump_test(pts({0.004: 0.0, 0.008: 0.001, 0.01: 0.0015}))
+    assert coarse["verdict"] == "undecided" and coarse["spacing"] == pytest.approx(0.004)
+    # a flux rising from zero at the bracket: continuous-compatible
+    lin = aggregate.jump_test(pts({0.007: 0.0, 0.008: 0.0003, 0.01: 0.0009}))
+    assert lin["verdict"] == "undecided"
+    # only one sustained point: nothing to say
+    assert aggregate.jump_test(pts({0.007: 0.0, 0.008: 0.001}))["verdict"] == "undecided"
