@@ -145,27 +145,41 @@ def markdown(rows):
         "\"jump\" when the measured flux exceeds it by two errors.\n")
 
 
-def figure(rows, out):
+def figure(rows, out, theta_max=0.021):
+    """One panel per study: flux against theta near the onset, from rest and stepped
+    down, the from-rest onset bracket shaded, the jump test's verdict in the title."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    import numpy as np
 
-    fig, ax = plt.subplots(figsize=(7, 4.5))
-    for i, r in enumerate(rows):
-        for pts, style, lab in ((r["rest"], "o-", "from rest"), (r["continued"], "s--",
-                                                                  "stepped down")):
-            if not pts:
-                continue
-            th = np.array([p["theta"] for p in pts])
-            q = np.array([p["q"] for p in pts])
-            ax.plot(th, q, style, color=f"C{i % 10}", ms=4, lw=0.8,
-                    label=f"{r['study']} ({lab})")
-    ax.set_xscale("log")
-    ax.set_xlabel(r"$\theta$")
-    ax.set_ylabel(r"$q_s/(\rho_s\sqrt{(s-1)gD^3})$")
-    ax.legend(fontsize=6, ncol=2)
-    ax.set_title("Onset in each variant: from rest (solid) and stepped down (dashed)")
+    ncol = min(len(rows), 4)
+    nrow = -(-len(rows) // ncol)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(3.0 * ncol, 2.5 * nrow), sharex=True,
+                             sharey=True, squeeze=False)
+    for ax, r in zip(axes.flat, rows):
+        for pts, style, lab in ((r["rest"], "o-", "from rest"),
+                                (r["continued"], "s--", "stepped down from 0.02")):
+            pts = [p for p in pts if p["theta"] <= theta_max]
+            if pts:
+                ax.errorbar([p["theta"] for p in pts], [p["q"] for p in pts],
+                            [p["q_err"] for p in pts], fmt=style, ms=3.5, lw=0.9, capsize=2,
+                            label=lab)
+        o = r["onset_rest"]
+        if math.isfinite(o["theta"]):
+            ax.axvspan(o["below"], o["above"], color="0.85", zorder=0)
+        ch = ", ".join(f"{k}={v}" for k, v in r["changes"].items()
+                       if k != "dump_interval") or "defaults"
+        ax.set_title(f"{r['study']}: {r['jump']['verdict']}\n({ch})", fontsize=7.5)
+        ax.grid(alpha=0.3)
+    for ax in axes.flat[len(rows):]:
+        ax.set_visible(False)
+    for ax in axes[-1]:
+        ax.set_xlabel(r"$\theta$")
+    for ax in axes[:, 0]:
+        ax.set_ylabel(r"$q_s/(\rho_s\sqrt{(s-1)gD^3})$", fontsize=8)
+    axes.flat[0].legend(fontsize=6.5, loc="upper left")
+    fig.suptitle("Onset in each variant (grey: from-rest bracket; one seed per point)",
+                 fontsize=10)
     fig.tight_layout()
     Path(out).parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out, dpi=130)
