@@ -69,8 +69,9 @@ def jump_test(points, z=2.0):
     """Is the flux at the lowest sustained theta too large for a continuous onset?
 
     A continuous onset inside the bracket (below, theta_1] that grows no faster than
-    linearly gives at most q_allowed = s (theta_1 - below) at theta_1, with s the slope
-    between the two lowest sustained theta (theta_1, theta_2). "jump" if the measured
+    linearly gives at most q_allowed = s (theta_1 - below) at theta_1, with s the
+    steepest chord from theta_1 to any higher sustained theta (the most lenient slope:
+    single-seed fluxes need not rise from one point to the next). "jump" if the measured
     q_1 exceeds q_allowed by z of its errors; "undecided" otherwise. ``spacing_needed``
     is the bracket width below theta_1 at which the same q_1 would decide it,
     (q_1 - z err_1) / s. (A continuous onset steeper than linear near theta_c, such as
@@ -83,8 +84,8 @@ def jump_test(points, z=2.0):
            "q_allowed": math.nan, "spacing": o["above"] - o["below"], "spacing_needed": math.nan}
     if not math.isfinite(o["theta"]) or len(up) < 2:
         return out
-    p1, p2 = up[0], up[1]
-    slope = max((p2["q"] - p1["q"]) / (p2["theta"] - p1["theta"]), 0.0)
+    p1 = up[0]
+    slope = max(max((p["q"] - p1["q"]) / (p["theta"] - p1["theta"]) for p in up[1:]), 0.0)
     allowed = slope * (p1["theta"] - o["below"])
     margin = p1["q"] - z * p1["q_err"]
     out.update(theta_1=p1["theta"], q_1=p1["q"], q_1_err=p1["q_err"], q_allowed=allowed,

@@ -140,8 +140,8 @@ def markdown(rows):
                  f"{_bracket(r['onset_continued'], r['continued'])} | {_jump(r['jump'])} |\n")
     return head + body + (
         "\nJump test (`aggregate.jump_test`): a continuous onset inside the bracket that "
-        "grows no faster than linearly, with the slope between the two lowest sustained "
-        "theta, allows at most the flux after \"against\" at the lowest sustained theta; "
+        "grows no faster than linearly, with the steepest chord from the lowest sustained "
+        "theta to a higher one, allows at most the flux after \"against\" there; "
         "\"jump\" when the measured flux exceeds it by two errors.\n")
 
 
@@ -154,12 +154,14 @@ def figure(rows, out, theta_max=0.021):
 
     ncol = min(len(rows), 4)
     nrow = -(-len(rows) // ncol)
-    fig, axes = plt.subplots(nrow, ncol, figsize=(3.0 * ncol, 2.5 * nrow), sharex=True,
-                             sharey=True, squeeze=False)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(3.0 * ncol, 2.5 * nrow), squeeze=False)
     for ax, r in zip(axes.flat, rows):
+        # near the onset: up to theta_max, or further where a variant's onset lies higher
+        top = max(theta_max, 1.5 * r["lowest_sustained_theta"]) \
+            if math.isfinite(r["lowest_sustained_theta"]) else max(p["theta"] for p in r["rest"])
         for pts, style, lab in ((r["rest"], "o-", "from rest"),
-                                (r["continued"], "s--", "stepped down from 0.02")):
-            pts = [p for p in pts if p["theta"] <= theta_max]
+                                (r["continued"], "s--", "stepped down")):
+            pts = [p for p in pts if p["theta"] <= top * 1.001]
             if pts:
                 ax.errorbar([p["theta"] for p in pts], [p["q"] for p in pts],
                             [p["q_err"] for p in pts], fmt=style, ms=3.5, lw=0.9, capsize=2,
@@ -173,8 +175,9 @@ def figure(rows, out, theta_max=0.021):
         ax.grid(alpha=0.3)
     for ax in axes.flat[len(rows):]:
         ax.set_visible(False)
-    for ax in axes[-1]:
-        ax.set_xlabel(r"$\theta$")
+    for ax in axes.flat:
+        ax.set_xlabel(r"$\theta$", fontsize=8)
+        ax.tick_params(labelsize=7)
     for ax in axes[:, 0]:
         ax.set_ylabel(r"$q_s/(\rho_s\sqrt{(s-1)gD^3})$", fontsize=8)
     axes.flat[0].legend(fontsize=6.5, loc="upper left")

@@ -238,8 +238,8 @@ def test_scaling_table_compares_the_flux_theta_by_theta(tmp_path):
 
 
 def test_jump_test_tells_a_finite_flux_from_a_continuous_onset():
-    """Died at 0.007, sustained from 0.008: a linear continuous law through the slope
-    between 0.008 and 0.01 allows s * 0.001 at 0.008 (numbers chosen by hand)."""
+    """Died at 0.007, sustained from 0.008: a linear continuous law with the steepest
+    chord from 0.008 allows s * 0.001 at 0.008 (numbers chosen by hand)."""
     def pts(q_at):
         return [{"theta": th, "q": q, "q_err": 0.0001, "sustained": float(q > 0)}
                 for th, q in q_at.items()]
@@ -256,5 +256,8 @@ def test_jump_test_tells_a_finite_flux_from_a_continuous_onset():
     # a flux rising from zero at the bracket: continuous-compatible
     lin = aggregate.jump_test(pts({0.007: 0.0, 0.008: 0.0003, 0.01: 0.0009}))
     assert lin["verdict"] == "undecided"
+    # a flux that dips after theta_1: the steepest chord, (0.0055 - 0.0015) / 0.012, counts
+    dip = aggregate.jump_test(pts({0.007: 0.0, 0.008: 0.0015, 0.009: 0.0012, 0.02: 0.0055}))
+    assert dip["q_allowed"] == pytest.approx(0.004 / 0.012 * 0.001, rel=1e-9)
     # only one sustained point: nothing to say
     assert aggregate.jump_test(pts({0.007: 0.0, 0.008: 0.001}))["verdict"] == "undecided"
