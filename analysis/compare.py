@@ -75,27 +75,45 @@ def scaling_markdown(rows, ref_changes, scaled_changes):
         f"| {r['theta']:.4g} | {r['n_ref']} / {r['n_scaled']} | {r['q_ref']:.4f} +- "
         f"{r['q_ref_err']:.4f} | {r['q_scaled']:.4f} +- {r['q_scaled_err']:.4f} | "
         f"{r['ratio']:.3f} +- {r['ratio_err']:.3f} | {r['sigma']:+.1f} |\n" for r in rows)
+    weighted = [(1.0 / r["ratio_err"] ** 2, r["ratio"]) for r in rows if r["ratio_err"] > 0]
+    if weighted:
+        total = sum(w for w, _ in weighted)
+        mean = sum(w * x for w, x in weighted) / total
+        body += (f"\nWeighted mean ratio over the theta: {mean:.3f} +- "
+                 f"{1.0 / math.sqrt(total):.3f}.\n")
     return head + body
 
 
 def scaling_figure(rows, out):
+    """(a) both fluxes against theta, (b) their ratio with its error."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.ticker
 
-    fig, ax = plt.subplots(figsize=(5.5, 4))
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(9, 3.8))
     th = [r["theta"] for r in rows]
     ax.errorbar(th, [r["q_ref"] for r in rows], [r["q_ref_err"] for r in rows], fmt="o-",
                 ms=5, capsize=3, label="reference (D = 0.2 mm)")
     ax.errorbar([t * 1.03 for t in th], [r["q_scaled"] for r in rows],
                 [r["q_scaled_err"] for r in rows], fmt="s--", ms=5, capsize=3,
-                label="scaled (D = 0.4 mm, same Shields and Galileo numbers)")
+                label="scaled (D = 0.4 mm)")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel(r"$\theta$")
     ax.set_ylabel(r"$q_s/(\rho_s\sqrt{(s-1)gD^3})$")
-    ax.set_title("Claim 7: dimensionless flux under a change of units", fontsize=10)
+    ax.set_title("(a) same Shields and Galileo numbers", fontsize=10)
     ax.legend(fontsize=8)
+    bx.errorbar(th, [r["ratio"] for r in rows], [r["ratio_err"] for r in rows], fmt="o",
+                ms=5, capsize=3, color="C2")
+    bx.axhline(1.0, color="0.4", lw=0.8)
+    bx.set_xscale("log")
+    for a in (ax, bx):
+        a.set_xticks(th, [f"{t:g}" for t in th])
+        a.xaxis.set_minor_locator(matplotlib.ticker.NullLocator())
+    bx.set_xlabel(r"$\theta$")
+    bx.set_ylabel("scaled / reference")
+    bx.set_title("(b) ratio of the dimensionless fluxes", fontsize=10)
     fig.tight_layout()
     Path(out).parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out, dpi=130)
