@@ -67,7 +67,11 @@ def scaling_rows(reference_dir, scaled_dir):
 
 def scaling_markdown(rows, ref_changes, scaled_changes):
     ch = ", ".join(f"{k} = {v}" for k, v in scaled_changes.items()) or "defaults"
-    head = (f"Reference: {', '.join(f'{k} = {v}' for k, v in ref_changes.items()) or 'defaults'}."
+    head = ("# Claim 7: the same dimensionless flux in other units\n\n"
+            "Made by `make claim7` (the studies of `config/claim7/`, then "
+            "`python -m saltation.analysis.compare --scaling ...`); figure: "
+            "[figures/claim7.png](figures/claim7.png).\n\n"
+            f"Reference: {', '.join(f'{k} = {v}' for k, v in ref_changes.items()) or 'defaults'}."
             f" Scaled: {ch}.\n\n"
             "| theta | seeds (ref / scaled) | q~ reference | q~ scaled | ratio | difference "
             "/ error |\n|---|---|---|---|---|---|\n")
