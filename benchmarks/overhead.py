@@ -26,7 +26,7 @@ import time
 import numpy as np
 from common import DOCS, Timer, median, saltating_state, table, write_doc
 
-from saltation import physics
+from saltation import parameters, physics
 from saltation.simulation import check_run, open_system
 
 VARIANTS = {
@@ -152,7 +152,7 @@ def main():
     _, empty, _ = runs["empty callback every step"]
     entry = (median(times["empty callback every step"]) - median(times["bare LAMMPS"])
              - empty.s / (args.rounds * args.steps))
-    n_cb = VARIANTS["wind fix (defaults)"][0].get("callback_interval", 20)
+    n_cb = parameters.resolve({})["callback_interval"]
     body += (f"\n\n{args.rounds} rounds of {args.steps} steps, instances in a new random order "
              f"each round; state: theta = 0.1 after 0.4 s of saltation, 500 mobile + floor "
              f"grains, dt = {dt * 1e6:.3f} us.\n\n"
@@ -160,12 +160,14 @@ def main():
              f"of {total * 1e3:.0f} ms, {1e6 * timer.s / timer.calls:.1f} us per callback, a share "
              f"of {100 * share:.1f} %, which alone makes a ratio of {1 / (1 - share):.3f}. The call "
              f"from LAMMPS into Python (an empty callback every step, whose zero forces leave "
-             f"the grains moving as in bare LAMMPS) costs about {entry * 1e6:.1f} us, {entry * 1e6 / n_cb:.2f} us per step at "
-             f"one callback every {n_cb} steps.\n\n![ratios](overhead.png)\n")
+             f"the grains moving as in bare LAMMPS) costs about {entry * 1e6:.1f} us, "
+             f"{entry * 1e6 / n_cb:.2f} us per step at one callback every {n_cb} steps.\n\n"
+             "![ratios](overhead.png)\n")
     for lmp, _, _ in runs.values():
         lmp.close()
     write_doc("overhead", "Coupling overhead and throughput",
-              f"python benchmarks/overhead.py --rounds {args.rounds} --steps {args.steps}", body)
+              f"python benchmarks/overhead.py --rounds {args.rounds} --steps {args.steps} "
+              f"--seed {args.seed}", body)
 
 
 if __name__ == "__main__":
