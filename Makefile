@@ -4,7 +4,7 @@ VENV    := .venv
 BIN     := $(VENV)/bin
 CORES   ?= 2
 
-.PHONY: setup test test-slurm study onset variants claim7 report bench clean help
+.PHONY: setup test test-slurm study onset variants seeds variants-table claim7 report bench clean help
 
 help:
 	@echo "make study   set up, run the default sweep (about 15 min on 2 cores), draw the figures"
@@ -12,6 +12,7 @@ help:
 	@echo "make test-slurm  start a one-node SLURM (apt-get, root), run the slurm profile test (about 2.5 min), stop it"
 	@echo "make onset   the study of docs/results.md in studies/onset (about 1 h on 2 cores)"
 	@echo "make variants  the variant studies of config/variants/ in studies/ and their comparison"
+	@echo "make seeds   seeds 2 and 3 across the onset of three variants (config/seeds/), then the variants table"
 	@echo "make claim7  claim 7: the reference and the scaled-grain studies and docs/claim7.md (about 25 min on 2 cores)"
 	@echo "make report  the browsable Snakemake report of the last study: results/report.html"
 	@echo "make bench   the benchmarks of docs/benchmarks/ (about 1.5 h on one core)"
@@ -45,9 +46,19 @@ variants: setup
 	for v in $(VARIANTS); do \
 		$(BIN)/snakemake --directory studies/$$v --configfile config/variants/$$v.yaml \
 			--workflow-profile workflow/profiles/default || exit 1; done
+	$(MAKE) variants-table
+
+SEEDS ?= $(basename $(notdir $(wildcard config/seeds/*.yaml)))
+seeds: setup
+	for v in $(SEEDS); do \
+		$(BIN)/snakemake --directory studies/seeds_$$v --configfile config/seeds/$$v.yaml \
+			--workflow-profile workflow/profiles/default || exit 1; done
+	$(MAKE) variants-table
+
+# the table and figure of docs/variants.md from the studies present
+variants-table: setup
 	$(BIN)/python -m saltation.analysis.compare studies/onset $(addprefix studies/,$(VARIANTS)) \
-		--out docs/variants.md \
-		--figure docs/figures/variants.png
+		$(wildcard studies/seeds_*) --out docs/variants.md --figure docs/figures/variants.png
 
 claim7: setup
 	for v in reference scaled; do \
