@@ -173,6 +173,7 @@ def figure(rows, out, theta_max=0.021):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.ticker
 
     ncol = min(len(rows), 4)
     nrow = -(-len(rows) // ncol)
@@ -200,6 +201,7 @@ def figure(rows, out, theta_max=0.021):
     for ax in axes.flat:
         ax.set_xlabel(r"$\theta$", fontsize=8)
         ax.tick_params(labelsize=7)
+        ax.xaxis.set_major_locator(matplotlib.ticker.MaxNLocator(4))
     for ax in axes[:, 0]:
         ax.set_ylabel(r"$q_s/(\rho_s\sqrt{(s-1)gD^3})$", fontsize=8)
     axes.flat[0].legend(fontsize=6.5, loc="upper left")
