@@ -53,12 +53,15 @@ seeds: setup
 	for v in $(SEEDS); do \
 		$(BIN)/snakemake --directory studies/seeds_$$v --configfile config/seeds/$$v.yaml \
 			--workflow-profile workflow/profiles/default || exit 1; done
-	$(MAKE) variants-table
+	$(BIN)/python -m saltation.analysis.compare --out docs/seeds.md --seeds \
+		defaults=studies/onset,studies/seeds_defaults \
+		restitution_0.2=studies/restitution_0.2,studies/seeds_restitution_0.2 \
+		schiller_naumann=studies/schiller_naumann,studies/seeds_schiller_naumann
 
-# the table and figure of docs/variants.md from the studies present
+# the table and the figure of docs/variants.md from the variant studies present
 variants-table: setup
 	$(BIN)/python -m saltation.analysis.compare studies/onset $(addprefix studies/,$(VARIANTS)) \
-		$(wildcard studies/seeds_*) --out docs/variants.md --figure docs/figures/variants.png
+		--out docs/variants.md --figure docs/figures/variants.png
 
 claim7: setup
 	for v in reference scaled; do \

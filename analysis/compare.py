@@ -125,6 +125,36 @@ def scaling_figure(rows, out):
     plt.close(fig)
 
 
+def seed_outcomes(label, dirs, thetas=None):
+    """Per theta, the outcome of every seed from rest (plain scene) over several study
+    directories of the same variant: {theta: {seed: q or None if transport died}}."""
+    out = {}
+    for d in dirs:
+        for r in read_summary(Path(d) / "results" / "summary.csv"):
+            if r["scene"] != "plain" or r["start"] != "rest":
+                continue
+            if thetas is not None and not any(math.isclose(r["theta"], t) for t in thetas):
+                continue
+            out.setdefault(r["theta"], {})[int(r["seed"])] = r["q_sat"] if r["sustained"] \
+                else None
+    return label, out
+
+
+def seeds_markdown(tables):
+    seeds = sorted({s for _, t in tables for row in t.values() for s in row})
+    head = ("| variant | theta | " + " | ".join(f"seed {s}" for s in seeds)
+            + " | sustained |\n|---|---|" + "---|" * (len(seeds) + 1) + "\n")
+    body = ""
+    for label, t in tables:
+        for theta in sorted(t):
+            row = t[theta]
+            cells = [("-" if s not in row else "died" if row[s] is None else f"{row[s]:.4f}")
+                     for s in seeds]
+            alive = sum(v is not None for v in row.values())
+            body += f"| {label} | {theta:.4g} | " + " | ".join(cells) + f" | {alive}/{len(row)} |\n"
+    return head + body
+
+
 def _changes(study_dir):
     with open(Path(study_dir) / "results" / "study.json") as fh:
         return json.load(fh)["config"].get("parameters", {})
@@ -219,6 +249,9 @@ def main(argv=None):
     ap.add_argument("studies", nargs="*")
     ap.add_argument("--scaling", nargs=2, metavar=("REFERENCE", "SCALED"),
                     help="compare the flux of two studies theta by theta (claim 7)")
+    ap.add_argument("--seeds", nargs="+", metavar="LABEL=DIR,DIR",
+                    help="per-seed outcomes from rest of each variant over its study "
+                         "directories, at the theta of the last directory")
     ap.add_argument("--out", required=True, help="markdown table to write")
     ap.add_argument("--figure", help="PNG figure to write (and a PDF beside it)")
     args = ap.parse_args(argv)
@@ -236,8 +269,23 @@ def main(argv=None):
             scaling_figure(rows, args.figure)
         print(text)
         return
+    if args.seeds:
+        tables = []
+        for spec in args.seeds:
+            label, _, dirs = spec.partition("=")
+            dirs = dirs.split(",")
+            missing = [d for d in dirs if not (Path(d) / "results" / "summary.csv").exists()]
+            if not label or missing:
+                ap.error(f"--seeds {spec}: give LABEL=DIR,DIR with finished studies "
+                         f"(missing: {', '.join(missing) or 'a label'})")
+            last = read_summary(Path(dirs[-1]) / "results" / "summary.csv")
+            tables.append(seed_outcomes(label, dirs, {r["theta"] for r in last}))
+        text = seeds_markdown(tables)
+        Path(args.out).write_text(text)
+        print(text)
+        return
     if not args.studies:
-        ap.error("name the study directories to compare (or use --scaling)")
+        ap.error("name the study directories to compare (or use --scaling or --seeds)")
     rows = [study_row(s) for s in args.studies
             if (Path(s) / "results" / "study.json").exists()]
     Path(args.out).write_text(markdown(rows))

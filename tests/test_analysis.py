@@ -204,24 +204,31 @@ def test_measured_flux_laws_at_a_worked_point():
     assert field.law_flux("lettau", 0.9 * ut, p, 4.2, 2.5e-4) == 0.0  # nothing below threshold
 
 
+def _study_dir(root, name, fluxes, changes=None):
+    """A finished study directory: summary.csv (plain, from rest; q 0 = died) and study.json."""
+    import json
+
+    from saltation.analysis.results import write_summary
+
+    d = root / name / "results"
+    d.mkdir(parents=True)
+    rows = [{"theta": th, "scene": "plain", "start": "rest", "seed": seed, "q_sat": q,
+             "q_sat_err": 0.0001, "settled": q == 0, "sustained": q > 0,
+             "settle_time": math.nan}
+            for th, qs in fluxes.items() for seed, q in qs.items()]
+    write_summary(rows, d / "summary.csv")
+    (d / "study.json").write_text(json.dumps({"config": {"parameters": changes or {}}}))
+    return root / name
+
+
 def test_scaling_table_compares_the_flux_theta_by_theta(tmp_path):
     """Claim 7's table from two study directories: only common theta, ratio and the
     difference in units of the combined error, all by hand (to 1e-12: exact arithmetic)."""
-    import json
-
     from saltation.analysis import compare
-    from saltation.analysis.results import write_summary
 
     def study(name, fluxes, changes):
-        d = tmp_path / name / "results"
-        d.mkdir(parents=True)
-        rows = [{"theta": th, "scene": "plain", "start": "rest", "seed": seed, "q_sat": q,
-                 "q_sat_err": 0.0001, "settled": False, "sustained": True,
-                 "settle_time": math.nan}
-                for th, qs in fluxes.items() for seed, q in enumerate(qs, 1)]
-        write_summary(rows, d / "summary.csv")
-        (d / "study.json").write_text(json.dumps({"config": {"parameters": changes}}))
-        return tmp_path / name
+        return _study_dir(tmp_path, name, {th: dict(enumerate(qs, 1))
+                                           for th, qs in fluxes.items()}, changes)
 
     ref = study("ref", {0.02: [0.004, 0.006], 0.1: [0.040, 0.044]}, {})
     sca = study("sca", {0.02: [0.0055, 0.0065], 0.05: [0.02, 0.02]}, {"diameter": 0.0004})
@@ -261,3 +268,17 @@ def test_jump_test_tells_a_finite_flux_from_a_continuous_onset():
     assert dip["q_allowed"] == pytest.approx(0.004 / 0.012 * 0.001, rel=1e-9)
     # only one sustained point: nothing to say
     assert aggregate.jump_test(pts({0.007: 0.0, 0.008: 0.001}))["verdict"] == "undecided"
+
+
+def test_seed_table_merges_the_seeds_of_several_studies(tmp_path):
+    """Seed 1 from the variant study, seeds 2 and 3 from the seed study; only the seed
+    study's theta; died shows as died and counts in the sustained share."""
+    from saltation.analysis import compare
+
+    a = _study_dir(tmp_path, "onset", {0.007: {1: 0.0}, 0.008: {1: 0.001}, 0.1: {1: 0.04}})
+    b = _study_dir(tmp_path, "seeds", {0.007: {2: 0.0, 3: 0.0009}, 0.008: {2: 0.0, 3: 0.0}})
+    label, t = compare.seed_outcomes("defaults", [a, b], {0.007, 0.008})
+    assert t == {0.007: {1: None, 2: None, 3: 0.0009}, 0.008: {1: 0.001, 2: None, 3: None}}
+    text = compare.seeds_markdown([(label, t)])
+    assert "| defaults | 0.007 | died | died | 0.0009 | 1/3 |" in text
+    assert "0.1 |" not in text
