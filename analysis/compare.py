@@ -46,8 +46,8 @@ def study_row(study_dir):
 
 
 def scaling_rows(reference_dir, scaled_dir):
-    """Per theta run in both studies (from rest, plain scene): both fluxes, their ratio
-    and the difference in units of its combined error."""
+    """Per theta run in both studies (from rest, plain scene) with transport in both:
+    both fluxes, their ratio and the difference in units of its combined error."""
     ref = {p["theta"]: p for p in by_theta(
         read_summary(Path(reference_dir) / "results" / "summary.csv"), "plain", "rest")}
     sca = {p["theta"]: p for p in by_theta(
@@ -55,6 +55,8 @@ def scaling_rows(reference_dir, scaled_dir):
     rows = []
     for theta in sorted(set(ref) & set(sca)):
         a, b = ref[theta], sca[theta]
+        if a["q"] <= 0 or b["q"] <= 0:
+            continue  # transport died in one of them: no ratio of saturated fluxes
         err = math.hypot(a["q_err"], b["q_err"])
         rows.append({"theta": theta, "n_ref": a["n"], "n_scaled": b["n"],
                      "q_ref": a["q"], "q_ref_err": a["q_err"], "q_scaled": b["q"],
