@@ -23,12 +23,27 @@ from saltation.analysis.aggregate import by_theta, jump_test, onset
 from saltation.analysis.results import read_summary
 
 
+def _summary_path(study_dir):
+    return Path(study_dir) / "results" / "summary.csv"
+
+
+def _config(study_dir):
+    """The config a study ran with (from its results/study.json)."""
+    with open(Path(study_dir) / "results" / "study.json") as fh:
+        return json.load(fh)["config"]
+
+
+def _describe(changes, sep=" = "):
+    """The parameter changes of a study as text ("defaults" when there are none)."""
+    return ", ".join(f"{k}{sep}{v}" for k, v in changes.items()
+                     if k != "dump_interval") or "defaults"
+
+
 def study_row(study_dir):
     """Numbers of one study directory (its results/summary.csv and study.json)."""
     d = Path(study_dir)
-    rows = read_summary(d / "results" / "summary.csv")
-    with open(d / "results" / "study.json") as fh:
-        cfg = json.load(fh)["config"]
+    rows = read_summary(_summary_path(d))
+    cfg = _config(d)
     rest = by_theta(rows, "plain", "rest")
     cont = by_theta(rows, "plain", "continued")
     o_rest, o_cont = onset(rest), onset(cont)
@@ -36,11 +51,8 @@ def study_row(study_dir):
     first = min(above, key=lambda p: p["theta"]) if above else None
     return {
         "study": cfg.get("name", d.name), "changes": cfg.get("parameters", {}),
-        "seeds": len(cfg["seeds"]), "thetas": [p["theta"] for p in rest],
-        "onset_rest": o_rest, "onset_continued": o_cont,
+        "seeds": len(cfg["seeds"]), "onset_rest": o_rest, "onset_continued": o_cont,
         "lowest_sustained_theta": first["theta"] if first else math.nan,
-        "q_there": first["q"] if first else math.nan,
-        "q_there_err": first["q_err"] if first else math.nan,
         "jump": jump_test(rest), "rest": rest, "continued": cont,
     }
 
@@ -48,10 +60,8 @@ def study_row(study_dir):
 def scaling_rows(reference_dir, scaled_dir):
     """Per theta run in both studies (from rest, plain scene) with transport in both:
     both fluxes, their ratio and the difference in units of its combined error."""
-    ref = {p["theta"]: p for p in by_theta(
-        read_summary(Path(reference_dir) / "results" / "summary.csv"), "plain", "rest")}
-    sca = {p["theta"]: p for p in by_theta(
-        read_summary(Path(scaled_dir) / "results" / "summary.csv"), "plain", "rest")}
+    ref, sca = ({p["theta"]: p for p in by_theta(read_summary(_summary_path(d)), "plain",
+                                                  "rest")} for d in (reference_dir, scaled_dir))
     rows = []
     for theta in sorted(set(ref) & set(sca)):
         a, b = ref[theta], sca[theta]
@@ -68,13 +78,11 @@ def scaling_rows(reference_dir, scaled_dir):
 
 
 def scaling_markdown(rows, ref_changes, scaled_changes):
-    ch = ", ".join(f"{k} = {v}" for k, v in scaled_changes.items()) or "defaults"
     head = ("# Claim 7: the same dimensionless flux in other units\n\n"
             "Made by `make claim7` (the studies of `config/claim7/`, then "
             "`python -m saltation.analysis.compare --scaling ...`); figure: "
             "[figures/claim7.png](figures/claim7.png).\n\n"
-            f"Reference: {', '.join(f'{k} = {v}' for k, v in ref_changes.items()) or 'defaults'}."
-            f" Scaled: {ch}.\n\n"
+            f"Reference: {_describe(ref_changes)}. Scaled: {_describe(scaled_changes)}.\n\n"
             "| theta | seeds (ref / scaled) | q~ reference | q~ scaled | ratio | difference "
             "/ error |\n|---|---|---|---|---|---|\n")
     body = "".join(
@@ -92,8 +100,8 @@ def scaling_markdown(rows, ref_changes, scaled_changes):
 
 def scaling_figure(rows, out):
     """(a) both fluxes against theta, (b) their ratio with its error."""
-    import matplotlib
-    matplotlib.use("Agg")
+    from saltation.analysis.figures import _save  # also selects the Agg backend
+
     import matplotlib.pyplot as plt
     import matplotlib.ticker
 
@@ -121,10 +129,7 @@ def scaling_figure(rows, out):
     bx.set_ylabel("scaled / reference")
     bx.set_title("(b) ratio of the dimensionless fluxes", fontsize=10)
     fig.tight_layout()
-    Path(out).parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=130)
-    fig.savefig(Path(out).with_suffix(".pdf"))
-    plt.close(fig)
+    _save(fig, out)
 
 
 def seed_outcomes(label, dirs, thetas=None):
@@ -132,7 +137,7 @@ def seed_outcomes(label, dirs, thetas=None):
     directories of the same variant: {theta: {seed: q or None if transport died}}."""
     out = {}
     for d in dirs:
-        for r in read_summary(Path(d) / "results" / "summary.csv"):
+        for r in read_summary(_summary_path(d)):
             if r["scene"] != "plain" or r["start"] != "rest":
                 continue
             if thetas is not None and not any(math.isclose(r["theta"], t) for t in thetas):
@@ -155,11 +160,6 @@ def seeds_markdown(tables):
             alive = sum(v is not None for v in row.values())
             body += f"| {label} | {theta:.4g} | " + " | ".join(cells) + f" | {alive}/{len(row)} |\n"
     return head + body
-
-
-def _changes(study_dir):
-    with open(Path(study_dir) / "results" / "study.json") as fh:
-        return json.load(fh)["config"].get("parameters", {})
 
 
 def _bracket(o, points):
@@ -188,9 +188,7 @@ def markdown(rows):
             "|---|---|---|---|---|---|\n")
     body = ""
     for r in rows:
-        ch = ", ".join(f"{k} = {v}" for k, v in r["changes"].items()
-                       if k not in ("dump_interval",)) or "defaults"
-        body += (f"| {r['study']} | {ch} | {r['seeds']} | {_bracket(r['onset_rest'], r['rest'])} | "
+        body += (f"| {r['study']} | {_describe(r['changes'])} | {r['seeds']} | {_bracket(r['onset_rest'], r['rest'])} | "
                  f"{_bracket(r['onset_continued'], r['continued'])} | {_jump(r['jump'])} |\n")
     return head + body + (
         "\nJump test (`aggregate.jump_test`): a continuous onset inside the bracket that "
@@ -202,8 +200,8 @@ def markdown(rows):
 def figure(rows, out, theta_max=0.021):
     """One panel per study: flux against theta near the onset, from rest and stepped
     down, the from-rest onset bracket shaded, the jump test's verdict in the title."""
-    import matplotlib
-    matplotlib.use("Agg")
+    from saltation.analysis.figures import _save  # also selects the Agg backend
+
     import matplotlib.pyplot as plt
     import matplotlib.ticker
 
@@ -224,9 +222,8 @@ def figure(rows, out, theta_max=0.021):
         o = r["onset_rest"]
         if math.isfinite(o["theta"]):
             ax.axvspan(o["below"], o["above"], color="0.85", zorder=0)
-        ch = ", ".join(f"{k}={v}" for k, v in r["changes"].items()
-                       if k != "dump_interval") or "defaults"
-        ax.set_title(f"{r['study']}: {r['jump']['verdict']}\n({ch})", fontsize=7.5)
+        ax.set_title(f"{r['study']}: {r['jump']['verdict']}\n({_describe(r['changes'], '=')})",
+                     fontsize=7.5)
         ax.grid(alpha=0.3)
     for ax in axes.flat[len(rows):]:
         ax.set_visible(False)
@@ -240,10 +237,7 @@ def figure(rows, out, theta_max=0.021):
     fig.suptitle("Onset in each variant (grey: from-rest bracket; one seed per point)",
                  fontsize=10)
     fig.tight_layout()
-    Path(out).parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=130)
-    fig.savefig(Path(out).with_suffix(".pdf"))
-    plt.close(fig)
+    _save(fig, out)
 
 
 def main(argv=None):
@@ -260,12 +254,13 @@ def main(argv=None):
     if args.scaling:
         ref, sca = args.scaling
         for d in (ref, sca):
-            if not (Path(d) / "results" / "summary.csv").exists():
+            if not _summary_path(d).exists():
                 ap.error(f"{d} has no results/summary.csv: run its study first (make claim7)")
         rows = scaling_rows(ref, sca)
         if not rows:
             ap.error(f"{ref} and {sca} have no theta in common")
-        text = scaling_markdown(rows, _changes(ref), _changes(sca))
+        text = scaling_markdown(rows, _config(ref).get("parameters", {}),
+                                _config(sca).get("parameters", {}))
         Path(args.out).write_text(text)
         if args.figure:
             scaling_figure(rows, args.figure)
@@ -276,11 +271,11 @@ def main(argv=None):
         for spec in args.seeds:
             label, _, dirs = spec.partition("=")
             dirs = dirs.split(",")
-            missing = [d for d in dirs if not (Path(d) / "results" / "summary.csv").exists()]
+            missing = [d for d in dirs if not _summary_path(d).exists()]
             if not label or missing:
                 ap.error(f"--seeds {spec}: give LABEL=DIR,DIR with finished studies "
                          f"(missing: {', '.join(missing) or 'a label'})")
-            last = read_summary(Path(dirs[-1]) / "results" / "summary.csv")
+            last = read_summary(_summary_path(dirs[-1]))
             tables.append(seed_outcomes(label, dirs, {r["theta"] for r in last}))
         text = seeds_markdown(tables)
         Path(args.out).write_text(text)
