@@ -10,6 +10,8 @@ from collections import defaultdict
 
 import numpy as np
 
+from saltation.analysis.results import sustained
+
 
 def by_theta(rows, scene, start="rest"):
     """Per theta of one scene: seeds, mean q_sat and its error, share sustained, settle times.
@@ -29,7 +31,7 @@ def by_theta(rows, scene, start="rest"):
         q = np.array([r["q_sat"] for r in g], dtype=float)
         err = np.array([r["q_sat_err"] for r in g], dtype=float)
         settled = np.array([bool(r["settled"]) for r in g])
-        alive = np.array([bool(r.get("sustained", not r["settled"])) for r in g])
+        alive = np.array([sustained(r) for r in g])
         ts = np.array([r["settle_time"] for r in g if r["settled"]], dtype=float)
         sem = q.std(ddof=1) / math.sqrt(q.size) if q.size > 1 else 0.0
         block = math.sqrt(np.nansum(err**2)) / q.size

@@ -17,7 +17,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from saltation.analysis.results import read_summary  # noqa: E402
+from saltation.analysis.results import read_summary, sustained  # noqa: E402
 
 
 def _save(fig, out):
@@ -39,7 +39,7 @@ def flux_vs_theta(summary_csv, out):
         th = np.array([r["theta"] for r in sel])
         q = np.array([r["q_sat"] for r in sel])
         e = np.array([r["q_sat_err"] for r in sel])
-        died = ~np.array([r.get("sustained", not r["settled"]) for r in sel], dtype=bool)
+        died = ~np.array([sustained(r) for r in sel], dtype=bool)
         ax.errorbar(th[~died], q[~died], yerr=np.nan_to_num(e[~died]), fmt="o", capsize=3,
                     label=f"{scene}: transport sustained")
         if died.any():

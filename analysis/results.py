@@ -57,6 +57,12 @@ def summarise(path) -> dict:
         }
 
 
+def sustained(row) -> bool:
+    """Whether transport lived in a run of the study table. Tables written before the
+    ``sustained`` column existed count a run as sustained if it did not settle."""
+    return bool(row.get("sustained", not row["settled"]))
+
+
 def write_summary(rows, out):
     """The study table as CSV (atomically), sorted by start, scene, theta, seed."""
     import csv
