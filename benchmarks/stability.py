@@ -29,6 +29,15 @@ from saltation.system import mobile_views
 LONG = WORK / "stability" / "long_theta0.1.h5"
 
 
+def continued_run(state, out, *sets):
+    """0.1 s at theta = 0.1 continued from a saltating state, with --set overrides; the
+    finished process (its return code and stderr are the result when it aborts)."""
+    sets = [a for kv in sets for a in ("--set", kv)]
+    return subprocess.run([*CLI, "run", "--bed", str(state), "--continue", "--theta", "0.1",
+                           "--duration", "0.1", "--seed", "1", "--out", str(out), "--no-dump",
+                           "--quiet", *sets], capture_output=True, text=True)
+
+
 def stable_steps():
     state = saltating_state()
     rows, message = [], None
@@ -36,11 +45,8 @@ def stable_steps():
         largest = None
         for f in (0.1, 0.2, 0.4, 0.6, 0.8, 1.0, 1.5, 2.0):
             out = WORK / "stability" / f"dt_tc{tc:g}_f{f}.h5"
-            r = subprocess.run([*CLI, "run", "--bed", str(state), "--continue", "--theta", "0.1",
-                                "--duration", "0.1", "--seed", "1", "--out", str(out),
-                                "--no-dump", "--quiet", "--set", f"contact_time={tc}",
-                                "--set", f"dt_fraction={f}", "--set", "stop_when_settled=false"],
-                               capture_output=True, text=True)
+            r = continued_run(state, out, f"contact_time={tc}", f"dt_fraction={f}",
+                              "stop_when_settled=false")
             if r.returncode == 0:
                 with h5py.File(out) as h5:
                     ov = float(h5.attrs["health.max_overlap"])
@@ -60,10 +66,7 @@ def stable_steps():
         else:
             rows.append([f"{tc:g}", f"{largest[0]}", f"{largest[1]:.3f}", "> 2"])
     # the other abort path: contacts far too soft for the grains' weight (as in the tests)
-    soft = subprocess.run([*CLI, "run", "--bed", str(state), "--continue", "--theta", "0.1",
-                           "--duration", "0.1", "--seed", "1", "--out",
-                           str(WORK / "stability" / "soft.h5"), "--no-dump", "--quiet",
-                           "--set", "contact_time=0.01"], capture_output=True, text=True)
+    soft = continued_run(state, WORK / "stability" / "soft.h5", "contact_time=0.01")
     soft_msg = f"exit code {soft.returncode}: {soft.stderr.strip()}"
     return rows, message, soft_msg
 
