@@ -18,10 +18,12 @@ help:
 	@echo "make bench   the benchmarks of docs/benchmarks/ (about 1.5 h on one core)"
 	@echo "make setup   only create .venv and install the project"
 
-$(BIN)/saltation: pyproject.toml
+$(BIN)/saltation: pyproject.toml $(wildcard plugins/contact/*.cpp plugins/contact/*.h)
 	$(PY) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
 	$(BIN)/pip install --quiet -e ".[dev,slurm]"
+	@# the LAMMPS plugin (plugins/contact/, C++, CMake); on failure one line says how to go on
+	-$(BIN)/python -m saltation.plugins.contact_plugin
 	@touch $@
 
 setup: $(BIN)/saltation

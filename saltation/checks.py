@@ -124,3 +124,64 @@ def collide(workdir, grains, types, normal_speed, gap_axis, p, box=(20, 75)):
         raise RuntimeError("the contact did not end")
     e = -(v[0, 0] - v[1, 0]) / normal_speed if gap_axis == 0 else v[0, 1] / normal_speed
     return e, (t_out - t_in) * cc.dt, v
+
+
+def restitution_over_phases(workdir, p, kind, d1, d2=None, n=32, speed=1.0):
+    """Restitution of n head-on collisions whose contacts start at n evenly spaced
+    phases of a time step, all in one LAMMPS run (no gravity, no wind).
+
+    kind: "pair" (grains d1 and d2 meet along x at +-speed/2), "floor" (d1 falls on a
+    frozen floor grain d2 at speed) or "wall" (d1 falls on the bottom wall). Diameters in
+    m. Returns the n restitution coefficients (relative normal speed after / before).
+    """
+    D = p["diameter"]
+    cc = physics.contact_coefficients(p)
+    dt = cc.dt
+    phase = (np.arange(n) + 0.5) / n
+    gap = (2.0 + phase) * speed * dt  # contact starts in the third step, at that phase
+    rows, types = [], []
+    width_D = 4.0 * n if kind != "pair" else 20.0
+    for k in range(n):
+        if kind == "pair":
+            y = (4.0 + 4.0 * k) * D
+            x1 = 5 * D
+            rows += [(d1, x1, y, speed / 2, 0.0), (d2, x1 + (d1 + d2) / 2 + gap[k], y, -speed / 2, 0.0)]
+            types += [datafile.MOBILE, datafile.MOBILE]
+        elif kind == "floor":
+            x = (2.0 + 4.0 * k) * D
+            rows += [(d1, x, d2 / 2 + (d1 + d2) / 2 + gap[k], 0.0, -speed), (d2, x, d2 / 2, 0.0, 0.0)]
+            types += [datafile.MOBILE, datafile.FLOOR]
+        else:
+            rows.append((d1, (2.0 + 4.0 * k) * D, d1 / 2 + gap[k], 0.0, -speed))
+            types.append(datafile.MOBILE)
+    g = np.array(rows, float)
+    path = Path(workdir) / f"phases_{kind}.data"
+    height_D = 4.0 * n + 8 if kind == "pair" else 20.0
+    datafile.write_data(path, types=types, diameters=g[:, 0], density=p["grain_density"],
+                        x=g[:, 1], y=g[:, 2], vx=g[:, 3], vy=g[:, 4], box_width=width_D * D,
+                        box_height=height_D * D)
+    q = dict(p, box_width=width_D, box_height=height_D, gravity=0.0)
+    # the longest contact here: the heaviest pair at the lowest restitution, with margin
+    _, dmax = physics.diameter_range(p)
+    m_max = float(physics.sphere_mass(dmax, p["grain_density"]))
+    if p["contact_model"] == "letter":
+        t_long = math.pi / math.sqrt(cc.kn * (1 - physics.damping_ratio(cc.e_wall) ** 2))
+    else:
+        t_long = physics.contact_duration(cc.kn, m_max, min(cc.e_grain, cc.e_wall))
+    steps = int(3 + 2.0 * t_long / dt) + 10
+    lmp = new_lammps()
+    try:
+        run_template(lmp, "bed.lmp", system_variables(q, str(path),
+                                                       floor=kind == "floor"))
+        lmp.command(f"run {steps}")
+        a = mobile_views(lmp)
+        mob = np.flatnonzero(a["type"] == datafile.MOBILE)
+        order = mob[np.argsort(a["id"][mob])]
+        v, x, r = a["v"][order], a["x"][order], a["radius"][order]
+    finally:
+        lmp.close()
+    if kind == "pair":
+        v1, v2 = v[0::2, 0], v[1::2, 0]
+        assert np.all(x[1::2, 0] - x[0::2, 0] > r[0::2] + r[1::2]), "a contact did not end"
+        return (v2 - v1) / speed
+    return v[:, 1] / speed

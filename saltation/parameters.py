@@ -104,9 +104,20 @@ PARAMETERS: tuple[Parameter, ...] = (
     _P("box_width", 250.0, "D", "periodic box length L_x", "letter", minimum=10.0),
     _P("box_height", 75.0, "D", "height of the reflecting lid", "letter", minimum=10.0),
     # --- contacts ---------------------------------------------------------
-    _P("contact_model", "normal", "-", "normal: spring-dashpot on the normal; viscous: dashpot on the "
-       "full relative velocity; friction: Coulomb friction with rotation",
-       "letter: normal-only spring-dashpot", choices=("normal", "viscous", "friction")),
+    _P("contact_model", "normal", "-", "normal: spring-dashpot on the normal, momentum "
+       "conserving, e per pair; letter: the letter's law, forces scaled by each grain's own "
+       "mass (plugin only); viscous: dashpot on the full relative velocity; friction: Coulomb "
+       "friction with rotation (viscous and friction always run on pair granular)",
+       "letter: normal-only spring-dashpot", choices=("normal", "letter", "viscous", "friction")),
+    _P("pair_backend", "plugin", "-", "plugin: the project's compiled LAMMPS pair style and "
+       "integrator (plugins/contact/); granular: LAMMPS's pair granular with its fixes (the "
+       "reference; always used by the viscous and friction models)",
+       "benchmarks/overhead.py: the plugin is 3-5x faster per step, same forces",
+       choices=("plugin", "granular")),
+    _P("restitution_correction", True, "-", "plugin: correct the dashpot for the discrete "
+       "Verlet step so that the realised restitution, averaged over contact phases, is the "
+       "parameter's at any dt_fraction", "tests/test_contacts.py: without it e drifts by -2 % "
+       "(grains) to -16 % (floor) at dt = t_c/20"),
     _P("restitution", 0.37, "1", "normal restitution coefficient grain-grain",
        "letter: damping ratio gamma/sqrt(2k) = 0.3", positive=True, maximum=0.99),
     _P("restitution_wall", 0.12, "1", "normal restitution grain-floor grain and grain-bottom wall",
@@ -215,9 +226,30 @@ def resolve(overrides: dict[str, Any] | None = None) -> dict[str, Any]:
                 f"unknown parameter {name!r}{hint}; `saltation params` lists them all"
             )
         values[name] = BY_NAME[name].convert(raw)
+    if values["contact_model"] == "letter" and values["pair_backend"] != "plugin":
+        raise ConfigError("contact_model=letter exists only in the plugin: set "
+                          "pair_backend=plugin")
+    if uses_plugin(values) and values["restitution_correction"]:
+        from saltation.physics import largest_omega_dt
+
+        om = largest_omega_dt(values)
+        if om >= OMEGA_LIMIT:
+            raise ConfigError(f"dt_fraction = {values['dt_fraction']} is too long a step for the "
+                              f"restitution correction (omega_0 dt = {om:.3g} rad of the "
+                              f"shortest contact, limit {OMEGA_LIMIT}): lower dt_fraction or "
+                              "set restitution_correction=false")
     if values["release_height_max"] < values["release_height_min"]:
         raise ConfigError("release_height_max must be >= release_height_min")
     return values
+
+
+# omega_0 dt up to which the plugin's restitution correction exists (its DampingTable)
+OMEGA_LIMIT = 1.2
+
+
+def uses_plugin(p: dict) -> bool:
+    """The run's contacts and integration come from the project's LAMMPS plugin."""
+    return p["pair_backend"] == "plugin" and p["contact_model"] in ("normal", "letter")
 
 
 def parse_assignments(items: list[str]) -> dict[str, str]:

@@ -94,9 +94,10 @@ def max_overlap_estimate(v: float, k: float, m_eff: float) -> float:
 
 @dataclass(frozen=True)
 class ContactCoefficients:
-    """LAMMPS coefficients of the contact model (SI units) and the time step they require."""
+    """Coefficients of the contact model (SI units) and the time step they require."""
 
-    kn: float  # normal spring (N/m), one for every pair
+    kn: float  # normal spring: N/m (normal, viscous, friction), 1/s^2 per unit mass (letter)
+    kn_unit: str
     e_grain: float  # restitution grain-grain
     e_wall: float  # restitution grain-floor and grain-wall
     kt: float  # tangential spring (N/m), friction model only
@@ -104,22 +105,39 @@ class ContactCoefficients:
     dt: float  # time step (s)
 
 
+def letter_stiffness(t_c: float, e: float) -> float:
+    """k (1/s^2) of the letter's law, force k m_i delta on grain i, for a grain-grain
+    contact duration t_c (s) at restitution e: the relative motion has omega_0^2 = 2k."""
+    z = damping_ratio(e)
+    return (math.pi / t_c) ** 2 / (2.0 * (1.0 - z**2))
+
+
 def contact_coefficients(p: dict) -> ContactCoefficients:
-    """Map restitution coefficients and contact duration to LAMMPS coefficients.
+    """Map restitution coefficients and contact duration to the contact coefficients.
 
-    LAMMPS ``pair_style granular`` with ``hooke k e ... damping coeff_restitution``
-    uses the damping coefficient eta = 2 zeta(e) sqrt(m_eff k) for each pair, so e
-    holds for every size pair. The floor grains are frozen (``fix freeze``) and the
-    bottom wall is immobile: for both, LAMMPS takes m_eff = m of the mobile grain.
+    Momentum-conserving laws (``normal``, ``viscous``, ``friction``): one spring kn
+    (N/m) for every pair, set so that two mean grains (m_eff = m/2) collide for
+    ``contact_time``; the dashpot of a pair is eta = 2 zeta(e) sqrt(m_eff kn), so e
+    holds for every size pair (LAMMPS's ``damping coeff_restitution`` and the plugin's
+    ``pair saltation/contact pair``). Frozen floor grains and the bottom wall are
+    infinitely heavy: m_eff = m of the mobile grain. The duration scales as sqrt(m_eff):
+    the shortest is that of two of the smallest grains, or of a smallest grain on the floor.
 
-    k is set so that two mean grains (m_eff = m/2) collide for ``contact_time``.
-    With a single k the duration scales as sqrt(m_eff): the shortest is that of two
-    of the smallest grains, or of a smallest grain on the floor, and the time step
-    is ``dt_fraction`` of the shortest.
+    The letter's law (``letter``): the force on grain i is m_i (k delta - gamma v_n),
+    so every grain pair has omega_0^2 = 2k and the same duration ``contact_time``; a
+    grain on the floor or the wall has omega_0^2 = k and lasts longer.
+
+    The time step is ``dt_fraction`` of the shortest duration.
     """
     D = p["diameter"]
     rho = p["grain_density"]
     e, ew = p["restitution"], p["restitution_wall"]
+    if p["contact_model"] == "letter":
+        k = letter_stiffness(p["contact_time"], e)
+        t_floor = math.pi / (math.sqrt(k) * math.sqrt(1.0 - damping_ratio(ew) ** 2))
+        t_short = min(p["contact_time"], t_floor)
+        return ContactCoefficients(kn=k, kn_unit="1/s^2", e_grain=e, e_wall=ew, kt=0.0,
+                                   t_c_shortest=t_short, dt=p["dt_fraction"] * t_short)
     m_mean = float(sphere_mass(D, rho))
     kn = stiffness_for_duration(p["contact_time"], m_mean / 2.0, e)
     d_min, _ = diameter_range(p)
@@ -128,6 +146,14 @@ def contact_coefficients(p: dict) -> ContactCoefficients:
     t_floor = contact_duration(kn, m_min, ew)
     t_short = min(t_pair, t_floor)
     return ContactCoefficients(
-        kn=kn, e_grain=e, e_wall=ew, kt=2.0 / 7.0 * kn, t_c_shortest=t_short,
+        kn=kn, kn_unit="N/m", e_grain=e, e_wall=ew, kt=2.0 / 7.0 * kn, t_c_shortest=t_short,
         dt=p["dt_fraction"] * t_short,
     )
+
+
+def largest_omega_dt(p: dict) -> float:
+    """omega_0 dt of the shortest contact (rad per step): the discrete restitution
+    correction of the plugin exists up to 1.2 (about 2.6 steps per contact)."""
+    cc = contact_coefficients(p)
+    z = max(damping_ratio(cc.e_grain), damping_ratio(cc.e_wall))
+    return math.pi * cc.dt / (cc.t_c_shortest * math.sqrt(1.0 - z**2))

@@ -87,6 +87,10 @@ def check_run(bed, scene, duration, seed, out, theta=None, u_star=None, override
         raise ConfigError(f"bed file {bed} is {(head['xhi'] or 0) - (head['xlo'] or 0):.6g} m "
                           f"wide but box_width * diameter = {width:.6g} m: use a bed made with "
                           "the same box_width and diameter")
+    if parameters.uses_plugin(p):
+        from saltation.plugins import contact_plugin
+
+        contact_plugin.library()  # built now if missing: a failure is one line, exit 2
     out = Path(out)
     if out.suffix != ".h5":
         raise ConfigError(f"the output file must end in .h5, got {out}")
@@ -150,7 +154,7 @@ def run(spec: RunSpec, quiet: bool = False) -> dict:
     if dump_every:
         os.replace(dump_tmp, dump_path)
     summary.update(wall_time=wall, wind_carried=bool(carried), release=release, dt=dt,
-                   dump_every=dump_every, flux_every=flux_every, kn=cc.kn,
+                   dump_every=dump_every, flux_every=flux_every, kn=cc.kn, kn_unit=cc.kn_unit,
                    t_c_shortest=cc.t_c_shortest)
     _write_result(spec, fix, summary, dump_path if dump_every else None)
     return summary
@@ -357,7 +361,7 @@ def _write_result(spec: RunSpec, fix: WindFix, summary: dict, dump_path):
         "settle_time": summary["settle_time"], "settle_time.unit": "s",
         "dt": summary["dt"], "dt.unit": "s", "wall_time": summary["wall_time"],
         "wall_time.unit": "s (the time loop only: no set-up, no output)",
-        "wind_carried": summary["wind_carried"], "kn": summary["kn"], "kn.unit": "N/m",
+        "wind_carried": summary["wind_carried"], "kn": summary["kn"], "kn.unit": summary["kn_unit"],
         "t_c_shortest": summary["t_c_shortest"], "t_c_shortest.unit": "s",
         "flux_scale": physics.flux_scale(p), "flux_scale.unit": "kg/(m s)",
         "dump": str(dump_path) if dump_path else "none",

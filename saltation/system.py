@@ -1,9 +1,11 @@
 """Setting up the granular system in LAMMPS from resolved parameters (bed and runs)."""
 from __future__ import annotations
 
-from saltation import physics
+from saltation import parameters, physics
+from saltation.plugins import contact_plugin
 
-# LAMMPS tangential model and integrator of each contact variant (MODEL.md 3).
+# pair granular's tangential model and integrator of each contact variant (docs/model.md).
+# With pair_backend=plugin, normal and letter run on the project's plugin instead.
 #  normal:   no tangential force, no rotation (the letter's model)
 #  viscous:  the dashpot also damps the tangential relative velocity (eta_t = eta_n),
 #            with a Coulomb cap so high it never acts; no rotation
@@ -21,13 +23,18 @@ def system_variables(p: dict, data_file: str, floor: bool = True) -> dict:
     floor grains (then no bottom wall is needed under them)."""
     cc = physics.contact_coefficients(p)
     model = p["contact_model"]
+    plugin = parameters.uses_plugin(p)
     return {
         "data_file": str(data_file),
+        "plugin": 1 if plugin else 0,
+        "plugin_file": str(contact_plugin.library()) if plugin else "none",
+        "law": "letter" if model == "letter" else "pair",
+        "discrete": 1 if p["restitution_correction"] else 0,
         "kn": cc.kn,
         "e_grain": cc.e_grain,
         "e_wall": cc.e_wall,
-        "tangential": TANGENTIAL[model].format(kt=cc.kt, mu=p["friction"]),
-        "integrator": INTEGRATOR[model],
+        "tangential": TANGENTIAL.get(model, "").format(kt=cc.kt, mu=p["friction"]),
+        "integrator": INTEGRATOR.get(model, "nve"),
         "dt": cc.dt,
         "skin": p["neighbor_skin"] * p["diameter"],
         "gravity": p["gravity"],

@@ -22,7 +22,9 @@ def test_resolve_converts_strings_and_keeps_defaults():
     ({"restitution": "abc"}, "not a valid float"),
     ({"restitution": "1.5"}, "must be <= 0.99"),
     ({"dt_fraction": "2.5"}, "time step over the shortest contact duration"),
-    ({"contact_model": "sticky"}, "not one of normal, viscous, friction"),
+    ({"contact_model": "sticky"}, "not one of normal, letter, viscous, friction"),
+        ({"contact_model": "letter", "pair_backend": "granular"}, "exists only in the plugin"),
+        ({"dt_fraction": 0.5}, "too long a step for the restitution correction"),
     ({"callback_interval": "2.5"}, "not a valid int"),
     ({"release_height_min": "30"}, "release_height_max must be >= release_height_min"),
 ])
@@ -34,7 +36,7 @@ def test_bad_values_give_one_clear_error(overrides, words):
 def test_schema_properties_cover_every_parameter():
     props = parameters.json_schema_properties()
     assert set(props) == set(parameters.BY_NAME)
-    assert props["contact_model"]["enum"] == ["normal", "viscous", "friction"]
+    assert props["contact_model"]["enum"] == ["normal", "letter", "viscous", "friction"]
     assert props["dt_fraction"]["maximum"] == 2.0
 
 

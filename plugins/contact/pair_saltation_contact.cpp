@@ -1,0 +1,222 @@
+#include "pair_saltation_contact.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "memory.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "update.h"
+#include "utils.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+
+PairSaltationContact::PairSaltationContact(LAMMPS *lmp) : Pair(lmp)
+{
+  single_enable = 0;
+  restartinfo = 0;
+  finitecutflag = 1;
+  no_virial_fdotr_compute = 1;  // the letter law is not pairwise symmetric
+}
+
+PairSaltationContact::~PairSaltationContact()
+{
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(cutsq);
+    memory->destroy(kcoef);
+    memory->destroy(ecoef);
+    memory->destroy(gamma);
+    memory->destroy(kscale);
+  }
+}
+
+void PairSaltationContact::allocate()
+{
+  allocated = 1;
+  const int n = atom->ntypes;
+  memory->create(setflag, n + 1, n + 1, "pair:setflag");
+  memory->create(cutsq, n + 1, n + 1, "pair:cutsq");
+  memory->create(kcoef, n + 1, n + 1, "pair:kcoef");
+  memory->create(ecoef, n + 1, n + 1, "pair:ecoef");
+  memory->create(gamma, n + 1, n + 1, "pair:gamma");
+  memory->create(kscale, n + 1, n + 1, "pair:kscale");
+  for (int i = 0; i <= n; i++)
+    for (int j = 0; j <= n; j++) setflag[i][j] = 0;
+  ntable = n + 1;
+  tables.assign(ntable * ntable, Saltation::DampingTable());
+}
+
+void PairSaltationContact::settings(int narg, char **arg)
+{
+  if (narg < 1) error->all(FLERR, "pair_style saltation/contact: expected LAW (pair or letter)");
+  if (strcmp(arg[0], "pair") == 0) law = PAIR;
+  else if (strcmp(arg[0], "letter") == 0) law = LETTER;
+  else error->all(FLERR, "pair_style saltation/contact: unknown law {} (pair or letter)", arg[0]);
+  for (int i = 1; i < narg; i += 2) {
+    if (i + 1 >= narg) error->all(FLERR, "pair_style saltation/contact: {} needs a value", arg[i]);
+    if (strcmp(arg[i], "frozen") == 0) frozen_type = utils::inumeric(FLERR, arg[i + 1], false, lmp);
+    else if (strcmp(arg[i], "discrete") == 0) discrete = utils::logical(FLERR, arg[i + 1], false, lmp);
+    else error->all(FLERR, "pair_style saltation/contact: unknown keyword {}", arg[i]);
+  }
+}
+
+void PairSaltationContact::coeff(int narg, char **arg)
+{
+  if (narg != 4) error->all(FLERR, "pair_coeff I J K E expected for pair saltation/contact");
+  if (!allocated) allocate();
+  int ilo, ihi, jlo, jhi;
+  utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
+  utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
+  const double k = utils::numeric(FLERR, arg[2], false, lmp);
+  const double e = utils::numeric(FLERR, arg[3], false, lmp);
+  if (!(k > 0.0)) error->all(FLERR, "pair saltation/contact: K must be > 0, got {}", k);
+  if (!(e > 0.0 && e < 1.0)) error->all(FLERR, "pair saltation/contact: E must be in (0, 1), got {}", e);
+  int count = 0;
+  for (int i = ilo; i <= ihi; i++)
+    for (int j = (jlo > i ? jlo : i); j <= jhi; j++) {
+      kcoef[i][j] = k;
+      ecoef[i][j] = e;
+      setflag[i][j] = 1;
+      count++;
+    }
+  if (count == 0) error->all(FLERR, "Incorrect args for pair coefficients");
+}
+
+void PairSaltationContact::init_style()
+{
+  if (domain->dimension != 2) error->all(FLERR, "pair saltation/contact is 2D only");
+  if (!atom->radius_flag || !atom->rmass_flag)
+    error->all(FLERR, "pair saltation/contact requires atom_style sphere (radius, rmass)");
+  if (comm->ghost_velocity == 0)
+    error->all(FLERR, "pair saltation/contact requires comm_modify vel yes");
+  neighbor->add_request(this, NeighConst::REQ_SIZE);
+  dt = update->dt;
+
+  // largest radius (cutoff) and smallest mass (largest omega_0 dt) of all atoms
+  // and the mass range of the mobile grains (the range of omega_0 dt of the pair law)
+  double rmax = 0.0, mmin = 1e300, mmax = 0.0;
+  for (int i = 0; i < atom->nlocal; i++) {
+    rmax = std::fmax(rmax, atom->radius[i]);
+    if (atom->type[i] == frozen_type) continue;
+    mmin = std::fmin(mmin, atom->rmass[i]);
+    mmax = std::fmax(mmax, atom->rmass[i]);
+  }
+  MPI_Allreduce(&rmax, &maxrad, 1, MPI_DOUBLE, MPI_MAX, world);
+  MPI_Allreduce(&mmin, &minmass, 1, MPI_DOUBLE, MPI_MIN, world);
+  MPI_Allreduce(&mmax, &maxmass, 1, MPI_DOUBLE, MPI_MAX, world);
+}
+
+double PairSaltationContact::init_one(int i, int j)
+{
+  if (setflag[i][j] == 0) error->all(FLERR, "pair saltation/contact: pair_coeff {} {} missing", i, j);
+  kcoef[j][i] = kcoef[i][j];
+  ecoef[j][i] = ecoef[i][j];
+  const bool frozen = (i == frozen_type) != (j == frozen_type);  // one of them frozen
+  const double k = kcoef[i][j], e = ecoef[i][j];
+  double Omega_lo, Omega_max;
+  if (law == PAIR) {
+    // omega_0^2 = K / m_eff: from the heaviest pair to the lightest (two of the smallest
+    // grains, or the smallest on a frozen grain)
+    const double f = frozen ? 1.0 : 0.5;
+    Omega_lo = std::sqrt(k / (f * maxmass)) * dt;
+    Omega_max = std::sqrt(k / (f * minmass)) * dt;
+  } else {
+    kscale[i][j] = kscale[j][i] = frozen ? 1.0 : 2.0;
+    Omega_lo = Omega_max = std::sqrt(kscale[i][j] * k) * dt;
+  }
+  auto &t = table(i, j);
+  if (i == frozen_type && j == frozen_type) return 2.0 * maxrad;  // never in contact
+  if (!t.build(e, Omega_lo, Omega_max, discrete != 0))
+    error->all(FLERR, "pair saltation/contact: the time step is too long for contacts of types "
+               "{} {} (omega_0 dt = {:.3g} > {}): lower dt_fraction", i, j, Omega_max,
+               Saltation::DampingTable::OMEGA_LIMIT);
+  if (i != j) table(j, i) = t;
+  if (law == LETTER) {
+    // relative motion delta'' = -kscale K delta - kscale gamma delta': 2 zeta omega_0 = kscale gamma
+    const double omega0 = std::sqrt(kscale[i][j] * k);
+    gamma[i][j] = gamma[j][i] = 2.0 * t.zeta(omega0 * dt) * omega0 / kscale[i][j];
+  }
+  return 2.0 * maxrad;
+}
+
+void PairSaltationContact::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+
+  double **x = atom->x, **v = atom->v, **f = atom->f;
+  const double *radius = atom->radius, *rmass = atom->rmass;
+  const int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int newton_pair = force->newton_pair;
+  const int inum = list->inum;
+  const int *ilist = list->ilist, *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  const int ft = frozen_type;
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const double xi = x[i][0], yi = x[i][1], ri = radius[i], mi = rmass[i];
+    const double vxi = v[i][0], vyi = v[i][1];
+    const int itype = type[i];
+    const bool fi = itype == ft;
+    const int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    double fxi = 0.0, fyi = 0.0;
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const double dx = xi - x[j][0], dy = yi - x[j][1];
+      const double rsq = dx * dx + dy * dy;
+      const double radsum = ri + radius[j];
+      if (rsq >= radsum * radsum) continue;
+      const int jtype = type[j];
+      const bool fj = jtype == ft;
+      if (fi && fj) continue;
+      const double r = std::sqrt(rsq), rinv = 1.0 / r;
+      const double nx = dx * rinv, ny = dy * rinv;
+      const double delta = radsum - r;
+      const double vn = (vxi - v[j][0]) * nx + (vyi - v[j][1]) * ny;
+      double fxij, fyij, fxji, fyji;
+      if (law == PAIR) {
+        const double mj = rmass[j];
+        const double meff = fi ? mj : (fj ? mi : mi * mj / (mi + mj));
+        const double k = kcoef[itype][jtype];
+        const double skm = std::sqrt(k * meff);
+        const double zeta = table(itype, jtype).zeta(skm / meff * dt);
+        const double fn = k * delta - 2.0 * zeta * skm * vn;
+        fxij = fn * nx;
+        fyij = fn * ny;
+        fxji = -fxij;
+        fyji = -fyij;
+      } else {
+        // the letter's law: equal and opposite accelerations, forces scaled by each mass
+        const double acc = kcoef[itype][jtype] * delta - gamma[itype][jtype] * vn;
+        fxij = rmass[i] * acc * nx;
+        fyij = rmass[i] * acc * ny;
+        fxji = -rmass[j] * acc * nx;
+        fyji = -rmass[j] * acc * ny;
+      }
+      fxi += fxij;
+      fyi += fyij;
+      if (newton_pair || j < nlocal) {
+        f[j][0] += fxji;
+        f[j][1] += fyji;
+      }
+      if (evflag) ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, fxij, fyij, 0.0, dx, dy, 0.0);
+    }
+    f[i][0] += fxi;
+    f[i][1] += fyi;
+  }
+}
+
+void *PairSaltationContact::extract(const char *str, int &dim)
+{
+  dim = 0;
+  if (strcmp(str, "dt") == 0) return (void *) &dt;
+  return nullptr;
+}

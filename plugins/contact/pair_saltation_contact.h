@@ -1,0 +1,62 @@
+/* pair_style saltation/contact: normal-only soft-sphere contacts in 2D.
+
+   pair_style saltation/contact LAW frozen FTYPE discrete yes|no
+   pair_coeff I J K E
+
+   LAW pair:    the momentum-conserving linear spring-dashpot. K is the spring (N/m);
+                the dashpot of each pair is 2 zeta sqrt(m_eff K), with zeta from the
+                restitution E, so E holds for every size pair.
+   LAW letter:  the letter's law: the force on grain i is m_i (K delta - gamma v_n),
+                K per unit mass (1/s^2), both grains of a pair get the same acceleration;
+                gamma from E for the pair's relative motion (omega_0^2 = 2K between
+                mobile grains, K against a frozen grain, which does not move).
+   FTYPE:       atoms of this type are frozen floor grains: infinitely heavy
+                (m_eff = mass of the other grain), never integrated.
+   discrete yes: zeta corrected for the velocity-Verlet step (discrete_damping.h), so
+                that the realised restitution, averaged over contact phases, is E.
+   Only 2D (x, y). docs/model.md ("Contacts") gives the equations.
+*/
+#ifdef PAIR_CLASS
+#else
+
+#ifndef SALTATION_PAIR_CONTACT_H
+#define SALTATION_PAIR_CONTACT_H
+
+#include "pair.h"
+#include "discrete_damping.h"
+
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class PairSaltationContact : public Pair {
+ public:
+  PairSaltationContact(class LAMMPS *);
+  ~PairSaltationContact() override;
+  void compute(int, int) override;
+  void settings(int, char **) override;
+  void coeff(int, char **) override;
+  void init_style() override;
+  double init_one(int, int) override;
+  void *extract(const char *, int &) override;
+
+ private:
+  enum Law { PAIR = 0, LETTER = 1 };
+  int law = PAIR;
+  int frozen_type = 0;
+  int discrete = 1;
+  double **kcoef = nullptr;   // spring K of each type pair
+  double **ecoef = nullptr;   // restitution E of each type pair
+  double **gamma = nullptr;   // letter law: dashpot per unit mass (1/s)
+  double **kscale = nullptr;  // letter law: 2 between mobile grains, 1 against frozen
+  std::vector<Saltation::DampingTable> tables;  // pair law: per type pair, by omega_0 dt
+  double maxrad = 0.0, minmass = 0.0, maxmass = 0.0, dt = 0.0;
+  void allocate();
+  int ntable = 0;  // ntypes + 1
+  Saltation::DampingTable &table(int i, int j) { return tables[i * ntable + j]; }
+};
+
+}  // namespace LAMMPS_NS
+
+#endif
+#endif
