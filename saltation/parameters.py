@@ -125,14 +125,15 @@ PARAMETERS: tuple[Parameter, ...] = (
     _P("contact_time", 3.0e-5, "s", "contact duration of a head-on collision of two mean grains "
        "(sets the spring stiffness)", "prototype: overlap 0.12 D at theta=0.2 (MODEL.md 8)",
        positive=True),
-    _P("dt_fraction", 0.05, "1", "time step over the shortest contact duration of any pair",
-       "prototype: dt = t_c/20", positive=True, maximum=2.0),
+    _P("dt_fraction", 0.15, "1", "time step over the shortest contact duration of any pair",
+       "benchmarks/flux_accuracy.py: the saturated flux at theta = 0.1 and 0.02 against the "
+       "stiffest, finest setting (docs/benchmarks/flux_accuracy.md)", positive=True, maximum=2.0),
     _P("friction", 0.5, "1", "Coulomb friction coefficient (contact_model=friction only)",
        "typical for quartz sand", minimum=0.0),
-    _P("neighbor_skin", 0.5, "D", "neighbour-list skin (LAMMPS rebuilds the list whenever a "
+    _P("neighbor_skin", 0.75, "D", "neighbour-list skin (LAMMPS rebuilds the list whenever a "
        "grain has moved half of it, so any skin is exact; it only changes the speed)",
-       "benchmarks/overhead.py: 0.5 D is 15 % faster than 1 D and 40 % faster than 2 D at "
-       "theta = 0.1", positive=True),
+       "benchmarks/overhead.py with the plugin at dt_fraction 0.15: 0.75 D is 3-8 % faster "
+       "than 0.5 D (a list build costs as much as 7 steps) and than 1 D", positive=True),
     # --- fluid forces -----------------------------------------------------
     _P("drag_law", "cheng", "-", "drag coefficient law", "letter: Cheng (1997)",
        choices=("cheng", "schiller_naumann")),

@@ -6,6 +6,7 @@ RunError naming the step, the grain and the likely cause.
 """
 from __future__ import annotations
 
+import gc
 import math
 import os
 import time
@@ -141,6 +142,9 @@ def run(spec: RunSpec, quiet: bool = False) -> dict:
         natoms = lmp.get_natoms()
         release = _release_grains(lmp, p, rng, width) if spec.release else _no_release()
         carried = not spec.release and _read_wind_state(wind_state_path(spec.bed), fix)
+        # the objects made so far live as long as the run: keep the garbage collector off
+        # them (its passes were 3 % of a run's time)
+        gc.freeze()
         wall0 = time.perf_counter()
         summary = _loop(lmp, fix, spec, p, rng, dt, total, chunk, period, natoms, width, quiet)
         wall = time.perf_counter() - wall0

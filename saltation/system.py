@@ -33,7 +33,7 @@ def system_variables(p: dict, data_file: str, floor: bool = True) -> dict:
         "kn": cc.kn,
         "e_grain": cc.e_grain,
         "e_wall": cc.e_wall,
-        "tangential": TANGENTIAL.get(model, "").format(kt=cc.kt, mu=p["friction"]),
+        "tangential": TANGENTIAL.get(model, "none").format(kt=cc.kt, mu=p["friction"]),
         "integrator": INTEGRATOR.get(model, "nve"),
         "dt": cc.dt,
         "skin": p["neighbor_skin"] * p["diameter"],

@@ -11,7 +11,8 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
-set(CMAKE_CXX_FLAGS_RELEASE "-O3")
+# -fno-math-errno: sqrt of a negative number is never taken here; it lets sqrt inline
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -fno-math-errno")
 
 if(NOT SALTATION_LAMMPS_VERSION)
   message(FATAL_ERROR "set -DSALTATION_LAMMPS_VERSION to the LAMMPS version string, e.g. \"22 Jul 2025\"")

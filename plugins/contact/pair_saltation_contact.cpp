@@ -145,72 +145,102 @@ double PairSaltationContact::init_one(int i, int j)
   return 2.0 * maxrad;
 }
 
+namespace {
+struct Vec3 {
+  double x, y, z;
+};
+}  // namespace
+
+void PairSaltationContact::build_coefficients()
+{
+  const double *radius = atom->radius, *rmass = atom->rmass;
+  const int *type = atom->type;
+  const int inum = list->inum;
+  const int *ilist = list->ilist, *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  const int ft = frozen_type;
+  bigint total = 0;
+  for (int ii = 0; ii < inum; ii++) total += numneigh[ilist[ii]];
+  coef.resize(total);
+  PairCoef *c = coef.data();
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int itype = type[i];
+    const double mi = rmass[i];
+    const int *jlist = firstneigh[i];
+    for (int jj = 0; jj < numneigh[i]; jj++, c++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const int jtype = type[j];
+      const double mj = rmass[j];
+      const bool fi = itype == ft, fj = jtype == ft;
+      c->radsum = radius[i] + radius[j];
+      c->cutsq = (fi && fj) ? -1.0 : c->radsum * c->radsum;  // frozen pairs never touch
+      const double k = kcoef[itype][jtype];
+      if (law == PAIR) {
+        // momentum conserving: m_eff of the pair (a frozen grain is infinitely heavy)
+        const double meff = fi ? mj : (fj ? mi : mi * mj / (mi + mj));
+        const double skm = std::sqrt(k * meff);
+        const double zeta = table(itype, jtype).zeta(skm / meff * dt);
+        c->ks = c->ks_j = k;
+        c->kd = c->kd_j = 2.0 * zeta * skm;
+      } else {
+        // the letter's law: equal and opposite accelerations, forces scaled by each mass
+        const double g = gamma[itype][jtype];
+        c->ks = mi * k;
+        c->kd = mi * g;
+        c->ks_j = mj * k;
+        c->kd_j = mj * g;
+      }
+    }
+  }
+  coef_ncalls = neighbor->ncalls;
+}
+
 void PairSaltationContact::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
+  if (neighbor->ncalls != coef_ncalls) build_coefficients();
 
-  double **x = atom->x, **v = atom->v, **f = atom->f;
-  const double *radius = atom->radius, *rmass = atom->rmass;
-  const int *type = atom->type;
+  // flat, non-aliasing views of the per-atom arrays (LAMMPS stores x, v, f contiguously)
+  const Vec3 *__restrict x = reinterpret_cast<const Vec3 *>(atom->x[0]);
+  const Vec3 *__restrict v = reinterpret_cast<const Vec3 *>(atom->v[0]);
+  Vec3 *__restrict f = reinterpret_cast<Vec3 *>(atom->f[0]);
   const int nlocal = atom->nlocal;
   const int newton_pair = force->newton_pair;
   const int inum = list->inum;
   const int *ilist = list->ilist, *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
-  const int ft = frozen_type;
+  const PairCoef *__restrict c = coef.data();
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
-    const double xi = x[i][0], yi = x[i][1], ri = radius[i], mi = rmass[i];
-    const double vxi = v[i][0], vyi = v[i][1];
-    const int itype = type[i];
-    const bool fi = itype == ft;
+    const double xi = x[i].x, yi = x[i].y;
+    const double vxi = v[i].x, vyi = v[i].y;
     const int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
     double fxi = 0.0, fyi = 0.0;
-    for (int jj = 0; jj < jnum; jj++) {
+    for (int jj = 0; jj < jnum; jj++, c++) {
       const int j = jlist[jj] & NEIGHMASK;
-      const double dx = xi - x[j][0], dy = yi - x[j][1];
+      const double dx = xi - x[j].x, dy = yi - x[j].y;
       const double rsq = dx * dx + dy * dy;
-      const double radsum = ri + radius[j];
-      if (rsq >= radsum * radsum) continue;
-      const int jtype = type[j];
-      const bool fj = jtype == ft;
-      if (fi && fj) continue;
+      if (rsq >= c->cutsq) continue;
       const double r = std::sqrt(rsq), rinv = 1.0 / r;
       const double nx = dx * rinv, ny = dy * rinv;
-      const double delta = radsum - r;
-      const double vn = (vxi - v[j][0]) * nx + (vyi - v[j][1]) * ny;
-      double fxij, fyij, fxji, fyji;
-      if (law == PAIR) {
-        const double mj = rmass[j];
-        const double meff = fi ? mj : (fj ? mi : mi * mj / (mi + mj));
-        const double k = kcoef[itype][jtype];
-        const double skm = std::sqrt(k * meff);
-        const double zeta = table(itype, jtype).zeta(skm / meff * dt);
-        const double fn = k * delta - 2.0 * zeta * skm * vn;
-        fxij = fn * nx;
-        fyij = fn * ny;
-        fxji = -fxij;
-        fyji = -fyij;
-      } else {
-        // the letter's law: equal and opposite accelerations, forces scaled by each mass
-        const double acc = kcoef[itype][jtype] * delta - gamma[itype][jtype] * vn;
-        fxij = rmass[i] * acc * nx;
-        fyij = rmass[i] * acc * ny;
-        fxji = -rmass[j] * acc * nx;
-        fyji = -rmass[j] * acc * ny;
-      }
-      fxi += fxij;
-      fyi += fyij;
+      const double delta = c->radsum - r;
+      const double vn = (vxi - v[j].x) * nx + (vyi - v[j].y) * ny;
+      const double fn_i = c->ks * delta - c->kd * vn;
+      const double fn_j = c->ks_j * delta - c->kd_j * vn;
+      fxi += fn_i * nx;
+      fyi += fn_i * ny;
       if (newton_pair || j < nlocal) {
-        f[j][0] += fxji;
-        f[j][1] += fyji;
+        f[j].x -= fn_j * nx;
+        f[j].y -= fn_j * ny;
       }
-      if (evflag) ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, fxij, fyij, 0.0, dx, dy, 0.0);
+      if (evflag)
+        ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, fn_i * nx, fn_i * ny, 0.0, dx, dy, 0.0);
     }
-    f[i][0] += fxi;
-    f[i][1] += fyi;
+    f[i].x += fxi;
+    f[i].y += fyi;
   }
 }
 

@@ -27,6 +27,8 @@
 
 #include <vector>
 
+#include "lmptype.h"
+
 namespace LAMMPS_NS {
 
 class PairSaltationContact : public Pair {
@@ -53,6 +55,16 @@ class PairSaltationContact : public Pair {
   double maxrad = 0.0, minmass = 0.0, maxmass = 0.0, dt = 0.0;
   void allocate();
   int ntable = 0;  // ntypes + 1
+
+  // Coefficients of every pair of the neighbour list, in its order, rebuilt whenever the
+  // list is (sizes, masses and types do not change between builds): the force along the
+  // normal is ks delta - kd v_n on i and ks_j delta - kd_j v_n (opposite) on j.
+  struct PairCoef {
+    double radsum, cutsq, ks, kd, ks_j, kd_j;
+  };
+  std::vector<PairCoef> coef;
+  bigint coef_ncalls = -1;
+  void build_coefficients();
   Saltation::DampingTable &table(int i, int j) { return tables[i * ntable + j]; }
 };
 

@@ -1,0 +1,187 @@
+"""The project's LAMMPS plugin (plugins/contact/) against LAMMPS's pair granular, the
+discrete restitution correction, and the letter's contact law.
+
+Tolerances:
+* forces: the plugin computes the same linear spring-dashpot as pair granular
+  (``hooke`` with ``damping coeff_restitution``) in a different order of operations:
+  equal to 1e-10 relative (measured 1e-15 .. 1e-13);
+* restitution with the correction: averaged over 32 contact phases within 1 % of the
+  parameter for every size pair and the floor (the correction makes the 64-phase mean
+  exact; the 32-phase sample of one LAMMPS run differs from it by up to 0.6 %, measured);
+  without the correction the floor misses by 10-30 % at these steps.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from saltation import checks, datafile, parameters, physics
+from saltation.lammps_driver import new_lammps, run_template
+from saltation.simulation import check_run, run
+from saltation.system import mobile_views, system_variables
+
+D = 2.0e-4
+SIZE_PAIRS = [(0.7, 0.7), (1.0, 1.0), (0.7, 1.3), (1.3, 1.3)]
+
+
+def pair_forces(data_file, backend, p_over=None, velocities=False):
+    """Contact forces (N) on the mobile grains of a data file, sorted by id: ``run 0``
+    with only the contacts acting (no gravity, no wind)."""
+    p = parameters.resolve({"pair_backend": backend, "restitution_correction": False,
+                            **(p_over or {})})
+    lmp = new_lammps()
+    try:
+        run_template(lmp, "bed.lmp", system_variables(p, str(data_file)))
+        if backend == "granular":  # the plugin's integrator has gravity in its kick
+            lmp.command("unfix gravity")
+        if velocities:  # the same random velocities in both instances: dashpots active
+            lmp.command("velocity mobile create 2.0e14 4928459 dist gaussian mom no rot no")
+        lmp.command("run 0")
+        a = mobile_views(lmp)
+        mob = np.flatnonzero(a["type"] == datafile.MOBILE)
+        order = mob[np.argsort(a["id"][mob])]
+        f = lmp.numpy.extract_atom("f")[: len(a["id"])][order, :2].copy()
+        v = a["v"][order, :2].copy()
+    finally:
+        lmp.close()
+    return f, v
+
+
+@pytest.fixture(scope="module")
+def saltating_state(bed_file, tmp_path_factory):
+    """The bed after 0.15 s at theta = 0.1 (released grains hit it and splash)."""
+    d = tmp_path_factory.mktemp("saltating")
+    state = d / "state.data"
+    spec = check_run(bed_file, "plain", 0.15, 1, d / "r.h5", theta=0.1,
+                     overrides={"stop_when_settled": False}, dump=False, final_state=state)
+    run(spec, quiet=True)
+    return state
+
+
+@pytest.mark.parametrize("state, moving", [("bed", False), ("bed", True), ("saltating", False)])
+def test_forces_equal_pair_granular(bed_file, saltating_state, state, moving):
+    path = bed_file if state == "bed" else saltating_state
+    fg, vg = pair_forces(path, "granular", velocities=moving)
+    fp, vp = pair_forces(path, "plugin", velocities=moving)
+    np.testing.assert_array_equal(vg, vp)  # the same state in both
+    scale = np.abs(fg).max()
+    assert scale > 0
+    # per grain, relative to that grain's force (floored at 1e-6 of the largest, where the
+    # contact forces on a grain cancel to rounding)
+    rel = np.abs(fp - fg).max(axis=1) / np.maximum(np.abs(fg).max(axis=1), 1e-6 * scale)
+    assert rel.max() < 1e-10
+    if moving:  # the dashpots carry a good share of the force: damping is compared too
+        fs, _ = pair_forces(path, "plugin", velocities=False)
+        assert np.abs(fp - fs).max() > 0.1 * scale
+
+
+@pytest.mark.parametrize("kind, d1, d2", [("pair", *s) for s in SIZE_PAIRS]
+                         + [("floor", 0.7, 1.0), ("floor", 1.3, 1.0), ("wall", 0.7, None)])
+def test_restitution_corrected_for_the_step(tmp_path, kind, d1, d2):
+    p = parameters.resolve({"gravity": 0.0})  # the default dt_fraction
+    e_target = p["restitution"] if kind == "pair" else p["restitution_wall"]
+    e = checks.restitution_over_phases(tmp_path, p, kind, d1 * D, d2 * D if d2 else None)
+    assert e.mean() == pytest.approx(e_target, rel=0.01)
+    if kind != "pair" and d1 == 0.7:  # the shortest floor contact: uncorrected it misses
+        q = dict(p, restitution_correction=False)
+        e_raw = checks.restitution_over_phases(tmp_path, q, kind, d1 * D, d2 * D if d2 else None)
+        assert abs(e_raw.mean() / e_target - 1) > 0.05
+
+
+def test_the_correction_does_not_change_the_spring(tmp_path):
+    """At a step so small that the discrete dashpot is exact, the corrected and the plain
+    plugin agree with the closed form, and with each other to 0.3 %."""
+    p = parameters.resolve({"gravity": 0.0, "dt_fraction": 0.005})
+    es = [checks.restitution_over_phases(tmp_path, dict(p, restitution_correction=c), "pair",
+                                         0.7 * D, 1.3 * D, n=8).mean() for c in (True, False)]
+    assert es[0] == pytest.approx(p["restitution"], rel=0.005)
+    assert es[0] == pytest.approx(es[1], rel=0.003)
+
+
+# --- the letter's law -------------------------------------------------------------------
+
+LETTER = {"contact_model": "letter", "gravity": 0.0}
+
+
+@pytest.mark.parametrize("d1, d2", SIZE_PAIRS)
+def test_letter_law_same_duration_and_restitution_for_every_pair(tmp_path, d1, d2):
+    p = parameters.resolve(dict(LETTER, dt_fraction=0.01, restitution_correction=False))
+    v = 1.0
+    x1, x2 = 5 * D, 5 * D + (d1 + d2) * D / 2 + 1e-7
+    e, tc, vel = checks.collide(tmp_path, [(d1 * D, x1, 30 * D, v / 2, 0),
+                                           (d2 * D, x2, 30 * D, -v / 2, 0)], [1, 1], v, 0, p)
+    # every pair: omega_0^2 = 2k, the duration is contact_time whatever the sizes (to the
+    # two steps the contact detection resolves: 2 %), e within 3 % at 100 steps per contact
+    assert tc == pytest.approx(p["contact_time"], rel=0.02)
+    assert e == pytest.approx(p["restitution"], rel=0.03)
+    # equal and opposite accelerations: both velocities change by (1 + e) v / 2, so the
+    # pair's momentum changes by (m2 - m1)(1 + e) v / 2 (zero only for equal grains)
+    m1, m2 = (float(physics.sphere_mass(d * D, p["grain_density"])) for d in (d1, d2))
+    dv1, dv2 = vel[0, 0] - v / 2, vel[1, 0] + v / 2
+    assert dv1 == pytest.approx(-(1 + e) * v / 2, rel=1e-9)
+    assert dv2 == pytest.approx((1 + e) * v / 2, rel=1e-9)
+    dp = m1 * dv1 + m2 * dv2
+    assert dp == pytest.approx((m2 - m1) * (1 + e) * v / 2, rel=1e-9, abs=1e-12 * m1 * v)
+    if d1 != d2:
+        assert abs(dp) > 0.1 * m1 * v  # not conserved: a real difference
+
+
+@pytest.mark.parametrize("kind, d1, d2", [("pair", 0.7, 1.3), ("pair", 1.0, 1.0),
+                                          ("floor", 0.7, 1.0), ("wall", 1.3, None)])
+def test_letter_law_restitution_corrected(tmp_path, kind, d1, d2):
+    p = parameters.resolve(LETTER)
+    e_target = p["restitution"] if kind == "pair" else p["restitution_wall"]
+    e = checks.restitution_over_phases(tmp_path, p, kind, d1 * D, d2 * D if d2 else None)
+    assert e.mean() == pytest.approx(e_target, rel=0.01)
+
+
+def test_letter_law_floor_contact_like_an_immobile_grain(tmp_path):
+    """A grain on a frozen floor grain: omega_0^2 = k, so the contact lasts
+    pi / (sqrt(k) sqrt(1 - zeta_w^2)), longer than a grain pair's."""
+    p = parameters.resolve(dict(LETTER, dt_fraction=0.01, restitution_correction=False))
+    cc = physics.contact_coefficients(p)
+    d1, d2 = 0.8 * D, 1.2 * D
+    e, tc, _ = checks.collide(tmp_path, [(d1, 5 * D, d2 / 2 + (d1 + d2) / 2 + 1e-7, 0, -1.0),
+                                         (d2, 5 * D, d2 / 2, 0, 0)], [1, 2], 1.0, 1, p)
+    zw = physics.damping_ratio(p["restitution_wall"])
+    assert tc == pytest.approx(math.pi / (math.sqrt(cc.kn) * math.sqrt(1 - zw**2)), rel=0.02)
+    assert e == pytest.approx(p["restitution_wall"], rel=0.03)
+
+
+def test_letter_law_time_step_follows_one_duration():
+    p = parameters.resolve({"contact_model": "letter"})
+    cc = physics.contact_coefficients(p)
+    assert cc.t_c_shortest == pytest.approx(p["contact_time"], rel=1e-12)
+    assert cc.dt == pytest.approx(p["dt_fraction"] * p["contact_time"], rel=1e-12)
+    normal = physics.contact_coefficients(parameters.resolve({}))
+    assert cc.dt > 1.5 * normal.dt  # the normal law's dt follows the 0.7 D pair
+
+
+def test_letter_law_needs_the_plugin():
+    with pytest.raises(parameters.ConfigError, match="pair_backend=plugin"):
+        parameters.resolve({"contact_model": "letter", "pair_backend": "granular"})
+
+
+def test_same_flux_series_with_both_backends_until_chaos(saltating_state, tmp_path):
+    """0.05 s from the same saltating state, restitution uncorrected (the same physics):
+    the flux series agree to rounding at first; rounding differences (1e-16) then grow by
+    about 1e3 per millisecond (measured: 1e-12 after 3.3 ms, 1e-6 after 8.9 ms, 1 %
+    after 27 ms from the theta = 0.1 state), as chaos makes any two trajectories part."""
+    import h5py
+
+    q = {}
+    for backend in ("granular", "plugin"):
+        spec = check_run(saltating_state, "plain", 0.05, 1, tmp_path / f"{backend}.h5",
+                         theta=0.1, overrides={"pair_backend": backend, "flux_interval": 1e-4,
+                                               "restitution_correction": False},
+                         dump=False, release=False)
+        run(spec, quiet=True)
+        with h5py.File(spec.out) as h5:
+            t, q[backend] = h5["flux/time"][:], h5["flux/q"][:]
+    rel = np.abs(q["plugin"] - q["granular"]) / np.abs(q["granular"])
+    early = t <= 2e-3
+    assert early.sum() >= 15
+    assert rel[early].max() < 1e-9
+    assert rel.max() > 1e-6  # they do part: the comparison above is not trivially equal
