@@ -1,6 +1,6 @@
 """Figures of a study (PNG and PDF side by side), written atomically.
 
-The numbering follows MODEL.md section 9:
+The numbering follows docs/model.md (figures):
   1 snapshot, 2 flux against time, 3 onset (a: flux fit, b: branches, c: settle
   times), 4 momentum transfer and concentration, 5 wind profiles and the Bagnold
   focus, 6 wind with and without feedback at a strong wind.

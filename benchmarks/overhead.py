@@ -1,86 +1,85 @@
-"""Coupling overhead and throughput on a saltating state (issue 4, items 2 and 3).
+"""Throughput and coupling overhead at the onset and in strong saltation (issue 10, item 6).
 
-Several LAMMPS instances in one process start from the same saltating state
-(theta = 0.1 after 0.4 s). In each round every instance runs one block of steps,
-in a new random order, so machine noise hits every variant alike. A variant's ratio
-in a round is its time per step over bare LAMMPS's (no wind fix, same state and time
-step) in the same round; the table gives the median ratio over the rounds with a 95 %
-confidence interval of that median (order statistics), the median wall time per step
-and the physical seconds simulated per wall second.
+Two saltating states of seed 1: theta = 0.01 after 1 s from rest (a resting bed full of
+contacts with a few grains in flight, where the onset study spends its time) and
+theta = 0.1 after 0.4 s (strong saltation). On each, several LAMMPS instances in one
+process continue the same state at its theta. In each round every instance runs one
+block of steps, in a new random order, so machine noise hits every variant alike.
 
-A second, noise-free measure of the same thing: inside the default instance, the
-share of the wall time spent in the wind-fix callback (timed around it), and the
-ratio that share implies, 1 / (1 - share). It leaves out the call from LAMMPS into
-Python (measured separately, "empty callback every step") and the cost of the grains
-moving differently with wind than without (more of them in flight and colliding).
+* throughput: physical seconds simulated per wall second (median over rounds), and its
+  ratio to pair granular at the old defaults (dt_fraction 0.05, skin 0.5 D, no
+  restitution correction) in the same round, with the 95 % interval of the median;
+* the wind fix's overhead: time per step of the coupled run over the same instance
+  without the fix (its grains then move without wind, slightly differently), and,
+  noise-free, the share of the run spent inside the callback (timed around it), which
+  alone makes a ratio 1 / (1 - share);
+* where a step goes: LAMMPS's own timer (Pair, Neigh, Comm, Modify, Other) over a
+  final block of each instance.
 
-    python benchmarks/overhead.py [--rounds 40] [--steps 1000]
+    python benchmarks/overhead.py [--rounds 30] [--steps 2000] [--seed 1]
 """
 from __future__ import annotations
 
 import argparse
 import math
 import random
+import re
 import time
 
 import numpy as np
 from common import DOCS, Timer, median, saltating_state, table, write_doc
 
-from saltation import parameters, physics
+from saltation import physics
 from saltation.simulation import check_run, open_system
 
+OLD = {"pair_backend": "granular", "dt_fraction": 0.05, "neighbor_skin": 0.5,
+       "restitution_correction": False}
 VARIANTS = {
-    # name: (parameter overrides, wind fix on, overlap check on, scene, dump every (s))
-    "bare LAMMPS": ({}, False, True, "plain", 0),
-    "wind fix (defaults)": ({}, True, True, "plain", 0),
-    "wind fix, no overlap check": ({}, True, False, "plain", 0),
-    "wind fix, overlap check every 40 steps": ({"overlap_check_interval": 40}, True, True,
-                                               "plain", 0),
-    "wind fix, callback every 10 steps": ({"callback_interval": 10}, True, True, "plain", 0),
-    "wind fix, callback every step": ({"callback_interval": 1}, True, True, "plain", 0),
-    "empty callback every step": ({"callback_interval": 1}, True, True, "empty", 0),
-    "wind fix, lift scene (lift on)": ({}, True, True, "lift", 0),
-    "wind fix, dump every 1 ms": ({}, True, True, "plain", 1e-3),
-    "bare LAMMPS, skin 1 D": ({"neighbor_skin": 1.0}, False, True, "plain", 0),
-    "bare LAMMPS, skin 2 D": ({"neighbor_skin": 2.0}, False, True, "plain", 0),
+    # name: (parameter overrides, wind fix on, scene)
+    "pair granular, old defaults, wind fix": (OLD, True, "plain"),
+    "pair granular, old defaults, no wind fix": (OLD, False, "plain"),
+    "plugin, new defaults, wind fix": ({}, True, "plain"),
+    "plugin, new defaults, no wind fix": ({}, False, "plain"),
+    "plugin, new defaults, callback every 10 steps": ({"callback_interval": 10}, True, "plain"),
+    "plugin, new defaults, lift scene": ({}, True, "lift"),
+    "plugin, letter law, wind fix": ({"contact_model": "letter"}, True, "plain"),
+    "pair granular, new defaults, wind fix": ({"pair_backend": "granular"}, True, "plain"),
 }
+STATES = {0.01: 1.0, 0.1: 0.4}  # theta: seconds of saltation from rest before the state
+REFERENCE = "pair granular, old defaults, wind fix"
 
 
 class TimedCallback:
     """Wraps a WindFix's callback and adds up the wall time spent in it."""
 
-    def __init__(self, fix, empty=False):
+    def __init__(self, fix):
         self.fix = fix  # keeps the fix alive with its instance
-        self.inner = None if empty else fix.callback
+        self.inner = fix.callback
         self.s = 0.0
         self.calls = 0
 
     def __call__(self, *args):
         t0 = time.perf_counter()
-        if self.inner is not None:
-            self.inner(*args)
+        self.inner(*args)
         self.s += time.perf_counter() - t0
         self.calls += 1
 
 
-def instance(state, overrides, with_fix, overlap, scene, dump_s):
-    spec = check_run(state, "plain" if scene == "empty" else scene, 1.0, 1,
-                     state.with_name("overhead.h5"), theta=0.1, overrides=overrides,
-                     dump=False, release=False)
+def instance(state, theta, name, overrides, with_fix, scene):
+    tag = re.sub(r"\W+", "_", name)
+    spec = check_run(state, scene, 1.0, 1, state.with_name(f"overhead_{theta}_{tag}.h5"),
+                     theta=theta, overrides=overrides, dump=False, release=False)
     dt = physics.contact_coefficients(spec.p).dt
-    dump_every = int(round(dump_s / dt)) if dump_s else 0
-    lmp, fix = open_system(spec, flux_every=10**9, dump_every=dump_every,
-                           dump_file=state.with_name("overhead.dump"))
-    fix.overlap_check = overlap
+    lmp, fix = open_system(spec, flux_every=10**9)
     timer = None
     if not with_fix:
         lmp.command("unfix wind")
     else:
-        timer = fix.callback = TimedCallback(fix, empty=scene == "empty")
+        timer = fix.callback = TimedCallback(fix)
     lmp.command("run 200 pre yes post no")  # set-up and neighbour lists, not timed
     if timer is not None:
         timer.s, timer.calls = 0.0, 0
-    return lmp, timer, dt
+    return {"lmp": lmp, "timer": timer, "dt": dt, "log": spec.out.with_suffix(".lammps.log")}
 
 
 def median_ci(xs, z=1.96):
@@ -93,21 +92,32 @@ def median_ci(xs, z=1.96):
     return median(xs), xs[lo], xs[hi]
 
 
-def plot(names, cis, out):
+def breakdown(inst, steps):
+    """us per step of LAMMPS's timer sections over one more block (post yes)."""
+    inst["lmp"].command(f"run {steps} pre no post yes")
+    log = inst["log"].read_text().split("Loop time")[-1]
+    out = {k: float(v) / steps * 1e6 for k, v in
+           re.findall(r"^(Pair|Neigh|Comm|Modify|Output)\s+\|\s+\S+\s+\|\s+(\S+)", log, re.M)}
+    out["total"] = float(re.search(r"of (\S+) on", log).group(1)) / steps * 1e6
+    out["builds"] = int(re.search(r"Neighbor list builds = (\d+)", log).group(1))
+    return out
+
+
+def plot(rows, out):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(7, 0.35 * len(names) + 1.2))
-    y = np.arange(len(names))[::-1]
-    m = np.array([c[0] for c in cis])
-    err = np.array([[c[0] - c[1] for c in cis], [c[2] - c[0] for c in cis]])
-    ax.errorbar(m, y, xerr=err, fmt="o", ms=4, capsize=3)
+    fig, ax = plt.subplots(figsize=(8, 0.32 * len(rows) + 1.4))
+    y = np.arange(len(rows))[::-1]
+    for k, (label, theta, ci) in enumerate(rows):
+        ax.errorbar(ci[0], y[k], xerr=[[ci[0] - ci[1]], [ci[2] - ci[0]]], fmt="o", ms=4,
+                    capsize=3, color="C0" if theta == 0.01 else "C1")
+    ax.set_yticks(y, [f"theta {t}: {n}" for n, t, _ in rows], fontsize=7)
     ax.axvline(1.0, color="0.5", lw=0.8)
-    ax.axvline(1.10, color="C3", lw=0.8, ls="--", label="target 1.10")
-    ax.set_yticks(y, names, fontsize=8)
-    ax.set_xlabel("wall time per step / bare LAMMPS (median over rounds, 95 % CI)")
-    ax.legend(fontsize=8)
+    ax.set_xscale("log")
+    ax.set_xlabel("physical s per wall s / pair granular at the old defaults with the wind fix"
+                  " (median over rounds, 95 % CI)")
     fig.tight_layout()
     fig.savefig(out, dpi=130)
     plt.close(fig)
@@ -115,57 +125,72 @@ def plot(names, cis, out):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--rounds", type=int, default=40)
-    ap.add_argument("--steps", type=int, default=1000)
+    ap.add_argument("--rounds", type=int, default=30)
+    ap.add_argument("--steps", type=int, default=2000)
     ap.add_argument("--seed", type=int, default=1, help="seed of the order of the instances")
     args = ap.parse_args()
-    state = saltating_state()
-    runs = {name: instance(state, *v) for name, v in VARIANTS.items()}
-    times = {name: [] for name in runs}
+    runs = {}
+    for theta, dur in STATES.items():
+        state = saltating_state(theta=theta, duration=dur)
+        for name, (ov, with_fix, scene) in VARIANTS.items():
+            runs[(theta, name)] = instance(state, theta, name, ov, with_fix, scene)
+    per_step = {k: [] for k in runs}
     order = list(runs)
     rng = random.Random(args.seed)
     for r in range(args.rounds):
         rng.shuffle(order)
-        for name in order:
+        for k in order:
             with Timer() as t:
-                runs[name][0].command(f"run {args.steps} pre no post no")
-            times[name].append(t.s / args.steps)
-        if (r + 1) % 10 == 0 or r + 1 == args.rounds:
+                runs[k]["lmp"].command(f"run {args.steps} pre no post no")
+            per_step[k].append(t.s / args.steps)
+        if (r + 1) % 5 == 0 or r + 1 == args.rounds:
             print(f"round {r + 1}/{args.rounds}", flush=True)
-    bare = times["bare LAMMPS"]
-    rows, cis = [], []
-    for name, (lmp, _, dt) in runs.items():
-        ratios = [a / b for a, b in zip(times[name], bare)]
-        ci = median_ci(ratios)
-        cis.append(ci)
-        m = median(times[name])
-        rows.append([name, f"{m * 1e6:.1f}", f"{ci[0]:.3f}", f"{ci[1]:.3f} - {ci[2]:.3f}",
-                     f"{dt / m:.4f}"])
-    body = table(["variant", "us/step (median)", "ratio to bare (median)", "95 % CI of ratio",
-                  "physical s per wall s"], rows)
-    plot(list(runs), cis, DOCS / "overhead.png")
-
-    # the noise-free measure: the callback's share of the default instance's run time
-    lmp, timer, dt = runs["wind fix (defaults)"]
-    total = sum(times["wind fix (defaults)"]) * args.steps
-    share = timer.s / total
-    _, empty, _ = runs["empty callback every step"]
-    entry = (median(times["empty callback every step"]) - median(times["bare LAMMPS"])
-             - empty.s / (args.rounds * args.steps))
-    n_cb = parameters.resolve({})["callback_interval"]
-    body += (f"\n\n{args.rounds} rounds of {args.steps} steps, instances in a new random order "
-             f"each round; state: theta = 0.1 after 0.4 s of saltation, 500 mobile + floor "
-             f"grains, dt = {dt * 1e6:.3f} us.\n\n"
-             f"Inside the default instance: {timer.calls} callbacks took {timer.s * 1e3:.1f} ms "
-             f"of {total * 1e3:.0f} ms, {1e6 * timer.s / timer.calls:.1f} us per callback, a share "
-             f"of {100 * share:.1f} %, which alone makes a ratio of {1 / (1 - share):.3f}. The call "
-             f"from LAMMPS into Python (an empty callback every step, whose zero forces leave "
-             f"the grains moving as in bare LAMMPS) costs about {entry * 1e6:.1f} us, "
-             f"{entry * 1e6 / n_cb:.2f} us per step at one callback every {n_cb} steps.\n\n"
-             "![ratios](overhead.png)\n")
-    for lmp, _, _ in runs.values():
-        lmp.close()
-    write_doc("overhead", "Coupling overhead and throughput",
+    body, plot_rows = "", []
+    for theta in STATES:
+        rows = []
+        ref = per_step[(theta, REFERENCE)]
+        ref_dt = runs[(theta, REFERENCE)]["dt"]
+        for name, (ov, with_fix, _) in VARIANTS.items():
+            inst = runs[(theta, name)]
+            ts = per_step[(theta, name)]
+            speed = [inst["dt"] / t for t in ts]
+            ratio = median_ci([inst["dt"] / t / (ref_dt / tr) for t, tr in zip(ts, ref)])
+            plot_rows.append((name, theta, ratio))
+            bare = name.replace("wind fix", "no wind fix")
+            over = ""
+            if with_fix and (theta, bare) in runs and bare != name:
+                o = median_ci([a / b for a, b in zip(ts, per_step[(theta, bare)])])
+                share = inst["timer"].s / (sum(ts) * args.steps)
+                over = (f"{o[0]:.3f} ({o[1]:.3f} - {o[2]:.3f}); in callback {100 * share:.1f} %"
+                        f" = {1 / (1 - share):.3f}")
+            rows.append([name, f"{inst['dt'] * 1e6:.2f}", f"{median(ts) * 1e6:.1f}",
+                         f"{median(speed):.4f}", f"{ratio[0]:.2f} ({ratio[1]:.2f} - {ratio[2]:.2f})",
+                         over])
+        body += (f"## theta = {theta} (state: {STATES[theta]} s from rest)\n\n" + table(
+            ["variant", "dt (us)", "us/step (median)", "physical s per wall s (median)",
+             "throughput / pair granular at the old defaults (95 % CI)",
+             "wind fix: time per step / without it (95 % CI); share in the callback"], rows)
+            + "\n\n")
+        secs = []
+        for name in VARIANTS:
+            b = breakdown(runs[(theta, name)], args.steps)
+            secs.append([name] + [f"{b.get(k, 0.0):.1f}" for k in
+                                  ("total", "Pair", "Neigh", "Comm", "Modify")]
+                        + [f"{b['total'] - sum(b.get(k, 0.0) for k in ('Pair', 'Neigh', 'Comm', 'Modify', 'Output')):.1f}",
+                           f"{args.steps / max(b['builds'], 1):.0f}"])
+        body += (f"Where a step goes at theta = {theta} (LAMMPS's timer, us per step, one block "
+                 f"of {args.steps} steps; Modify includes the wind callback):\n\n"
+                 + table(["variant", "total", "Pair", "Neigh", "Comm", "Modify", "Other",
+                          "steps per list build"], secs) + "\n\n")
+    plot(plot_rows, DOCS / "overhead.png")
+    for inst in runs.values():
+        inst["lmp"].close()
+    body += (f"{args.rounds} rounds of {args.steps} steps, instances in a new random order each "
+             "round, one core; 500 mobile + floor grains. 'Old defaults': the defaults before "
+             "issue 10 (pair granular, dt_fraction 0.05, skin 0.5 D). 'No wind fix' instances "
+             "run the same state without wind, so their grains move a little differently.\n\n"
+             "![throughput ratios](overhead.png)\n")
+    write_doc("overhead", "Throughput and coupling overhead",
               f"python benchmarks/overhead.py --rounds {args.rounds} --steps {args.steps} "
               f"--seed {args.seed}", body)
 

@@ -1,4 +1,4 @@
-# The full study of MODEL.md section 9, meant for a cluster:
+# The full study of docs/model.md (figures), meant for a cluster:
 #   snakemake --configfile config/paper.yaml --workflow-profile workflow/profiles/slurm
 # A fine theta grid across the onset, the three scenes, 60 seeds per point (as the
 # letter) for the settle times, continuation runs stepping theta down.

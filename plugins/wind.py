@@ -1,4 +1,4 @@
-"""Fluid forces on grains and the wind profile with grain feedback (MODEL.md 4 and 5).
+"""Fluid forces on grains and the wind profile with grain feedback (docs/model.md: fluid forces, wind).
 
 Pure, compiled (numba) functions on numpy arrays; no LAMMPS here. The callback
 that connects them to LAMMPS is ``wind_fix.py``. SI units throughout.

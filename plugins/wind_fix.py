@@ -13,7 +13,7 @@ profile:
     u_tau(slab k) = u* sqrt(1 - tau(y_k) / (rho_a u*^2))   (0 where negative)
 
 and the log law is integrated exactly slab by slab from the grain surface h_g
-(MODEL.md 5). With no grain moving, tau = 0 and the profile is the log law.
+(docs/model.md (wind)). With no grain moving, tau = 0 and the profile is the log law.
 
 Bed level h0 (``bed_rule``):
   * ``grain``:  h0 = h_g, the height where the solid fraction (smoothed over one

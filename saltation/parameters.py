@@ -123,7 +123,7 @@ PARAMETERS: tuple[Parameter, ...] = (
     _P("restitution_wall", 0.12, "1", "normal restitution grain-floor grain and grain-bottom wall",
        "letter: gamma_w = 0.8 with the same k", positive=True, maximum=0.99),
     _P("contact_time", 3.0e-5, "s", "contact duration of a head-on collision of two mean grains "
-       "(sets the spring stiffness)", "prototype: overlap 0.12 D at theta=0.2 (MODEL.md 8)",
+       "(sets the spring stiffness)", "prototype: overlap 0.12 D at theta=0.2 (docs/model.md (what a run measures))",
        positive=True),
     _P("dt_fraction", 0.15, "1", "time step over the shortest contact duration of any pair",
        "benchmarks/flux_accuracy.py: the saturated flux at theta = 0.1 and 0.02 against the "
@@ -151,7 +151,7 @@ PARAMETERS: tuple[Parameter, ...] = (
        minimum=0.0),
     _P("wind_mode", "feedback", "-", "feedback: the profile feels the grain stress; log: the "
        "undisturbed log law; uniform: u = u* at every height (single-grain checks)",
-       "MODEL.md 5", choices=("feedback", "log", "uniform")),
+       "docs/model.md (wind)", choices=("feedback", "log", "uniform")),
     _P("slab_height", 0.5, "D", "height of the slabs of the wind profile", "choice", positive=True,
        maximum=5.0),
     _P("bed_rule", "letter", "-", "letter: h0 where the computed wind first exceeds "
@@ -159,7 +159,7 @@ PARAMETERS: tuple[Parameter, ...] = (
     _P("bed_wind_threshold", 0.1, "u*", "wind speed that marks the bed level (bed_rule=letter)",
        "letter", minimum=0.0, maximum=1.0),
     # --- scenes -----------------------------------------------------------
-    _P("n_released", 10, "1", "grains released from rest above the bed at wind-on", "MODEL.md 6",
+    _P("n_released", 10, "1", "grains released from rest above the bed at wind-on", "docs/model.md (scenes)",
        minimum=0),
     _P("release_height_min", 5.0, "D", "lowest release height above the bed surface", "choice",
        positive=True),
@@ -189,7 +189,7 @@ PARAMETERS: tuple[Parameter, ...] = (
        minimum=1),
     _P("overlap_abort", 0.5, "d", "abort when an overlap exceeds this fraction of the pair's "
        "mean diameter", "choice: far above the 0.12 D of strong wind", positive=True, maximum=1.0),
-    _P("stop_when_settled", True, "-", "stop the run once transport has died", "MODEL.md 8"),
+    _P("stop_when_settled", True, "-", "stop the run once transport has died", "docs/model.md (what a run measures)"),
     _P("settle_flux_threshold", 1.0e-4, "q~", "flux below which transport counts as stopped",
        "about one grain at 0.1 m/s", positive=True),
     _P("settle_speed", 0.05, "m/s", "no grain may move faster than this for transport to count "

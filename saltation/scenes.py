@@ -1,4 +1,4 @@
-"""How transport is started and sustained (MODEL.md 6): released grains and bed perturbations.
+"""How transport is started and sustained (docs/model.md (scenes)): released grains and bed perturbations.
 
 Pure functions on position arrays; the run driver applies their results to LAMMPS.
 """

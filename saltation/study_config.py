@@ -50,7 +50,7 @@ def schema() -> dict:
                                "log law)",
                 "properties": {
                     "u_star": {"type": "number", "exclusiveMinimum": 0, "default": 1.4,
-                               "description": "shear velocity (m/s); MODEL.md 9: 1.4 m/s"},
+                               "description": "shear velocity (m/s); docs/model.md (figures): 1.4 m/s"},
                     "duration": {"type": "number", "exclusiveMinimum": 0, "default": 0.5},
                 }},
             "report": {"type": "boolean", "default": True,

@@ -16,7 +16,7 @@ def test_damping_ratio_inverts_restitution(e):
 
 
 def test_letter_damping_ratio_gives_e_037():
-    # MODEL.md 3: gamma/sqrt(2k) = 0.3 reads as a damping ratio 0.3 -> e = 0.37 (two digits)
+    # docs/model.md (contacts): gamma/sqrt(2k) = 0.3 reads as a damping ratio 0.3 -> e = 0.37 (two digits)
     assert physics.restitution_from_damping_ratio(0.3) == pytest.approx(0.37, abs=0.005)
 
 

@@ -38,7 +38,7 @@ def test_the_bed_holds_below_onset(quiet_bed_run):
     mean_vx = q * scale * area / total_mass  # the bed's mean horizontal velocity (m/s)
     # at wind-on the surface grains shift in their pockets (measured peak 1.2e-4 m/s), then
     # the bed is at rest; a sliding bed accelerates all run long and reaches cm/s within
-    # 0.1 s (MODEL.md 3). Bounds: 1e-3 m/s (2 % of sqrt(g D)) throughout, 1e-6 m/s at the end.
+    # 0.1 s (docs/model.md (contacts)). Bounds: 1e-3 m/s (2 % of sqrt(g D)) throughout, 1e-6 m/s at the end.
     assert np.max(np.abs(mean_vx)) < 1e-3
     assert np.max(np.abs(mean_vx[-len(mean_vx) // 3:])) < 1e-6
     # the bed as a whole stays put: a few exposed grains shift by up to a diameter into a

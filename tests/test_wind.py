@@ -126,7 +126,7 @@ def test_grain_surface_of_a_packed_layer():
     phi = np.zeros(150)
     wind.solid_fraction(y, r, y.size, D / 4, width, phi)
     h = wind.grain_surface(phi, D / 4, D)
-    assert abs(h - 3 * D) < D  # MODEL.md 5: within one diameter of the top
+    assert abs(h - 3 * D) < D  # docs/model.md (wind): within one diameter of the top
 
 
 def test_max_overlap_finds_the_worst_pair_across_the_periodic_edge():

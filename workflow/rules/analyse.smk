@@ -1,5 +1,5 @@
 # Per-run analysis (MDAnalysis on the dump, profiles from the HDF5), the study table,
-# the study numbers (onset, fits, Bagnold focus) and figures 1-6 of MODEL.md section 9.
+# the study numbers (onset, fits, Bagnold focus) and figures 1-6 of docs/model.md (figures).
 
 
 rule profile:

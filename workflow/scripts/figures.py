@@ -1,4 +1,4 @@
-"""Figures 1-6 of MODEL.md section 9 (PNG and PDF side by side)."""
+"""Figures 1-6 of docs/model.md ("The figures a study produces"; PNG and PDF side by side)."""
 import sys
 
 sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (set by Snakemake)
@@ -48,7 +48,7 @@ if "fig4_momentum_transfer" in out.keys():
     figures.wind_focus(above or plain, study.get("focus", {}), out.fig5_wind_focus, D)
 if "fig6_feedback" in out.keys():
     figures.feedback(smk.input.strong[0], out.fig6_feedback, p)
-# figure 7 (not in MODEL.md 9): the flux in physical units beside measured-flux laws
+# figure 7 (beyond the six of docs/model.md): the flux in physical units beside measured-flux laws
 from saltation.analysis.field import comparison_figure
 from saltation.analysis.results import read_summary
 
