@@ -45,8 +45,10 @@ def stable_steps():
         largest = None
         for f in (0.1, 0.2, 0.4, 0.6, 0.8, 1.0, 1.5, 2.0):
             out = WORK / "stability" / f"dt_tc{tc:g}_f{f}.h5"
+            # the integrator's own limit: the restitution correction exists only up to
+            # omega_0 dt = 1.2 (dt_fraction about 0.3) and is off here
             r = continued_run(state, out, f"contact_time={tc}", f"dt_fraction={f}",
-                              "stop_when_settled=false")
+                              "stop_when_settled=false", "restitution_correction=false")
             if r.returncode == 0:
                 with h5py.File(out) as h5:
                     ov = float(h5.attrs["health.max_overlap"])

@@ -38,9 +38,13 @@ def test_the_bed_holds_below_onset(quiet_bed_run):
     mean_vx = q * scale * area / total_mass  # the bed's mean horizontal velocity (m/s)
     # at wind-on the surface grains shift in their pockets (measured peak 1.2e-4 m/s), then
     # the bed is at rest; a sliding bed accelerates all run long and reaches cm/s within
-    # 0.1 s (docs/model.md (contacts)). Bounds: 1e-3 m/s (2 % of sqrt(g D)) throughout, 1e-6 m/s at the end.
+    # 0.1 s (docs/model.md, grains). Bounds: 1e-3 m/s (2 % of sqrt(g D)) throughout; in the
+    # last third 5e-6 m/s for the vibration of the resting contacts (measured 1.5e-6 m/s at
+    # dt_fraction 0.15, changing sign: no drift), and its mean below 1e-6 m/s
     assert np.max(np.abs(mean_vx)) < 1e-3
-    assert np.max(np.abs(mean_vx[-len(mean_vx) // 3:])) < 1e-6
+    late = mean_vx[-len(mean_vx) // 3:]
+    assert np.max(np.abs(late)) < 5e-6
+    assert abs(np.mean(late)) < 1e-6
     # the bed as a whole stays put: a few exposed grains shift by up to a diameter into a
     # neighbouring pocket at wind-on (measured: 8 of 500), the rest not at all; a sliding
     # bed moves every grain
@@ -122,7 +126,9 @@ def test_perturbations_are_applied_and_logged(bed_file, tmp_path):
     run(spec, quiet=True)
     with h5py.File(out) as h5:
         t, n = h5["perturbations/time"][:], h5["perturbations/count"][:]
-    np.testing.assert_allclose(t, [0.02, 0.04], rtol=1e-3)
+    # the period is rounded to a whole number of callback intervals
+    hold = spec.p["callback_interval"] * physics.contact_coefficients(spec.p).dt
+    np.testing.assert_allclose(t, [0.02, 0.04], atol=hold)
     # about 250 columns of one D, each surface grain lifted with probability 0.2: ~50;
     # binomial spread ~6, so 25..80 fails only for a broken selection
     assert np.all((25 < n) & (n < 80))

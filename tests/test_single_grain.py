@@ -1,13 +1,14 @@
 """One grain through the real LAMMPS + wind-fix path against reference solutions.
 
 The reference ODEs are integrated by scipy (DOP853, rtol 1e-11). The wind fix
-computes the fluid force every callback_interval = 20 steps (17.6 us) from the
-half-step velocity and holds it in between. That lag gives an error proportional
-to the hold time: measured in the log-wind flight (docs/benchmarks/accuracy.md),
-2.0 um in y and 5.4e-4 m/s in v_x at 20 steps, 0.11 um and 3e-5 m/s at 1 step. The
-tolerances (1e-3 relative, 1e-3 m/s) sit about twice above that, while a wrong
-coefficient (a factor 2 in the area, a sign, the wrong Reynolds number) misses by
-orders of magnitude. Velocities are read from the dump by MDAnalysis (float32, ~1e-7
+computes the fluid force every callback_interval steps from the half-step velocity
+and holds it in between. That lag gives an error proportional to the hold time:
+measured in the log-wind flight (docs/benchmarks/accuracy.md), 2.0 um in y and
+5.4e-4 m/s in v_x for a hold of 17.6 us, 0.11 um and 3e-5 m/s for 0.9 us. The
+tolerances (1e-3 relative, 1e-3 m/s, for holds up to 17.6 us, and in proportion for
+longer holds: the default 20 steps of 2.6 us hold 53 us) sit about twice above that,
+while a wrong coefficient (a factor 2 in the area, a sign, the wrong Reynolds number)
+misses by orders of magnitude. Velocities are read from the dump by MDAnalysis (float32, ~1e-7
 relative).
 """
 
@@ -91,12 +92,22 @@ def test_acceleration_by_a_uniform_wind(tmp_path):
     assert fr.vx[-1, 0] > 0.4 * u  # it did accelerate substantially
 
 
-def test_flight_through_the_logarithmic_wind(tmp_path):
+def hold_tolerance(spec):
+    """1e-3 for force holds up to 17.6 us, in proportion above (the error is linear)."""
+    hold = spec.p["callback_interval"] * physics.contact_coefficients(spec.p).dt
+    return 1e-3 * max(1.0, hold / 17.6e-6)
+
+
+@pytest.mark.parametrize("callback_interval", [7, 20])
+def test_flight_through_the_logarithmic_wind(tmp_path, callback_interval):
     u_star = 0.5
     y0, vx0, vy0 = 20 * D, 0.0, 0.3  # peaks near 43 D, below the lid at 75 D
     duration = 0.05
     out, spec = single_grain_run(tmp_path, (D, 10 * D, y0, vx0, vy0), duration,
-                                 {"wind_mode": "log"}, u_star=u_star)
+                                 {"wind_mode": "log", "callback_interval": callback_interval,
+                                  "wind_update_interval": 140 * callback_interval},
+                                 u_star=u_star)
+    tol = hold_tolerance(spec)
     with h5py.File(out) as h5:
         origin = h5["wind/h_grain"][:]
     # the grain surface (the floor) barely moves: the flying grain adds a little solid
@@ -106,9 +117,9 @@ def test_flight_through_the_logarithmic_wind(tmp_path):
     fr = frames(out, spec)
     assert fr.y.min() > origin + 5 * D  # stays in the log layer
     sol = flight_reference(P, u_star, origin, (y0, vx0, vy0), duration)(fr.time)
-    np.testing.assert_allclose(fr.y[:, 0], sol[0], rtol=1e-3)
-    np.testing.assert_allclose(fr.vx[:, 0], sol[1], rtol=1e-3, atol=1e-3)
-    np.testing.assert_allclose(fr.vy[:, 0], sol[2], rtol=1e-3, atol=1e-3)
+    np.testing.assert_allclose(fr.y[:, 0], sol[0], rtol=tol)
+    np.testing.assert_allclose(fr.vx[:, 0], sol[1], rtol=tol, atol=tol)
+    np.testing.assert_allclose(fr.vy[:, 0], sol[2], rtol=tol, atol=tol)
     assert fr.vx[-1, 0] > 1.0  # blown downstream
     assert fr.y.max() < 70 * D  # never touched the lid
 
