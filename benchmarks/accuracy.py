@@ -1,10 +1,11 @@
-"""Single-grain and collision errors against the numerical settings (issue 4, item 1).
+"""Single-grain and collision errors against the numerical settings (issues 4 and 10).
 
 * Flight of one grain through the logarithmic wind (u* = 0.5 m/s, 0.05 s, the case of
   tests/test_single_grain.py) against the scipy reference: largest error in height
   (um) and in v_x (m/s) along the trajectory.
-* Head-on collisions (two mean grains, two 0.7 D grains, a 0.7 D grain on the wall)
-  against the closed-form restitution.
+* Head-on collisions (two mean grains, two 0.7 D grains, a 0.7 D grain on a floor grain)
+  against the restitution parameter, over 32 contact phases, with and without the
+  discrete correction, for both contact laws.
 Cost: LAMMPS steps per physical second relative to the defaults (the wall time of a
 saltating system follows it; docs/benchmarks/flux_accuracy.md has measured times).
 
@@ -22,7 +23,7 @@ from common import DOCS, table, write_doc
 
 from saltation import parameters, physics
 from saltation.analysis.dump import read_dump
-from saltation.checks import collide, flight_reference, single_grain_run
+from saltation.checks import flight_reference, restitution_over_phases, single_grain_run
 
 DEFAULTS = parameters.resolve()
 D = DEFAULTS["diameter"]
@@ -45,17 +46,16 @@ def flight_error(overrides):
 
 
 def collision_errors(overrides):
+    """Mean and range over 32 contact phases of the relative restitution error (%) of two
+    mean grains, two 0.7 D grains and a 0.7 D grain on a frozen floor grain."""
     p = parameters.resolve({"gravity": 0.0, **overrides})
+    out = []
     with tempfile.TemporaryDirectory() as tmp:
-        v = 1.0
-        out = []
-        for d in (1.0, 0.7):
-            d *= D
-            e, _, _ = collide(tmp, [(d, 5 * D, 30 * D, v / 2, 0), (d, 5 * D + d + 1e-7, 30 * D,
-                                                               -v / 2, 0)], [1, 1], v, 0, p)
-            out.append(e / p["restitution"] - 1)
-        e, _, _ = collide(tmp, [(0.7 * D, 5 * D, 0.35 * D + 1e-7, 0, -1.0)], [1], 1.0, 1, p)
-        out.append(e / p["restitution_wall"] - 1)
+        for kind, d1, d2, e in (("pair", 1.0, 1.0, p["restitution"]),
+                                ("pair", 0.7, 0.7, p["restitution"]),
+                                ("floor", 0.7, 1.0, p["restitution_wall"])):
+            r = restitution_over_phases(tmp, p, kind, d1 * D, d2 * D) / e - 1
+            out.append((float(r.mean()), float(r.min()), float(r.max())))
     return out
 
 
@@ -76,15 +76,23 @@ def main():
         ey, ev, wall = flight_error(ov)
         flight_rows.append([label, f"{ey * 1e6:.3f}", f"{ey / D:.2e}", f"{ev:.2e}",
                             f"{cost(ov):.2f}"])
-        pts.append(("flight", label, cost(ov), ey / D))
+        pts.append(("flight", label, cost(ov), ey / D, None))
         print(label, ey, ev, flush=True)
-    for f in (0.01, 0.02, 0.05, 0.1):
-        errs = collision_errors({"dt_fraction": f})
-        coll_rows.append([f"{f}", *[f"{100 * x:+.2f}" for x in errs],
-                          f"{cost({'dt_fraction': f}):.2f}"])
-        pts.append(("collision", f"dt_fraction = {f}", cost({"dt_fraction": f}),
-                    max(abs(x) for x in errs)))
-        print(f, errs, flush=True)
+    for model in ("normal", "letter"):
+        for corrected in (True, False):
+            for f in (0.05, 0.1, 0.15, 0.2, 0.25):
+                ov = {"dt_fraction": f, "restitution_correction": corrected,
+                      "contact_model": model}
+                if corrected and physics.largest_omega_dt(parameters.resolve(
+                        dict(ov, restitution_correction=False))) >= parameters.OMEGA_LIMIT:
+                    continue
+                errs = collision_errors(ov)
+                coll_rows.append([model, "yes" if corrected else "no", f"{f}",
+                                  *[f"{100 * m:+.2f} ({100 * lo:+.0f} .. {100 * hi:+.0f})"
+                                    for m, lo, hi in errs], f"{cost(ov):.2f}"])
+                pts.append(("collision", f"{model}, {'corrected' if corrected else 'plain'}",
+                            cost(ov), max(abs(m) for m, _, _ in errs), f))
+                print(model, corrected, f, errs, flush=True)
     body = ("## Flight through the logarithmic wind\n\n" + table(
         ["setting", "max height error (um)", "(in D)", "max v_x error (m/s)",
          "steps per physical s (x defaults)"], flight_rows)
@@ -92,13 +100,17 @@ def main():
         "and held in between: the error grows linearly with that hold time, callback_interval "
         "x dt (dt_fraction and contact_time enter only through dt). Even the largest is a few "
         "hundredths of a diameter after a 0.05 s flight.\n\n"
-        "## Restitution of head-on collisions (relative error, %)\n\n" + table(
-            ["dt_fraction", "1 D + 1 D", "0.7 D + 0.7 D", "0.7 D on the wall",
-             "steps per physical s (x defaults)"], coll_rows)
-        + "\n\nThe dashpot acts on the half-step velocity, and the contact ends on a whole "
-        "step: grain-grain errors grow with dt_fraction (fewer steps per contact); the wall "
-        "(e = 0.12, strongest damping) is the worst case and not monotonic in dt_fraction "
-        "(where the last step of a contact falls)."
+        "## Restitution of head-on collisions (relative error, %)\n\n"
+        "Mean over 32 contact phases (the step at which a contact starts), in brackets the "
+        "range over the phases; `restitution_correction` on and off, both contact laws.\n\n"
+        + table(["contact law", "corrected", "dt_fraction", "1 D + 1 D", "0.7 D + 0.7 D",
+                 "0.7 D on a floor grain", "steps per physical s (x defaults)"], coll_rows)
+        + "\n\nThe dashpot acts on the half-step velocity, and a contact starts and ends "
+        "between steps: uncorrected, the mean restitution falls with dt_fraction, most on the "
+        "floor (e = 0.12, the strongest damping). The correction makes the phase mean exact; "
+        "the spread over phases remains and grows with the step. The letter law's time step "
+        "follows one contact duration (every pair lasts contact_time), so the same "
+        "dt_fraction is a longer step than the normal law's."
         "\n\n![errors against cost](accuracy.png)\n")
     _plot(pts, DOCS / "accuracy.png")
     write_doc("accuracy", "Single-grain and collision errors against the settings",
@@ -111,11 +123,24 @@ def _plot(pts, path):
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    for _, label, c, err, _ in (p for p in pts if p[0] == "flight"):
+        axes[0].plot(c, err, "o")
+        axes[0].annotate(label, (c, err), fontsize=7, xytext=(3, 3), textcoords="offset points")
+    series = {}
+    for _, label, c, err, f in (p for p in pts if p[0] == "collision"):
+        series.setdefault(label, []).append((c, err, f))
+    for label, xs in series.items():
+        c, err, f = zip(*xs)
+        line, = axes[1].plot(c, err, "o-", label=label)
+        for ci, ei, fi in xs:
+            axes[1].annotate(f"{fi:g}", (ci, ei), fontsize=6, xytext=(2, 2),
+                             textcoords="offset points", color=line.get_color())
+    axes[1].legend(fontsize=7, title="contact law, restitution (labels: dt_fraction)",
+                   title_fontsize=7)
+    axes[1].axhline(0.01, color="0.5", lw=0.8, ls="--")
     for ax, kind, ylabel in ((axes[0], "flight", "max height error / D"),
-                             (axes[1], "collision", "max |relative restitution error|")):
-        for _, label, c, err in (p for p in pts if p[0] == kind):
-            ax.plot(c, err, "o")
-            ax.annotate(label, (c, err), fontsize=7, xytext=(3, 3), textcoords="offset points")
+                             (axes[1], "collision", "largest |mean restitution error| "
+                                                    "of the three contacts")):
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel("steps per physical second (relative to the defaults)")
