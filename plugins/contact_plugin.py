@@ -8,6 +8,7 @@ and a run builds it on first use if it is missing or older than its sources.
 """
 from __future__ import annotations
 
+import ctypes
 import importlib.util
 import os
 import shutil
@@ -90,6 +91,11 @@ def library() -> Path:
 def load(lmp) -> None:
     """``plugin load`` the plugin into the LAMMPS instance ``lmp``."""
     path = library()
+    try:  # LAMMPS only warns about a file it cannot open: check it is a plugin first
+        getattr(ctypes.CDLL(str(path)), "lammpsplugin_init")
+    except (OSError, AttributeError) as exc:
+        raise PluginError(f"{path} is not a loadable LAMMPS plugin ({exc}): `make setup` "
+                          f"rebuilds it, {FALLBACK}") from None
     try:
         lmp.command(f"plugin load {path}")
     except Exception as exc:  # noqa: BLE001 - LAMMPS errors arrive as plain exceptions

@@ -185,3 +185,48 @@ def test_same_flux_series_with_both_backends_until_chaos(saltating_state, tmp_pa
     assert early.sum() >= 15
     assert rel[early].max() < 1e-9
     assert rel.max() > 1e-6  # they do part: the comparison above is not trivially equal
+
+
+# --- building and loading -------------------------------------------------------------
+
+
+def test_a_plugin_that_cannot_be_built_says_how_to_go_on(monkeypatch, tmp_path, capsys,
+                                                         bed_file):
+    """No cmake: the set-up's build and a run both fail with one line that names
+    pair_backend=granular, before anything is written; with it the run goes on."""
+    from saltation import cli
+    from saltation.plugins import contact_plugin
+
+    monkeypatch.setattr(contact_plugin, "LIBRARY", tmp_path / "lib" / "missing.so")
+    real_which = contact_plugin.shutil.which
+    monkeypatch.setattr(contact_plugin.shutil, "which",
+                        lambda name: None if name == "cmake" else real_which(name))
+    with pytest.raises(contact_plugin.PluginError) as err:
+        contact_plugin.build()
+    assert "pair_backend=granular" in str(err.value) and "\n" not in str(err.value)
+    out = tmp_path / "r.h5"
+    args = ["run", "--bed", str(bed_file), "--theta", "0.05", "--duration", "0.001",
+            "--seed", "1", "--out", str(out), "--quiet", "--no-dump"]
+    assert cli.main(args) == 2
+    msg = capsys.readouterr().err.strip()
+    assert len(msg.splitlines()) == 1 and "pair_backend=granular" in msg
+    assert not any(tmp_path.glob("r.*"))
+    assert cli.main(args + ["--set", "pair_backend=granular"]) == 0
+    assert out.is_file()
+
+
+def test_a_plugin_of_another_lammps_is_refused_in_one_line(monkeypatch, tmp_path):
+    """A file that is not a LAMMPS plugin: `plugin load` fails, the error says so."""
+    from saltation.plugins import contact_plugin
+
+    fake = tmp_path / "lib" / "saltation_contact.so"
+    fake.parent.mkdir()
+    fake.write_bytes(b"not a shared library")
+    monkeypatch.setattr(contact_plugin, "LIBRARY", fake)
+    monkeypatch.setattr(contact_plugin, "up_to_date", lambda: True)
+    lmp = new_lammps()
+    try:
+        with pytest.raises(contact_plugin.PluginError, match="pair_backend=granular"):
+            contact_plugin.load(lmp)
+    finally:
+        lmp.close()
