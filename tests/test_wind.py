@@ -164,3 +164,152 @@ def test_max_overlap_matches_all_pairs_on_random_discs(rows):
         ov, i, j = wind.max_overlap(x, r, n, width, width / ncx, head, nxt, cidx)
         assert ov == pytest.approx(best, abs=1e-12) and best > 0.1
         assert (head == -1).all()
+
+
+# --- oblique relative velocities and the high-Re branch (a kernel that used
+# |v_rx| + |v_ry|, or only v_rx, for the speed fails these) ------------------------------
+
+VISC = MU / (RHO * D)
+OBLIQUE = (-0.6, 0.8)  # |v_r| = 1 m/s exactly
+
+
+@pytest.mark.parametrize("law", [wind.CHENG, wind.SCHILLER_NAUMANN])
+def test_drag_on_an_oblique_relative_velocity(law):
+    vrx, vry = OBLIQUE
+    re = 1.0 / VISC
+    cd = (((32 / re) ** (2 / 3) + 1) ** 1.5 if law == wind.CHENG
+          else 24 / re * (1 + 0.15 * re**0.687))
+    c = math.pi * D**2 / 8 * RHO * cd * 1.0  # |v_r| = 1
+    fx, fy = wind.drag_force(vrx, vry, D, RHO, VISC, law)
+    assert fx == pytest.approx(-c * vrx, rel=1e-12)
+    assert fy == pytest.approx(-c * vry, rel=1e-12)
+
+
+def test_schiller_naumann_above_re_1000_is_constant_cd():
+    speed = 1500.0 * VISC * 1.2  # Re = 1800
+    fx, _ = wind.drag_force(-speed, 0.0, D, RHO, VISC, wind.SCHILLER_NAUMANN)
+    assert fx == pytest.approx(math.pi * D**2 / 8 * RHO * 0.44 * speed**2, rel=1e-12)
+    # continuity is not claimed by the law; just below, the Re < 1000 formula applies
+    s2 = 999.0 * VISC
+    fx2, _ = wind.drag_force(-s2, 0.0, D, RHO, VISC, wind.SCHILLER_NAUMANN)
+    cd = 24 / 999.0 * (1 + 0.15 * 999.0**0.687)
+    assert fx2 == pytest.approx(math.pi * D**2 / 8 * RHO * cd * s2**2, rel=1e-12)
+
+
+def test_lift_on_an_oblique_relative_velocity():
+    vrx, vry = OBLIQUE
+    u, dudy = 3.0, 500.0
+    vx = u + vrx
+    fl = wind.lift_force(vrx, vry, u, dudy, vx, D, RHO, VISC, wind.CHENG, 0.425)
+    re = 1.0 / VISC  # from |v_r| = 1, not from v_rx alone
+    cd = ((32 / re) ** (2 / 3) + 1) ** 1.5
+    assert fl == pytest.approx(math.pi * D**3 / 4 * RHO * 0.425 * cd * (u - vx) * dudy, rel=1e-12)
+
+
+def test_threshold_height_of_a_clipped_feedback_profile():
+    """Grain stress above rho u*^2 in the lowest slabs: the wind stays zero there, and h0
+    is where it first reaches 0.1 u*, with the wind just below it still slower."""
+    u_star, dy, n = 0.5, D / 2, 150
+    origin = 3.0 * D
+    edges = np.arange(n) * dy
+    tau = RHO * u_star**2 * np.where(edges < origin + 2 * D, 1.2,
+                                     0.9 * np.exp(-(edges - origin - 2 * D) / (3 * D)))
+    ut, ub, yl, clipped = _profile(tau, origin, u_star, dy, n)
+    assert clipped >= 3
+    thr = 0.1 * u_star
+    h0 = wind.wind_threshold_height(thr, ut, ub, yl, origin, Y0, KAPPA, dy)
+    assert h0 > origin + 2 * D  # above the clipped slabs, not at the log law's origin
+    u_at = lambda y: wind.wind_at(y, ut, ub, yl, origin, Y0, origin, KAPPA, dy)[0]
+    assert u_at(h0) == pytest.approx(thr, rel=1e-9)
+    assert u_at(h0 - 1e-3 * D) < thr
+
+
+# --- the force kernel alone ------------------------------------------------------------
+
+
+def _kernel(x, v, radius, mass, types, re_visc, u=2.0, weight=10.0, nslab=8, dy=D):
+    f = np.full((len(mass), 3), 7.0)  # garbage the kernel must overwrite
+    binned = np.zeros(nslab)
+    ut, ub, yl = np.zeros(nslab), np.full(nslab, u), np.zeros(nslab)  # u = u everywhere
+    out = wind.apply_fluid_forces(x, v, radius, mass, types, 1, f, re_visc, RHO, wind.CHENG,
+                                  0.0, ut, ub, yl, -1.0, Y0, -1.0, KAPPA, dy, binned, weight,
+                                  7.5 * D)
+    return f, binned, out
+
+
+def test_force_kernel_bins_filters_and_sums_the_mass_flux():
+    x = np.array([[1 * D, 0.5 * D, 0], [2 * D, 2.2 * D, 0], [3 * D, 2.7 * D, 0],
+                  [4 * D, 0.4 * D, 0], [5 * D, 7.2 * D, 0]])
+    v = np.array([[0.1, 0.0, 0], [1.0, -0.5, 0], [0.3, 0.2, 0], [0.0, 0.0, 0], [3.0, 0.0, 0]])
+    radius = np.array([0.5, 0.4, 0.6, 0.5, 0.35]) * D
+    mass = 2650 * math.pi * (2 * radius) ** 3 / 6
+    types = np.array([1, 1, 1, 2, 1])  # grain 3 is a floor grain
+    re_visc = np.full(5, VISC)
+    f, binned, (px, vmax, bad, lid) = _kernel(x, v, radius, mass, types, re_visc)
+    assert bad == -1 and lid == 1  # grain 4 touches the lid at 7.5 D
+    assert np.all(f[3] == 0.0)  # the floor feels no wind
+    expect = np.zeros(8)
+    for i in (0, 1, 2, 4):
+        fx, fy = wind.drag_force(v[i, 0] - 2.0, v[i, 1], 2 * radius[i], RHO, VISC, wind.CHENG)
+        assert f[i, 0] == pytest.approx(fx, rel=1e-12) and f[i, 1] == pytest.approx(fy, rel=1e-12)
+        assert f[i, 2] == 0.0
+        expect[int(x[i, 1] / D)] += 10.0 * fx  # by the slab of the grain's centre
+    np.testing.assert_allclose(binned, expect, rtol=1e-12)
+    # the mass flux of the mobile grains, unequal masses
+    assert px == pytest.approx(sum(mass[i] * v[i, 0] for i in (0, 1, 2, 4)), rel=1e-12)
+    assert vmax == pytest.approx(3.0, rel=1e-12)
+
+
+def test_force_kernel_reports_a_non_finite_grain_and_zeroes_its_force():
+    x = np.array([[1 * D, 1.0 * D, 0], [2 * D, np.nan, 0]])
+    v = np.zeros((2, 3))
+    radius = np.full(2, 0.5 * D)
+    mass = np.ones(2)
+    f, _, (_, _, bad, _) = _kernel(x, v, radius, mass, np.array([1, 1]), np.full(2, VISC))
+    assert bad == 1 and np.all(f[1] == 0.0) and f[0, 0] > 0
+
+
+def test_force_kernel_with_the_grains_own_reynolds_number():
+    """reynolds_diameter = own: the viscous speed mu / (rho_a d) per grain."""
+    x = np.array([[1 * D, 1.0 * D, 0], [3 * D, 1.0 * D, 0]])
+    v = np.zeros((2, 3))
+    radius = np.array([0.35, 0.65]) * D
+    visc = MU / (RHO * 2 * radius)
+    f, _, _ = _kernel(x, v, radius, np.ones(2), np.array([1, 1]), visc)
+    for i in range(2):
+        fx, _ = wind.drag_force(-2.0, 0.0, 2 * radius[i], RHO, visc[i], wind.CHENG)
+        assert f[i, 0] == pytest.approx(fx, rel=1e-12)
+    mean = wind.drag_force(-2.0, 0.0, 2 * radius[0], RHO, VISC, wind.CHENG)[0]
+    assert abs(f[0, 0] / mean - 1) > 1e-3  # the own-d Reynolds number made a difference
+
+
+# --- the relaxation of the profile (the wind fix without LAMMPS) -------------------------
+
+
+def test_the_grain_stress_relaxes_by_alpha_towards_the_newest():
+    from saltation import parameters
+    from saltation.plugins.wind_fix import WindFix
+
+    p = parameters.resolve({"box_width": 20.0})
+    dt, n_wind, tau_r = 1e-6, 500, 0.03
+    fix = WindFix(p, u_star=0.5, dt=dt, lift=False, lid_y=75 * D, record_flux_every=10**9,
+                  flux_scale=1.0)
+    # a packed layer so that the grain surface is defined
+    xs = (np.arange(20) + 0.5) * D
+    x = np.zeros((40, 3))
+    x[:, 0] = np.tile(xs, 2)
+    x[:, 1] = np.repeat([0.5 * D, 1.5 * D], 20)
+    r = np.full(40, D / 2)
+    fix.update_profile(x, r, 40, first=True)
+    alpha = 1 - math.exp(-n_wind * dt / tau_r)
+    assert fix.alpha == pytest.approx(alpha, rel=1e-12)
+    old = np.linspace(0.2, 0.0, fix.nslab)
+    fix.tau[:] = old
+    fix.binned[:] = 0.0
+    fix.binned[10] = 3.0 * n_wind  # 3 N in slab 10 for the whole interval
+    fix.weight = float(n_wind)
+    fix.update_profile(x, r, 40)
+    new = wind.grain_stress_at_edges(np.r_[np.zeros(10), 3.0 * n_wind, np.zeros(fix.nslab - 11)],
+                                     float(n_wind), fix.area)
+    np.testing.assert_allclose(fix.tau, old + alpha * (new - old), rtol=1e-12, atol=1e-15)
+    assert fix.weight == 0.0 and np.all(fix.binned == 0.0)  # the interval starts anew
