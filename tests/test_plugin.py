@@ -230,3 +230,54 @@ def test_a_plugin_of_another_lammps_is_refused_in_one_line(monkeypatch, tmp_path
             contact_plugin.load(lmp)
     finally:
         lmp.close()
+
+
+# --- fix saltation/step against the five fixes it replaces -------------------------------
+
+
+def _trajectory(state, fused, steps, kick=None):
+    """Positions and velocities (sorted by id) after ``steps`` steps of the plugin's pair
+    with fix saltation/step (fused) or with nve, gravity, wall/reflect, freeze, enforce2d."""
+    p = parameters.resolve({"restitution_correction": False})
+    v = system_variables(p, str(state))
+    lmp = new_lammps()
+    try:
+        run_template(lmp, "bed.lmp", v)
+        if not fused:
+            lmp.command("unfix step")
+            lmp.command("fix freeze floor freeze")
+            lmp.command("fix integrate mobile nve")
+            lmp.command(f"fix gravity mobile gravity {v['gravity']} vector 0 -1 0")
+            lmp.command("fix lid mobile wall/reflect yhi EDGE")
+            lmp.command("fix 2d all enforce2d")
+        if kick is not None:  # one grain sent up to the lid
+            lmp.command(f"group kicked id {kick}")
+            lmp.command(f"set group kicked y {v['lid_height'] - 0.6 * D}")
+            lmp.command("velocity kicked set 0.3 4.0 0.0")
+        lmp.command(f"run {steps}")
+        a = mobile_views(lmp)
+        order = np.argsort(a["id"])
+        return a["x"][order, :2].copy(), a["v"][order, :2].copy(), a["id"][order].copy()
+    finally:
+        lmp.close()
+
+
+def test_fused_step_equals_the_fixes_it_replaces(saltating_state):
+    """300 steps from the saltating state, one grain bouncing off the lid: the same
+    positions and velocities. Folding gravity into the kick changes the rounding (1e-16
+    relative per step), which the grain contacts amplify: 1e-9 D in position and
+    1e-7 m/s in velocity leave room for that and fail for any real difference (a wrong
+    half step of gravity moves grains by g dt^2 = 7e-11 m = 3.4e-7 D per step)."""
+    xf, vf, ids = _trajectory(saltating_state, True, 300, kick=7)
+    xl, vl, _ = _trajectory(saltating_state, False, 300, kick=7)
+    np.testing.assert_allclose(xf, xl, rtol=0, atol=1e-9 * D)
+    np.testing.assert_allclose(vf, vl, rtol=0, atol=1e-7)
+    k = int(np.flatnonzero(ids == 7)[0])
+    assert vf[k, 1] < 0  # the kicked grain came back down from the lid
+
+
+def test_the_lid_reflects_and_loses_no_grain(saltating_state):
+    x, v, ids = _trajectory(saltating_state, True, 2000, kick=7)
+    p = parameters.resolve({})
+    assert np.all(x[:, 1] <= p["box_height"] * D)
+    assert len(ids) == datafile.read_header(saltating_state)["atoms"]  # mobile and floor
