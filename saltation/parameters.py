@@ -28,6 +28,7 @@ class Parameter:
     maximum: float | None = None  # inclusive
     positive: bool = False  # strictly > 0
     choices: tuple[str, ...] | None = None
+    bed: bool = False  # changes how a bed is poured (a bed is reused only where these agree)
 
     @property
     def kind(self) -> type:
@@ -85,55 +86,55 @@ class Parameter:
 _P = Parameter
 PARAMETERS: tuple[Parameter, ...] = (
     # --- grains and fluid -------------------------------------------------
-    _P("n_grains", 500, "1", "number of mobile grains", "letter: about 500 grains", minimum=1),
-    _P("diameter", 2.0e-4, "m", "mean grain diameter D", "letter", positive=True),
+    _P("n_grains", 500, "1", "number of mobile grains", "letter: about 500 grains", minimum=1, bed=True),
+    _P("diameter", 2.0e-4, "m", "mean grain diameter D", "letter", positive=True, bed=True),
     _P("diameter_spread", 0.15, "D", "standard deviation of the Gaussian diameter distribution",
-       "letter", minimum=0.0, maximum=0.3),
+       "letter", minimum=0.0, maximum=0.3, bed=True),
     _P("diameter_cutoff", 2.0, "std", "the diameter distribution is truncated at mean +- this many std",
        "choice: 2 std keeps the smallest grain at 0.7 D (contact time and dt follow the smallest pair)",
-       positive=True, maximum=4.0),
-    _P("grain_density", 2650.0, "kg/m^3", "grain density rho_s", "letter (quartz)", positive=True),
+       positive=True, maximum=4.0, bed=True),
+    _P("grain_density", 2650.0, "kg/m^3", "grain density rho_s", "letter (quartz)", positive=True, bed=True),
     _P("air_density", 1.174, "kg/m^3", "air density rho_a", "letter", positive=True),
     _P("air_viscosity", 1.8702e-5, "Pa s", "dynamic viscosity of air mu", "letter", positive=True),
     _P("gravity", 9.81, "m/s^2", "gravitational acceleration g (0 only for single-grain checks)",
-       "standard gravity", minimum=0.0),
+       "standard gravity", minimum=0.0, bed=True),
     _P("von_karman", 0.4, "1", "von Karman constant kappa", "letter", positive=True),
     _P("roughness", 1.0 / 30.0, "D", "aerodynamic roughness length y0", "letter: y0 = D/30",
        positive=True, maximum=1.0),
     # --- box --------------------------------------------------------------
-    _P("box_width", 250.0, "D", "periodic box length L_x", "letter", minimum=10.0),
-    _P("box_height", 75.0, "D", "height of the reflecting lid", "letter", minimum=10.0),
+    _P("box_width", 250.0, "D", "periodic box length L_x", "letter", minimum=10.0, bed=True),
+    _P("box_height", 75.0, "D", "height of the reflecting lid", "letter", minimum=10.0, bed=True),
     # --- contacts ---------------------------------------------------------
     _P("contact_model", "normal", "-", "normal: spring-dashpot on the normal, momentum "
        "conserving, e per pair; letter: the letter's law, forces scaled by each grain's own "
        "mass (plugin only); viscous: dashpot on the full relative velocity; friction: Coulomb "
        "friction with rotation (viscous and friction always run on pair granular)",
-       "letter: normal-only spring-dashpot", choices=("normal", "letter", "viscous", "friction")),
+       "letter: normal-only spring-dashpot", choices=("normal", "letter", "viscous", "friction"), bed=True),
     _P("pair_backend", "plugin", "-", "plugin: the project's compiled LAMMPS pair style and "
        "integrator (plugins/contact/); granular: LAMMPS's pair granular with its fixes (the "
        "reference; always used by the viscous and friction models)",
        "benchmarks/overhead.py: the plugin is 3-5x faster per step, same forces",
-       choices=("plugin", "granular")),
+       choices=("plugin", "granular"), bed=True),
     _P("restitution_correction", True, "-", "plugin: correct the dashpot for the discrete "
        "Verlet step so that the realised restitution, averaged over contact phases, is the "
        "parameter's at any dt_fraction", "tests/test_contacts.py: without it e drifts by -2 % "
-       "(grains) to -16 % (floor) at dt = t_c/20"),
+       "(grains) to -16 % (floor) at dt = t_c/20", bed=True),
     _P("restitution", 0.37, "1", "normal restitution coefficient grain-grain",
-       "letter: damping ratio gamma/sqrt(2k) = 0.3", positive=True, maximum=0.99),
+       "letter: damping ratio gamma/sqrt(2k) = 0.3", positive=True, maximum=0.99, bed=True),
     _P("restitution_wall", 0.12, "1", "normal restitution grain-floor grain and grain-bottom wall",
-       "letter: gamma_w = 0.8 with the same k", positive=True, maximum=0.99),
+       "letter: gamma_w = 0.8 with the same k", positive=True, maximum=0.99, bed=True),
     _P("contact_time", 3.0e-5, "s", "contact duration of a head-on collision of two mean grains "
        "(sets the spring stiffness)", "prototype: overlap 0.12 D at theta=0.2 (docs/model.md (what a run measures))",
-       positive=True),
+       positive=True, bed=True),
     _P("dt_fraction", 0.15, "1", "time step over the shortest contact duration of any pair",
        "benchmarks/flux_accuracy.py: the saturated flux at theta = 0.1 and 0.02 against the "
-       "stiffest, finest setting (docs/benchmarks/flux_accuracy.md)", positive=True, maximum=2.0),
+       "stiffest, finest setting (docs/benchmarks/flux_accuracy.md)", positive=True, maximum=2.0, bed=True),
     _P("friction", 0.5, "1", "Coulomb friction coefficient (contact_model=friction only)",
-       "typical for quartz sand", minimum=0.0),
+       "typical for quartz sand", minimum=0.0, bed=True),
     _P("neighbor_skin", 0.75, "D", "neighbour-list skin (LAMMPS rebuilds the list whenever a "
        "grain has moved half of it, so any skin is exact; it only changes the speed)",
        "benchmarks/overhead.py with the plugin at dt_fraction 0.15: 0.75 D is 3-8 % faster "
-       "than 0.5 D (a list build costs as much as 7 steps) and than 1 D", positive=True),
+       "than 0.5 D (a list build costs as much as 7 steps) and than 1 D", positive=True, bed=True),
     # --- fluid forces -----------------------------------------------------
     _P("drag_law", "cheng", "-", "drag coefficient law", "letter: Cheng (1997)",
        choices=("cheng", "schiller_naumann")),
@@ -204,16 +205,20 @@ PARAMETERS: tuple[Parameter, ...] = (
        "choice: twice the 0.25 s the flux takes to saturate at theta = 0.1", minimum=0.0),
     # --- bed preparation -----------------------------------------------------
     _P("bed_speed_tolerance", 1.0e-4, "m/s", "pouring stops when the fastest grain is slower",
-       "choice: 0.2 % of sqrt(g D)", positive=True),
+       "choice: 0.2 % of sqrt(g D)", positive=True, bed=True),
     _P("bed_max_time", 3.0, "s", "pouring gives up (error) after this physical time", "choice",
-       positive=True),
+       positive=True, bed=True),
 )
 
 BY_NAME: dict[str, Parameter] = {p.name: p for p in PARAMETERS}
 
 
+# the parameters a bed depends on (the workflow passes only these to `saltation bed`)
+BED_PARAMETERS: frozenset[str] = frozenset(p.name for p in PARAMETERS if p.bed)
+
+
 def defaults() -> dict[str, Any]:
-    return {p.name: p.default for p in PARAMETERS}
+    return {name: p.default for name, p in BY_NAME.items()}
 
 
 def resolve(overrides: dict[str, Any] | None = None) -> dict[str, Any]:

@@ -97,3 +97,19 @@ def validate(config: dict) -> dict:
 def theta_label(theta: float) -> str:
     """Path label of a Shields number (rounded: no float noise in file names)."""
     return f"{float(theta):.6g}"
+
+
+def fingerprint(parameters: dict, names=None) -> str:
+    """What a study's job depends on besides its input files: every parameter value it
+    uses (the config's and the defaults', resolved) and the project's version, as a short
+    hash. The workflow passes it as a param, so Snakemake redoes a job when a default
+    or the version changes, and not when only the checkout's location does."""
+    import hashlib
+    import json
+
+    import saltation
+    from saltation.parameters import resolve
+
+    used = {k: v for k, v in resolve(parameters).items() if names is None or k in names}
+    text = json.dumps({"parameters": used, "saltation": saltation.__version__}, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]

@@ -56,6 +56,26 @@ def test_dry_run_lists_every_job(name, tmp_path):
     assert jobs["figures"] == 1 and jobs["aggregate"] == 1
 
 
+def test_jobs_name_no_path_of_the_checkout_and_follow_the_defaults(tmp_path, monkeypatch):
+    """The commands (whose params Snakemake compares to decide reruns) name no
+    interpreter path, so another checkout continues a study instead of redoing it; a
+    changed parameter default changes the runs' fingerprint, so they are redone."""
+    r = snakemake("-n", "--printshellcmds", "--directory", tmp_path, cwd=tmp_path)
+    text = r.stdout + r.stderr
+    assert "python -m saltation.cli run" in text
+    assert sys.executable not in text and str(Path(sys.executable).parent) not in text
+    from saltation import parameters
+    from saltation.study_config import fingerprint
+
+    assert fingerprint({}) == fingerprint({"restitution": 0.37})  # the default, spelt out
+    assert fingerprint({}) != fingerprint({"dt_fraction": 0.1})
+    old = parameters.BY_NAME["dt_fraction"]
+    monkeypatch.setitem(parameters.BY_NAME, "dt_fraction",
+                        parameters.Parameter(**{**old.__dict__, "default": 0.1}))
+    assert fingerprint({}) == fingerprint({"dt_fraction": 0.1})  # a changed default counts
+    assert fingerprint({}, {"n_grains"}) == fingerprint({"dt_fraction": 0.05}, {"n_grains"})
+
+
 def test_a_bad_config_is_one_clear_error_before_any_job(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text("thetas: [0.01]\nseeds: [1]\nduration: 1\nparameters: {dt_fractoin: 0.1}\n")

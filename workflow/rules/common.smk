@@ -1,18 +1,36 @@
 # Configuration checked before any job starts, and the lists of runs.
+import os
 import sys
+from pathlib import Path
 
+from saltation.parameters import BED_PARAMETERS
 from saltation.parameters import resolve as resolve_parameters
+from saltation.study_config import fingerprint as run_fingerprint
 from saltation.study_config import theta_label, validate
 
 validate(config)
 
-# the command line of this Python environment (no need for it to be on PATH); with
-# --software-deployment-method conda, the `python` of the rule's environment
-_CONDA = "conda" in str(getattr(workflow.deployment_settings, "deployment_method", "")).lower()
-SALTATION = f"{'python' if _CONDA else sys.executable} -m saltation.cli"
+# The command line of this Python environment. The interpreter's folder goes first on the
+# jobs' PATH, so that the command itself names no path: a study made by one checkout is
+# not rerun by another (Snakemake reruns a job whose params change). With
+# --software-deployment-method conda, `python` is the rule's environment's.
+envvars:
+    "PATH",
+
+
+os.environ["PATH"] = f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"
+SALTATION = "python -m saltation.cli"
+
+# What the results depend on besides the inputs (saltation.study_config.fingerprint): a
+# changed default or a new version reruns the jobs it affects.
+_RESOLVED = resolve_parameters(config["parameters"])
+
+
+def fingerprint(names=None):
+    return run_fingerprint(config["parameters"], names)
 
 # a dump per run only when asked and with a dump interval
-DUMPS = bool(config["dump"]) and resolve_parameters(config["parameters"])["dump_interval"] > 0
+DUMPS = bool(config["dump"]) and _RESOLVED["dump_interval"] > 0
 
 THETAS = [theta_label(t) for t in config["thetas"]]
 SCENES = config["scenes"]
@@ -28,11 +46,6 @@ def set_args(names=None):
     return " ".join(f"--set {k}={v}" for k, v in items if names is None or k in names)
 
 
-# parameters that change the bed itself (a bed is reused by every theta and scene)
-BED_PARAMETERS = {"n_grains", "diameter", "diameter_spread", "diameter_cutoff",
-                  "grain_density", "box_width", "box_height", "contact_model", "restitution",
-                  "restitution_wall", "contact_time", "dt_fraction", "friction", "neighbor_skin",
-                  "gravity", "bed_speed_tolerance", "bed_max_time"}
 
 
 def all_runs():

@@ -9,6 +9,7 @@ rule bed:
     params:
         cli=SALTATION,
         sets=set_args(BED_PARAMETERS),
+        fingerprint=fingerprint(BED_PARAMETERS),
     log:
         "results/logs/bed_seed{seed}.log",
     benchmark:
@@ -30,6 +31,7 @@ rule run:
     params:
         cli=SALTATION,
         sets=set_args(),
+        fingerprint=fingerprint(),
         duration=config["duration"],
         dump="" if DUMPS else "--no-dump",
     log:
@@ -55,6 +57,7 @@ rule continuation:
     params:
         cli=SALTATION,
         sets=set_args(),
+        fingerprint=fingerprint(),
         duration=CONT["duration"] if CONT else 0,
     log:
         "results/logs/continuation_{scene}_theta{theta}_seed{seed}.log",
@@ -76,6 +79,7 @@ rule strong_wind:
     params:
         cli=SALTATION,
         sets=set_args(),
+        fingerprint=fingerprint(),
         u_star=STRONG["u_star"] if STRONG else 0,
         duration=STRONG["duration"] if STRONG else 0,
     log:
