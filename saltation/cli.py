@@ -66,10 +66,16 @@ def main(argv=None) -> int:
             return 0
         overrides = parameters.parse_assignments(args.set)
         if args.command == "bed":
-            from saltation.bed import prepare_bed
+            from saltation.bed import BedError, prepare_bed
 
             parameters.resolve(overrides)
-            prepare_bed(args.out, args.seed, overrides, quiet=args.quiet)
+            parameters.check_seed(args.seed)
+            parameters.check_writable(args.out, "bed file")
+            try:
+                prepare_bed(args.out, args.seed, overrides, quiet=args.quiet)
+            except BedError as exc:
+                print(f"saltation: bed not made: {exc}", file=sys.stderr)
+                return 3
             return 0
         from saltation.simulation import RunError, check_run, run
 

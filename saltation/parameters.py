@@ -66,18 +66,19 @@ class Parameter:
                 f"parameter {self.name!r}: {value!r} is not one of {', '.join(self.choices)}"
             )
         if kind in (int, float):
+            unit = "" if self.unit in ("1", "-") else f" {self.unit}"  # no "0.99 1"
             if self.positive and not value > 0:
                 raise ConfigError(
-                    f"parameter {self.name!r} ({self.doc}) must be > 0 {self.unit}, got {value}"
+                    f"parameter {self.name!r} ({self.doc}) must be > 0{unit}, got {value}"
                 )
             if self.minimum is not None and value < self.minimum:
                 raise ConfigError(
-                    f"parameter {self.name!r} ({self.doc}) must be >= {self.minimum} {self.unit},"
+                    f"parameter {self.name!r} ({self.doc}) must be >= {self.minimum}{unit},"
                     f" got {value}"
                 )
             if self.maximum is not None and value > self.maximum:
                 raise ConfigError(
-                    f"parameter {self.name!r} ({self.doc}) must be <= {self.maximum} {self.unit},"
+                    f"parameter {self.name!r} ({self.doc}) must be <= {self.maximum}{unit},"
                     f" got {value}"
                 )
         return value
@@ -256,6 +257,33 @@ OMEGA_LIMIT = 1.2
 def uses_plugin(p: dict) -> bool:
     """The run's contacts and integration come from the project's LAMMPS plugin."""
     return p["pair_backend"] == "plugin" and p["contact_model"] in ("normal", "letter")
+
+
+def check_writable(path, what="output file") -> None:
+    """ConfigError unless the file ``path`` can be written: its folder exists and is
+    writable, or can be created (the nearest existing ancestor is a writable folder).
+    Nothing is created here."""
+    import os
+    from pathlib import Path
+
+    path = Path(path)
+    parent = path.parent.resolve()
+    probe = parent
+    while not probe.exists():
+        probe = probe.parent
+    if not probe.is_dir():
+        raise ConfigError(f"cannot write the {what} {path}: {probe} is a file, not a folder")
+    if not os.access(probe, os.W_OK | os.X_OK):
+        raise ConfigError(f"cannot write the {what} {path}: no permission to write in {probe}")
+    if path.is_dir():
+        raise ConfigError(f"cannot write the {what} {path}: it is a folder")
+
+
+def check_seed(seed) -> int:
+    """A random seed: an integer from 0 to 2^32 - 1."""
+    if not 0 <= int(seed) < 2**32:
+        raise ConfigError(f"the seed must be an integer from 0 to 4294967295, got {seed}")
+    return int(seed)
 
 
 def parse_assignments(items: list[str]) -> dict[str, str]:

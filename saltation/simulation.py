@@ -95,11 +95,43 @@ def check_run(bed, scene, duration, seed, out, theta=None, u_star=None, override
     out = Path(out)
     if out.suffix != ".h5":
         raise ConfigError(f"the output file must end in .h5, got {out}")
+    parameters.check_writable(out)
+    if final_state:
+        parameters.check_writable(final_state, "final state")
+    seed = parameters.check_seed(seed)
+    if release:
+        _check_release(bed, p)
     return RunSpec(bed=bed, theta=theta, u_star=u_star, scene=scene, duration=duration,
                    seed=int(seed), out=out, p=p, dump=dump,
                    final_state=Path(final_state) if final_state else None,
                    release=bool(release),
                    floor=head["types"].get(datafile.FLOOR, 0) > 0)
+
+
+def _check_release(bed, p) -> None:
+    """The released grains must exist and fit below the lid (checked on the bed file,
+    before LAMMPS starts, with the rules _release_grains applies)."""
+    n = p["n_released"]
+    if n == 0:
+        return
+    D = p["diameter"]
+    width = p["box_width"] * D
+    try:
+        a = datafile.read_atoms(bed)
+    except (OSError, ValueError, IndexError) as exc:
+        raise ConfigError(f"bed file {bed} is not a LAMMPS data file of grains ({exc})") from None
+    mob = a["type"] == datafile.MOBILE
+    y, r = a["y"][mob], a["diameter"][mob] / 2.0
+    phi = np.zeros(int(math.ceil(p["box_height"] / p["slab_height"])))
+    surface = wind.surface_of_grains(y, r, p["slab_height"] * D, width, D, phi)
+    if surface + p["release_height_max"] * D > 0.95 * p["box_height"] * D:
+        raise ConfigError(f"release_height_max = {p['release_height_max']} D above the bed "
+                          f"surface ({surface / D:.1f} D) reaches the lid at "
+                          f"{p['box_height']} D: lower it or raise box_height")
+    top = surface_grains(a["x"][mob], y, r, width, D, surface, D)
+    if top.size < n:
+        raise ConfigError(f"n_released = {n} but the bed has only {top.size} surface grains: "
+                          "release fewer")
 
 
 def _steps(interval, dt, multiple):
