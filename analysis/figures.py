@@ -17,6 +17,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from saltation import datafile  # noqa: E402
 from saltation.analysis.results import read_summary, sustained  # noqa: E402
 
 
@@ -77,10 +78,36 @@ def flux_vs_time(runs, out):
 # --- figure 1 --------------------------------------------------------------------------
 
 
-def snapshot(dump_path, dt, out, diameter, frame=-1, title=""):
-    """Grains of one dump frame as discs coloured by speed."""
+def grain_discs(ax, x, y, d, diameter, color=None, cmap="inferno", vmax=None):
+    """Discs of diameter d (m) at (x, y) (m), drawn at their true size in units of D."""
     from matplotlib.collections import EllipseCollection
 
+    coll = EllipseCollection(d / diameter, d / diameter, 0.0, units="x",
+                             offsets=np.column_stack([x, y]) / diameter,
+                             offset_transform=ax.transData, edgecolors="none", cmap=cmap)
+    if color is None:
+        coll.set_facecolor("0.55")
+    else:
+        coll.set_array(np.asarray(color))
+        coll.set_clim(0.0, vmax)
+    ax.add_collection(coll)
+    return coll
+
+
+def floor_of(h5_path):
+    """(x, y, d) of the floor grains of the bed a run started from (empty if the bed file
+    is gone): the dump holds only the mobile grains."""
+    with h5py.File(h5_path, "r") as h5:
+        bed = Path(str(h5.attrs.get("bed", "")))
+    if not bed.is_file():
+        return np.zeros(0), np.zeros(0), np.zeros(0)
+    a = datafile.read_atoms(bed)
+    f = a["type"] == datafile.FLOOR
+    return a["x"][f], a["y"][f], a["diameter"][f]
+
+
+def snapshot(dump_path, dt, out, diameter, frame=-1, title=""):
+    """Grains of one dump frame at their true size coloured by speed, on the floor."""
     from saltation.analysis.dump import open_dump
 
     u = open_dump(dump_path, dt)
@@ -91,17 +118,18 @@ def snapshot(dump_path, dt, out, diameter, frame=-1, title=""):
     width = float(ts.dimensions[0])
     top = max(float(xy[:, 1].max() + d.max()), 12 * diameter)
     fig, ax = plt.subplots(figsize=(10, 10 * top / width + 0.8))
-    coll = EllipseCollection(d / diameter, d / diameter, 0.0, units="x", offsets=xy / diameter,
-                             offset_transform=ax.transData, cmap="inferno", edgecolors="none")
-    coll.set_array(speed)
-    ax.add_collection(coll)
+    fx, fy, fd = floor_of(Path(dump_path).with_suffix(".h5"))
+    if fd.size:
+        grain_discs(ax, fx, fy, fd, diameter)
+    coll = grain_discs(ax, xy[:, 0], xy[:, 1], d, diameter, color=speed,
+                       vmax=max(float(speed.max()), 1e-3))
     ax.set_xlim(0, width / diameter)
     ax.set_ylim(0, top / diameter)
     ax.set_aspect("equal")
     ax.set_xlabel("x / D")
     ax.set_ylabel("y / D")
     fig.colorbar(coll, ax=ax, label="speed (m/s)", fraction=0.02, pad=0.01)
-    ax.set_title(title or f"t = {ts.time:.3f} s")
+    ax.set_title(title or f"t = {ts.time:.3f} s (grains at true size; grey: the floor)")
     _save(fig, out)
 
 

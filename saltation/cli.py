@@ -1,4 +1,4 @@
-"""Command line: ``saltation bed``, ``saltation run``, ``saltation params``.
+"""Command line: ``saltation bed``, ``saltation run``, ``saltation movie``, ``saltation params``.
 
 Exit codes: 0 success, 2 bad input (nothing written), 3 numerically unstable run.
 """
@@ -41,6 +41,17 @@ def _parser() -> argparse.ArgumentParser:
                    "keep their velocities, none are released)")
     r.add_argument("--quiet", action="store_true")
 
+    m = sub.add_parser("movie", help="a movie of a run from its dump: grains at true size "
+                       "coloured by speed, the wind profile and the flux")
+    m.add_argument("dump", help="the run's LAMMPS dump RUN.dump (RUN.h5 beside it)")
+    m.add_argument("--out", required=True, help="movie to write: .gif (Pillow) or .mp4 (ffmpeg)")
+    m.add_argument("--fps", type=float, default=12.0, help="frames per second (default 12)")
+    m.add_argument("--every", type=int, default=1, help="use every n-th dump frame")
+    m.add_argument("--window", type=float, nargs=2, metavar=("X0", "X1"),
+                   help="show only x from X0 to X1 (in D)")
+    m.add_argument("--top", type=float, help="height shown, in D (default: where 99.9 %% of "
+                   "the grains are, at least 20 D)")
+
     pp = sub.add_parser("params", help="print the table of parameters (markdown)")
     pp.add_argument("--readme", metavar="FILE",
                     help="replace the parameter table in FILE (e.g. README.md) instead")
@@ -63,6 +74,13 @@ def main(argv=None) -> int:
                 parameters.update_table_in(args.readme)
             else:
                 print(parameters.markdown_table())
+            return 0
+        if args.command == "movie":
+            from saltation.analysis.movie import render_movie
+
+            n = render_movie(args.dump, args.out, fps=args.fps, window=args.window,
+                             every=args.every, top=args.top)
+            print(f"wrote {args.out}: {n} frames at {args.fps:g} per second")
             return 0
         overrides = parameters.parse_assignments(args.set)
         if args.command == "bed":
