@@ -151,6 +151,13 @@ class WindFix:
 
         with ExceptionCheck(lmp):  # a wrong fix id is an error here, not later
             setter(lmp.lmp, fix_id.encode(), self._cfunc, None)
+        # the project's pair style records the deepest contact of every step itself: read
+        # that record instead of searching all pairs here (pair granular has none)
+        getter = lmp.lib["lammps_extract_pair"]
+        getter.argtypes = [addr, ctypes.c_char_p]
+        getter.restype = addr
+        ptr = getter(lmp.lmp, b"overlap")
+        self._overlap_record = _view(ptr, (4,), ctypes.c_double) if ptr else None
 
     def callback(self, caller, step, nlocal, tag, x, f):
         if self.error is not None:
@@ -207,13 +214,18 @@ class WindFix:
         self.n_callbacks += 1
         self.n_lid += lid
         if self.overlap_check and step % self.n_overlap < self.n_cb:
-            ov, i, j = self.largest_overlap(x, radius, nlocal)
+            rec = self._overlap_record
+            if rec is not None:  # the deepest contact of any step so far (the plugin's)
+                ov, pair, at = float(rec[0]), (int(rec[1]), int(rec[2])), int(rec[3])
+            else:  # the deepest contact now, from a search of all pairs
+                ov, i, j = self.largest_overlap(x, radius, nlocal)
+                pair, at = (int(tag[i]), int(tag[j])), step
             if ov > self.max_overlap:
                 self.max_overlap = ov
-                self.max_overlap_step = step
-                self.max_overlap_pair = (int(tag[i]), int(tag[j]))
+                self.max_overlap_step = at
+                self.max_overlap_pair = pair
             if ov > self.p["overlap_abort"]:
-                self.error = (step, f"runaway overlap: grains {int(tag[i])} and {int(tag[j])} "
+                self.error = (step, f"runaway overlap: grains {pair[0]} and {pair[1]} "
                                     f"overlap by {ov:.2f} of their mean diameter: contacts too "
                                     f"soft for the impact speed or time step too large (lower "
                                     f"contact_time or dt_fraction)")

@@ -182,12 +182,13 @@ PARAMETERS: tuple[Parameter, ...] = (
        minimum=0.0),
     _P("check_interval", 0.01, "s", "physical time between health checks and progress updates",
        "choice", positive=True),
-    _P("overlap_check_interval", 100, "steps", "the largest overlap is measured (and checked "
-       "against overlap_abort) at the first callback at or after every this many steps",
-       "benchmarks/overhead.py: a check costs 40-55 us inside a run (15 us hot), 2 % of "
-       "the run time at every 40 steps; every 100 steps (3 impact durations of two mean "
-       "grains) still samples a third of all impacts near their deepest point and stops a "
-       "blow-up within 0.1 ms",
+    _P("overlap_check_interval", 100, "steps", "the largest overlap is checked against "
+       "overlap_abort at the first callback at or after every this many steps (the plugin's "
+       "pair style records the deepest contact of every step; with pair granular the check "
+       "searches the pairs at that moment)",
+       "benchmarks/overhead.py: reading the plugin's record costs nothing; the search costs "
+       "40-55 us inside a run, 2 % of the run time at every 40 steps; every 100 steps stops a "
+       "blow-up within 0.3 ms",
        minimum=1),
     _P("overlap_abort", 0.5, "d", "abort when an overlap exceeds this fraction of the pair's "
        "mean diameter", "choice: far above the 0.12 D of strong wind", positive=True, maximum=1.0),

@@ -108,6 +108,18 @@ def check_run(bed, scene, duration, seed, out, theta=None, u_star=None, override
                    floor=head["types"].get(datafile.FLOOR, 0) > 0)
 
 
+def _surface_and_tops(x, y, radius, mobile, p):
+    """The grain surface (m) of all grains (floor included) and the indices of the surface
+    grains among the mobile ones: where released grains come from."""
+    D = p["diameter"]
+    width = p["box_width"] * D
+    phi = np.zeros(int(math.ceil(p["box_height"] / p["slab_height"])))
+    surface = wind.surface_of_grains(y, radius, p["slab_height"] * D, width, D, phi)
+    mob = np.flatnonzero(mobile)
+    top = mob[surface_grains(x[mob], y[mob], radius[mob], width, D, surface, D)]
+    return surface, top
+
+
 def _check_release(bed, p) -> None:
     """The released grains must exist and fit below the lid (checked on the bed file,
     before LAMMPS starts, with the rules _release_grains applies)."""
@@ -115,20 +127,16 @@ def _check_release(bed, p) -> None:
     if n == 0:
         return
     D = p["diameter"]
-    width = p["box_width"] * D
     try:
         a = datafile.read_atoms(bed)
     except (OSError, ValueError, IndexError) as exc:
         raise ConfigError(f"bed file {bed} is not a LAMMPS data file of grains ({exc})") from None
-    mob = a["type"] == datafile.MOBILE
-    y, r = a["y"][mob], a["diameter"][mob] / 2.0
-    phi = np.zeros(int(math.ceil(p["box_height"] / p["slab_height"])))
-    surface = wind.surface_of_grains(y, r, p["slab_height"] * D, width, D, phi)
+    surface, top = _surface_and_tops(a["x"], a["y"], a["diameter"] / 2.0,
+                                     a["type"] == datafile.MOBILE, p)
     if surface + p["release_height_max"] * D > 0.95 * p["box_height"] * D:
         raise ConfigError(f"release_height_max = {p['release_height_max']} D above the bed "
                           f"surface ({surface / D:.1f} D) reaches the lid at "
                           f"{p['box_height']} D: lower it or raise box_height")
-    top = surface_grains(a["x"][mob], y, r, width, D, surface, D)
     if top.size < n:
         raise ConfigError(f"n_released = {n} but the bed has only {top.size} surface grains: "
                           "release fewer")
@@ -250,23 +258,16 @@ def _no_release():
 
 
 def _release_grains(lmp, p, rng, width):
-    """Move n_released surface grains to random heights above the bed, at rest."""
+    """Move n_released surface grains to random heights above the bed, at rest (check_run
+    has made sure there are enough and that they fit below the lid)."""
     n = p["n_released"]
     if n == 0:
         return _no_release()
     D = p["diameter"]
     a = mobile_views(lmp)
-    phi = np.zeros(int(math.ceil(p["box_height"] / p["slab_height"])))
-    surface = wind.surface_of_grains(a["x"][:, 1], a["radius"], p["slab_height"] * D, width, D,
-                                     phi)
-    mob = np.flatnonzero(a["type"] == datafile.MOBILE)
-    top = mob[surface_grains(a["x"][mob, 0], a["x"][mob, 1], a["radius"][mob], width, D,
-                             surface, D)]
-    if top.size < n:
-        raise ConfigError(f"n_released = {n} but the bed has only {top.size} surface grains")
+    surface, top = _surface_and_tops(a["x"][:, 0], a["x"][:, 1], a["radius"],
+                                     a["type"] == datafile.MOBILE, p)
     chosen = rng.choice(top, size=n, replace=False)
-    if surface + p["release_height_max"] * D > 0.95 * p["box_height"] * D:
-        raise ConfigError("release_height_max reaches the lid: lower it or raise box_height")
     xs, ys = release_positions(n, rng, width, surface, p["release_height_min"] * D,
                                p["release_height_max"] * D, 1.5 * D)
     a["x"][chosen, 0] = xs

@@ -281,3 +281,44 @@ def test_the_lid_reflects_and_loses_no_grain(saltating_state):
     p = parameters.resolve({})
     assert np.all(x[:, 1] <= p["box_height"] * D)
     assert len(ids) == datafile.read_header(saltating_state)["atoms"]  # mobile and floor
+
+
+def test_the_pair_records_the_deepest_contact_of_every_step(saltating_state):
+    """The plugin's record of the deepest contact (read by the wind fix instead of a search
+    of all pairs) against a search after every one of 300 steps: the same overlap (to
+    rounding: the same positions, the same formula) and the same two grains."""
+    from saltation.plugins import wind
+
+    p = parameters.resolve({})
+    v = system_variables(p, str(saltating_state))
+    lmp = new_lammps()
+    try:
+        run_template(lmp, "bed.lmp", v)
+        lmp.command("run 0")
+        getter = lmp.lib["lammps_extract_pair"]
+        import ctypes
+
+        getter.argtypes = [ctypes.c_void_p, ctypes.c_char_p]
+        getter.restype = ctypes.c_void_p
+        rec = np.ctypeslib.as_array(ctypes.cast(getter(lmp.lmp, b"overlap"),
+                                                ctypes.POINTER(ctypes.c_double)), shape=(4,))
+        width = p["box_width"] * D
+        best = (0.0, None)
+        n_all = lmp.get_natoms()
+        head = np.full(10**5, -1, dtype=np.int64)
+        nxt, cidx = np.empty(n_all, np.int64), np.empty(n_all, np.int64)
+        for step in range(0, 301):  # step 0: the forces of the set-up of `run 0`
+            if step:
+                lmp.command("run 1 pre no post no")
+            a = mobile_views(lmp)
+            ov, i, j = wind.max_overlap(a["x"], a["radius"], len(a["id"]), width, 1.4 * D,
+                                        head, nxt, cidx)
+            pair = {int(a["id"][i]), int(a["id"][j])}
+            floor = {int(t) for t, ty in zip(a["id"], a["type"]) if ty == datafile.FLOOR}
+            if ov > best[0] and not pair <= floor:  # floor pairs do not interact
+                best = (ov, pair, step)
+        assert rec[0] == pytest.approx(best[0], rel=1e-9)
+        assert {int(rec[1]), int(rec[2])} == best[1]
+        assert int(rec[3]) == best[2]
+    finally:
+        lmp.close()

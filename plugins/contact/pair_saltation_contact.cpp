@@ -211,6 +211,8 @@ void PairSaltationContact::compute(int eflag, int vflag)
   const int *ilist = list->ilist, *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
   const PairCoef *__restrict c = coef.data();
+  double deepest = overlap_record[0];  // overlap / (r_i + r_j) of the deepest contact
+  int deep_i = -1, deep_j = -1;
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
@@ -227,6 +229,11 @@ void PairSaltationContact::compute(int eflag, int vflag)
       const double r = std::sqrt(rsq), rinv = 1.0 / r;
       const double nx = dx * rinv, ny = dy * rinv;
       const double delta = c->radsum - r;
+      if (delta > deepest * c->radsum) {  // rare: no division in the common case
+        deepest = delta / c->radsum;
+        deep_i = i;
+        deep_j = j;
+      }
       const double vn = (vxi - v[j].x) * nx + (vyi - v[j].y) * ny;
       const double fn_i = c->ks * delta - c->kd * vn;
       const double fn_j = c->ks_j * delta - c->kd_j * vn;
@@ -242,11 +249,21 @@ void PairSaltationContact::compute(int eflag, int vflag)
     f[i].x += fxi;
     f[i].y += fyi;
   }
+  if (deep_i >= 0) {
+    overlap_record[0] = deepest;
+    overlap_record[1] = static_cast<double>(atom->tag[deep_i]);
+    overlap_record[2] = static_cast<double>(atom->tag[deep_j]);
+    overlap_record[3] = static_cast<double>(update->ntimestep);
+  }
 }
 
 void *PairSaltationContact::extract(const char *str, int &dim)
 {
   dim = 0;
   if (strcmp(str, "dt") == 0) return (void *) &dt;
+  if (strcmp(str, "overlap") == 0) {
+    dim = 1;
+    return (void *) overlap_record;
+  }
   return nullptr;
 }

@@ -63,6 +63,10 @@ class PairSaltationContact : public Pair {
     double radsum, cutsq, ks, kd, ks_j, kd_j;
   };
   std::vector<PairCoef> coef;
+
+  // the deepest contact since the pair style was made: overlap over the pair's mean
+  // diameter, the two grains' ids and the step (read by the wind fix, extract "overlap")
+  double overlap_record[4] = {0.0, -1.0, -1.0, -1.0};
   bigint coef_ncalls = -1;
   void build_coefficients();
   Saltation::DampingTable &table(int i, int j) { return tables[i * ntable + j]; }
