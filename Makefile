@@ -4,11 +4,12 @@ VENV    := .venv
 BIN     := $(VENV)/bin
 CORES   ?= 2
 
-.PHONY: setup test test-slurm study onset variants seeds variants-table claim7 report bench clean help
+.PHONY: setup test test-fast test-slurm study onset variants seeds variants-table claim7 report bench clean help
 
 help:
 	@echo "make study   set up, run the default sweep (about 15 min on 2 cores), draw the figures"
-	@echo "make test    set up and run the test suite (about 5 min)"
+	@echo "make test    set up and run the test suite (about 3 min)"
+	@echo "make test-fast  the tests not marked slow (under a minute)"
 	@echo "make test-slurm  start a one-node SLURM (apt-get, root), run the slurm profile test (about 2.5 min), stop it"
 	@echo "make onset   the study of docs/results.md in studies/onset (about 1 h on 2 cores)"
 	@echo "make variants  the variant studies of config/variants/ in studies/ and their comparison"
@@ -18,18 +19,26 @@ help:
 	@echo "make bench   the benchmarks of docs/benchmarks/ (about 1.5 h on one core)"
 	@echo "make setup   only create .venv and install the project"
 
-$(BIN)/saltation: pyproject.toml $(wildcard plugins/contact/*.cpp plugins/contact/*.h)
+$(BIN)/saltation: pyproject.toml
 	$(PY) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
 	$(BIN)/pip install --quiet -e ".[dev,slurm]"
-	@# the LAMMPS plugin (plugins/contact/, C++, CMake); on failure one line says how to go on
-	-$(BIN)/python -m saltation.plugins.contact_plugin
 	@touch $@
 
-setup: $(BIN)/saltation
+# the LAMMPS plugin (plugins/contact/, C++, CMake); if it cannot be built, one line says how
+# to go on (pair_backend=granular) and the set-up continues
+PLUGIN := plugins/contact/lib/saltation_contact.so
+$(PLUGIN): $(BIN)/saltation $(wildcard plugins/contact/*.cpp plugins/contact/*.h plugins/contact/CMakeLists.txt)
+	-$(BIN)/python -m saltation.plugins.contact_plugin
+
+setup: $(BIN)/saltation $(PLUGIN)
 
 test: setup
 	$(BIN)/python -m pytest -q
+
+# the edit-test loop: everything but the tests marked slow (under a minute)
+test-fast: setup
+	$(BIN)/python -m pytest -q -m "not slow and not slurm"
 
 test-slurm: setup
 	bash tests/slurm/start_slurm.sh

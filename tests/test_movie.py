@@ -16,6 +16,7 @@ def tiny_run(tmp_path_factory):
     return out
 
 
+@pytest.mark.slow
 def test_movie_has_one_frame_per_dump_frame(tiny_run, tmp_path, capsys):
     gif = tmp_path / "m.gif"
     assert main(["movie", str(tiny_run.with_suffix(".dump")), "--out", str(gif),

@@ -43,7 +43,7 @@ def test_lint_is_clean():
     assert "good condition" in r.stdout + r.stderr
 
 
-@pytest.mark.parametrize("name", ["default", "paper"])
+@pytest.mark.parametrize("name", ["default", pytest.param("paper", marks=pytest.mark.slow)])
 def test_dry_run_lists_every_job(name, tmp_path):
     cfg = yaml.safe_load((ROOT / "config" / f"{name}.yaml").read_text())
     jobs = planned_jobs("--configfile", ROOT / "config" / f"{name}.yaml", "--directory",
