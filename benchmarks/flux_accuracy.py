@@ -41,13 +41,18 @@ SETTINGS = {
     "t_c 3e-5 s, dt_fraction 0.15": dict(BASE),
     "t_c 3e-5 s, dt_fraction 0.2": dict(BASE, dt_fraction=0.2),
     "t_c 3e-5 s, dt_fraction 0.15, uncorrected e": dict(BASE, restitution_correction=False),
+    "t_c 3e-5 s, dt_fraction 0.15, callback every 40 steps": dict(
+        BASE, callback_interval=40, wind_update_interval=520),
+    "t_c 4e-5 s, dt_fraction 0.15": dict(BASE, contact_time=4e-5),
     "t_c 3e-5 s, dt_fraction 0.05, pair granular (the old defaults)": dict(
         BASE, dt_fraction=0.05, restitution_correction=False, pair_backend="granular"),
 }
 # which settings run at which theta (theta = 0.02 is the expensive one: fewer settings)
 AT = {0.1: list(SETTINGS), 0.02: ["reference (t_c 2e-5 s, dt_fraction 0.05)",
                                  "t_c 3e-5 s, dt_fraction 0.1", "t_c 3e-5 s, dt_fraction 0.15",
-                                 "t_c 3e-5 s, dt_fraction 0.2"]}
+                                 "t_c 3e-5 s, dt_fraction 0.2",
+                                 "t_c 3e-5 s, dt_fraction 0.15, callback every 40 steps",
+                                 "t_c 4e-5 s, dt_fraction 0.15"]}
 
 
 def key_of(overrides):

@@ -47,7 +47,11 @@ void PairSaltationContact::allocate()
   memory->create(gamma, n + 1, n + 1, "pair:gamma");
   memory->create(kscale, n + 1, n + 1, "pair:kscale");
   for (int i = 0; i <= n; i++)
-    for (int j = 0; j <= n; j++) setflag[i][j] = 0;
+    for (int j = 0; j <= n; j++) {
+      setflag[i][j] = 0;
+      kcoef[i][j] = ecoef[i][j] = gamma[i][j] = 0.0;
+      kscale[i][j] = 1.0;
+    }
   ntable = n + 1;
   tables.assign(ntable * ntable, Saltation::DampingTable());
 }
