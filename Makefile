@@ -42,7 +42,8 @@ test-fast: setup
 
 test-slurm: setup
 	bash tests/slurm/start_slurm.sh
-	$(BIN)/python -m pytest -q -m slurm; rc=$$?; bash tests/slurm/stop_slurm.sh; exit $$rc
+	SALTATION_REQUIRE_SLURM=1 $(BIN)/python -m pytest -q -m slurm; rc=$$?; \
+		bash tests/slurm/stop_slurm.sh; exit $$rc
 
 study: setup
 	$(BIN)/snakemake --cores $(CORES) --workflow-profile workflow/profiles/default

@@ -163,6 +163,25 @@ def test_a_continuation_run_keeps_the_grains_in_flight(bed_file, tmp_path):
     # saltating one, not the zero of a bed at rest
     assert q_end > 5e-3
     assert q_start == pytest.approx(q_end, rel=0.2)
+    # the wind state carried: the relaxed grain stress of the first run's end (its last
+    # record, stored as float32), on the same slabs, and it is what the next fix starts from
+    import json
+
+    from saltation.plugins.wind_fix import WindFix
+    from saltation.simulation import _read_wind_state, wind_state_path
+
+    carried = json.loads(wind_state_path(state).read_text())
+    with h5py.File(first) as a:
+        last_tau, edges = a["wind/tau_g"][-1], a["wind/heights"][:-1]
+        u_star = a.attrs["u_star"]
+    np.testing.assert_allclose(carried["slab_edges"], edges, rtol=1e-12)
+    np.testing.assert_allclose(carried["tau_g"], last_tau, rtol=1e-6, atol=1e-9)
+    assert carried["u_star"] == pytest.approx(u_star, rel=1e-12) and max(carried["tau_g"]) > 0
+    p = check_run(state, "plain", 0.02, 2, cont, theta=0.05, release=False).p
+    fix = WindFix(p, u_star=0.3, dt=1e-6, lift=False, lid_y=p["box_height"] * D,
+                  record_flux_every=10**9, flux_scale=1.0)
+    assert _read_wind_state(wind_state_path(state), fix)
+    np.testing.assert_allclose(fix.tau, carried["tau_g"], rtol=1e-12)
 
 
 def test_the_precision_stop_ends_a_run_once_the_flux_is_known(bed_file, tmp_path):

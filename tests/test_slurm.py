@@ -6,7 +6,8 @@ Needs a SLURM controller that answers; on this kind of machine start a single-no
     .venv/bin/python -m pytest -m slurm
     bash tests/slurm/stop_slurm.sh
 
-Otherwise the test is skipped, saying why. About 2 minutes on 2 cores: each job of the tiny
+Otherwise the test is skipped, saying why; under `make test-slurm` (SALTATION_REQUIRE_SLURM=1)
+it fails instead. About 2 minutes on 2 cores: each job of the tiny
 sweep (bed, runs, analysis, figures: 11 jobs) is one sbatch job, plus the plugin's polling.
 """
 from __future__ import annotations
@@ -59,8 +60,12 @@ def _no_slurm_reason() -> str | None:
 
 @pytest.fixture(scope="module")
 def slurm():
+    """Skip without SLURM, unless SALTATION_REQUIRE_SLURM=1 (set by `make test-slurm`,
+    which has just started one): then a missing controller is a failure."""
     reason = _no_slurm_reason()
     if reason:
+        if os.environ.get("SALTATION_REQUIRE_SLURM") == "1":
+            pytest.fail(f"make test-slurm started SLURM, but {reason}")
         pytest.skip(reason)
 
 
