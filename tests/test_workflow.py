@@ -106,7 +106,8 @@ def _recorded_runs(workdir):
 
 @pytest.mark.slow
 def test_tiny_sweep_killed_resumed_and_extended(tmp_path):
-    """About 1.5 minutes: kill the sweep once the first run is finished, resume, add a theta."""
+    """About 1.5 minutes: kill the sweep while a run is running, after its first run has
+    finished; resume; add a theta."""
     cfg = ROOT / "config" / "tiny.yaml"
     args = ["--configfile", cfg, "--directory", tmp_path, "--cores", "1",
             "--workflow-profile", ROOT / "workflow" / "profiles" / "default"]
@@ -114,17 +115,31 @@ def test_tiny_sweep_killed_resumed_and_extended(tmp_path):
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     runs = tmp_path / "results" / "runs" / "plain"
     deadline = time.time() + 300
-    while not _recorded_runs(tmp_path) and time.time() < deadline and proc.poll() is None:
-        time.sleep(0.1)
+
+    def running():
+        """A LAMMPS run under way: its LAMMPS log is there, its result not yet."""
+        return [p for p in (tmp_path / "results").rglob("*.lammps.log")
+                if not p.with_suffix("").with_suffix(".h5").exists()]
+
+    # kill it while the job after the first finished run is running
+    while not (_recorded_runs(tmp_path) and running()) and time.time() < deadline \
+            and proc.poll() is None:
+        time.sleep(0.05)
+    killed = running()
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
+    assert killed, "the sweep should have been killed while a run was running"
+    killed_h5 = killed[0].with_suffix("").with_suffix(".h5")
     done = {p: p.stat().st_mtime for p in runs.glob("theta*/seed1.h5")}
     assert len(done) == 1, "the sweep should have been killed after its first run"
     finished = next(iter(done)).parent.name[len("theta"):]
-    # what is left to do: not the bed, not the finished run
+    # what is left to do: not the bed, not the finished run, but the killed one
     todo = planned_jobs(*args, cwd=tmp_path)
     assert "bed" not in todo
     assert todo["run"] == 1
+    dry = snakemake("-n", *args, cwd=tmp_path)
+    assert str(killed_h5.relative_to(tmp_path)) in dry.stdout + dry.stderr
+    assert not killed_h5.exists()  # its partial result was never taken for a result
     # resume: a hard kill leaves Snakemake's lock behind (`--unlock`, as the README says);
     # the killed job's partial output is redone; the finished run stays untouched
     snakemake("--unlock", *args, cwd=tmp_path)
@@ -134,7 +149,7 @@ def test_tiny_sweep_killed_resumed_and_extended(tmp_path):
     rows = (tmp_path / "results" / "summary.csv").read_text().splitlines()
     assert len(rows) == 1 + 3  # two thetas from rest, one continuation step
     assert rows[0].startswith("theta,u_star,scene,seed,start,q_sat,q_sat_err,")
-    for n in range(1, 7):
+    for n in range(1, 8):  # the six figures of docs/model.md and figure 7
         fig = next((tmp_path / "results" / "figures").glob(f"fig{n}_*.png"))
         assert fig.stat().st_size > 10_000 and fig.with_suffix(".pdf").exists()
     assert (tmp_path / "results" / "study.json").exists()
