@@ -54,27 +54,42 @@ def single_grain_run(workdir, grain, duration, overrides, u_star=1e-9, scene="pl
     return spec.out, spec
 
 
+def reference_drag_coefficient(re, law):
+    """C_d of the drag laws, written out here independently of plugins/wind.py (which
+    computes C_d |v_r| in a rearranged form for speed): the reference must not share
+    the fix's code."""
+    if law == "cheng":
+        return ((32.0 / re) ** (2.0 / 3.0) + 1.0) ** 1.5
+    if re < 1000.0:
+        return 24.0 / re * (1.0 + 0.15 * re**0.687)
+    return 0.44
+
+
 def flight_reference(p, u_star, origin, state0, duration, lift=False):
     """Dense scipy solution [y, vx, vy](t) of a mean grain in the log wind above ``origin``.
 
-    u(y) = u*/kappa ln((y - origin)/y0); drag (and lift) from plugins/wind.py.
+    u(y) = u*/kappa ln((y - origin)/y0); drag F = -(pi D^2/8) rho_a C_d |v_r| v_r and lift
+    F_l = (pi D^3/4) rho_a C_l (u - v_x) du/dy, C_l = lift_ratio C_d, written out here
+    (not the fix's functions), with Re = rho_a |v_r| D / mu.
     """
     from scipy.integrate import solve_ivp
 
     D = p["diameter"]
     m = float(physics.sphere_mass(D, p["grain_density"]))
-    visc = p["air_viscosity"] / (p["air_density"] * D)
-    law = wind.DRAG_LAWS[p["drag_law"]]
+    mu, law = p["air_viscosity"], p["drag_law"]
     kappa, y0, g, rho_a = p["von_karman"], p["roughness"] * D, p["gravity"], p["air_density"]
 
     def rhs(t, s):
         y, vx, vy = s
         z = y - origin
         uw, dudy = u_star / kappa * math.log(z / y0), u_star / (kappa * z)
-        fx, fy = wind.drag_force(vx - uw, vy, D, rho_a, visc, law)
+        vrx, vry = vx - uw, vy
+        speed = math.hypot(vrx, vry)
+        cd = reference_drag_coefficient(rho_a * speed * D / mu, law)
+        c = math.pi * D**2 / 8.0 * rho_a * cd * speed
+        fx, fy = -c * vrx, -c * vry
         if lift:
-            fy += wind.lift_force(vx - uw, vy, uw, dudy, vx, D, rho_a, visc, law,
-                                  p["lift_ratio"])
+            fy += math.pi * D**3 / 4.0 * rho_a * p["lift_ratio"] * cd * (uw - vx) * dudy
         return [vy, fx / m, fy / m - g]
 
     return solve_ivp(rhs, (0, duration), list(state0), method="DOP853", rtol=1e-11,

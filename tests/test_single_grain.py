@@ -12,15 +12,16 @@ misses by orders of magnitude. Velocities are read from the dump by MDAnalysis (
 relative).
 """
 
+import math
+
 import h5py
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
 from saltation import parameters, physics
-from saltation.checks import flight_reference
+from saltation.checks import flight_reference, reference_drag_coefficient
 from saltation.analysis.dump import read_dump
-from saltation.plugins import wind
 
 from conftest import D, single_grain_run
 
@@ -31,8 +32,12 @@ VISC = MU / (RHO_A * D)
 
 
 def drag_acc(vrx, vry):
-    fx, fy = wind.drag_force(vrx, vry, D, RHO_A, VISC, wind.CHENG)
-    return fx / M, fy / M
+    """Cheng's drag over the mass, written out independently of the fix's kernel."""
+    speed = math.hypot(vrx, vry)
+    if speed == 0.0:
+        return 0.0, 0.0
+    c = math.pi * D**2 / 8 * RHO_A * reference_drag_coefficient(speed / VISC, "cheng") * speed
+    return -c * vrx / M, -c * vry / M
 
 
 def frames(h5path, spec):
