@@ -81,12 +81,22 @@ def test_result_file_has_the_promised_content(quiet_bed_run):
             assert a[key]
         assert a["complete"]
         assert h5["wind/u"].shape == (h5["wind/time"].size, h5["wind/heights"].size)
-        # the resting surface grains take part of the stress (no clipping); at the bed the
-        # fluid stress and the grain stress add up to rho_a u*^2 (to rounding)
+        # the resting surface grains take part of the stress (no clipping)
         assert np.max(h5["wind/clipped_fraction"][:]) == 0.0
-        tau, fluid = h5["wind/tau_bed_ratio"][:], h5["wind/fluid_bed_ratio"][:]
+        tau = h5["wind/tau_bed_ratio"][:]
         assert 0.1 < tau[-1] < 1.0
-        np.testing.assert_allclose(tau + fluid, 1.0, rtol=1e-9)
+        # the written profile is the one of the written stress: across every slab above the
+        # bed, u(top) - u(bottom) = u_tau/kappa ln((top - h_g)/(bottom - h_g)) with u_tau from
+        # the recorded tau_g (float32 records: 1e-4)
+        p = quiet_bed_run.p
+        u, tau_g = h5["wind/u"][-1].astype(float), h5["wind/tau_g"][-1].astype(float)
+        edges, hg, h0 = h5["wind/heights"][:], h5["wind/h_grain"][-1], h5["wind/h0"][-1]
+        u_star = a["u_star"]
+        u_tau = u_star * np.sqrt(np.clip(1 - tau_g / (p["air_density"] * u_star**2), 0, None))
+        k = np.flatnonzero(edges[:-1] > h0 + D)[:40]
+        du = u[k + 1] - u[k]
+        expect = u_tau[k] / p["von_karman"] * np.log((edges[k + 1] - hg) / (edges[k] - hg))
+        np.testing.assert_allclose(du, expect, rtol=1e-4, atol=1e-6)
 
 
 def test_dump_flux_agrees_with_the_in_run_flux(bed_file, tmp_path):
