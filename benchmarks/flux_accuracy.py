@@ -50,9 +50,7 @@ SETTINGS = {
 # which settings run at which theta (theta = 0.02 is the expensive one: fewer settings)
 AT = {0.1: list(SETTINGS), 0.02: ["reference (t_c 2e-5 s, dt_fraction 0.05)",
                                  "t_c 3e-5 s, dt_fraction 0.1", "t_c 3e-5 s, dt_fraction 0.15",
-                                 "t_c 3e-5 s, dt_fraction 0.2",
-                                 "t_c 3e-5 s, dt_fraction 0.15, callback every 40 steps",
-                                 "t_c 4e-5 s, dt_fraction 0.15"]}
+                                 "t_c 3e-5 s, dt_fraction 0.2"]}
 
 
 def key_of(overrides):
@@ -108,6 +106,8 @@ def main():
                                     for r, f in zip(rs, refs))) / len(rs)
             q = np.mean([r["q"] for r in rs])
             q_err = math.sqrt(sum(r["err"] ** 2 for r in rs)) / len(rs)
+            if label == ref:  # the reference's own statistical error, not a difference
+                dev_err = q_err / q
             wall = float(np.median([r["wall_per_s"] for r in rs]))
             rows.append([label, f"{q:.5f} +- {q_err:.5f}",
                          "0 (itself)" if label == ref else
@@ -137,6 +137,7 @@ def _plot(points, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.ticker
 
     thetas = sorted({p[0] for p in points}, reverse=True)
     fig, axes = plt.subplots(1, len(thetas), figsize=(6 * len(thetas), 4.5), squeeze=False)
@@ -150,8 +151,11 @@ def _plot(points, path):
         ax.axhline(0, color="k", lw=0.5)
         ax.axhspan(-1, 1, color="0.9", zorder=0)
         ax.set_xscale("log")
-        ax.set_xlabel("wall time per physical second (s, one core)")
-        ax.set_ylabel("q_sat deviation from the reference (%)")
+        ax.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+        ax.set_xticks([10, 20, 50, 100, 200])
+        ax.set_xlabel("wall time per physical second (s, one core, 2 runs at a time)")
+        ax.set_ylabel("q_sat deviation from the reference (%, mean of 4 seeds)")
         ax.set_title(f"theta = {theta}: saturated flux error against cost")
     fig.tight_layout()
     fig.savefig(path, dpi=120)

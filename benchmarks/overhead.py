@@ -93,8 +93,9 @@ def median_ci(xs, z=1.96):
 
 
 def breakdown(inst, steps):
-    """us per step of LAMMPS's timer sections over one more block (post yes)."""
-    inst["lmp"].command(f"run {steps} pre no post yes")
+    """us per step of LAMMPS's timer sections over one more block (pre yes: the counters,
+    such as the number of neighbour-list builds, start from zero; post yes: the summary)."""
+    inst["lmp"].command(f"run {steps} pre yes post yes")
     log = inst["log"].read_text().split("Loop time")[-1]
     out = {k: float(v) / steps * 1e6 for k, v in
            re.findall(r"^(Pair|Neigh|Comm|Modify|Output)\s+\|\s+\S+\s+\|\s+(\S+)", log, re.M)}
