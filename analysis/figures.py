@@ -106,8 +106,10 @@ def floor_of(h5_path):
     return a["x"][f], a["y"][f], a["diameter"][f]
 
 
-def snapshot(dump_path, dt, out, diameter, frame=-1, title=""):
-    """Grains of one dump frame at their true size coloured by speed, on the floor."""
+def snapshot(dump_path, dt, out, diameter, frame=-1, title="", zoom=(0.0, 60.0, 15.0)):
+    """Grains of one dump frame at their true size coloured by speed, on the grey floor:
+    the whole box, and below it a zoom (x from zoom[0] to zoom[1], y up to zoom[2], in D)
+    where single grains can be told apart."""
     from saltation.analysis.dump import open_dump
 
     u = open_dump(dump_path, dt)
@@ -117,19 +119,26 @@ def snapshot(dump_path, dt, out, diameter, frame=-1, title=""):
     speed = np.hypot(ts.velocities[:, 0], ts.velocities[:, 1])
     width = float(ts.dimensions[0])
     top = max(float(xy[:, 1].max() + d.max()), 12 * diameter)
-    fig, ax = plt.subplots(figsize=(10, 10 * top / width + 0.8))
+    x0, x1, ztop = zoom
+    h_box, h_zoom = 10 * top / width, 10 * ztop / (x1 - x0)
+    fig, axes = plt.subplots(2, 1, figsize=(10, h_box + h_zoom + 1.6),
+                             gridspec_kw={"height_ratios": (h_box, h_zoom)})
     fx, fy, fd = floor_of(Path(dump_path).with_suffix(".h5"))
-    if fd.size:
-        grain_discs(ax, fx, fy, fd, diameter)
-    coll = grain_discs(ax, xy[:, 0], xy[:, 1], d, diameter, color=speed,
-                       vmax=max(float(speed.max()), 1e-3))
-    ax.set_xlim(0, width / diameter)
-    ax.set_ylim(0, top / diameter)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x / D")
-    ax.set_ylabel("y / D")
-    fig.colorbar(coll, ax=ax, label="speed (m/s)", fraction=0.02, pad=0.01)
-    ax.set_title(title or f"t = {ts.time:.3f} s (grains at true size; grey: the floor)")
+    vmax = max(float(speed.max()), 1e-3)
+    for ax, (xa, xb, ya) in zip(axes, ((0.0, width / diameter, top / diameter),
+                                       (x0, x1, ztop))):
+        if fd.size:
+            grain_discs(ax, fx, fy, fd, diameter)
+        coll = grain_discs(ax, xy[:, 0], xy[:, 1], d, diameter, color=speed, vmax=vmax)
+        ax.set_xlim(xa, xb)
+        ax.set_ylim(0, ya)
+        ax.set_aspect("equal")
+        ax.set_ylabel("y / D")
+    axes[1].set_xlabel("x / D")
+    axes[1].set_title(f"zoom: x = {x0:g}-{x1:g} D (grains at true size; grey: the floor)",
+                      fontsize=9)
+    fig.colorbar(coll, ax=axes, label="speed (m/s)", fraction=0.02, pad=0.01)
+    axes[0].set_title(title or f"t = {ts.time:.3f} s")
     _save(fig, out)
 
 
