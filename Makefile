@@ -7,16 +7,16 @@ CORES   ?= 2
 .PHONY: setup test test-fast test-slurm study onset variants seeds variants-table claim7 report bench clean help
 
 help:
-	@echo "make study   set up, run the default sweep (about 15 min on 2 cores), draw the figures"
+	@echo "make study   set up, run the default sweep (about 4 min on 2 cores), draw the figures"
 	@echo "make test    set up and run the test suite (about 3 min)"
 	@echo "make test-fast  the tests not marked slow (under a minute)"
 	@echo "make test-slurm  start a one-node SLURM (apt-get, root), run the slurm profile test (about 2.5 min), stop it"
-	@echo "make onset   the study of docs/results.md in studies/onset (about 1 h on 2 cores)"
+	@echo "make onset   the study of docs/results.md in studies/onset (1 h on 2 cores before the plugin, 6-10x less now)"
 	@echo "make variants  the variant studies of config/variants/ in studies/ and their comparison"
 	@echo "make seeds   seeds 2 and 3 across the onset of three variants (config/seeds/), then the variants table"
 	@echo "make claim7  claim 7: the reference and the scaled-grain studies and docs/claim7.md (about 25 min on 2 cores)"
 	@echo "make report  the browsable Snakemake report of the last study: results/report.html"
-	@echo "make bench   the benchmarks of docs/benchmarks/ (about 1.5 h on one core)"
+	@echo "make bench   the benchmarks of docs/benchmarks/ (about 2 h on 2 cores; the flux accuracy one is most of it)"
 	@echo "make setup   only create .venv and install the project"
 
 $(BIN)/saltation: pyproject.toml

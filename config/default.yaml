@@ -1,4 +1,4 @@
-# The quick sweep of `make study`: about 15 minutes on 2 cores.
+# The quick sweep of `make study`: about 4 minutes on 2 cores, set-up included.
 # Keys are checked against saltation/study_config.py; `parameters` takes any name of
 # `saltation params` (units there).
 name: quick
