@@ -125,11 +125,14 @@ PARAMETERS: tuple[Parameter, ...] = (
     _P("restitution_wall", 0.12, "1", "normal restitution grain-floor grain and grain-bottom wall",
        "letter: gamma_w = 0.8 with the same k", positive=True, maximum=0.99, bed=True),
     _P("contact_time", 3.0e-5, "s", "contact duration of a head-on collision of two mean grains "
-       "(sets the spring stiffness)", "prototype: overlap 0.12 D at theta=0.2 (docs/model.md (what a run measures))",
+       "(sets the spring stiffness)", "benchmarks/flux_accuracy.py: -1.0 +- 1.0 % in the flux "
+       "at theta = 0.1 against 2e-5 s (both at dt_fraction 0.05); 5e-5 s lost 5 % (issue 4)",
        positive=True, bed=True),
     _P("dt_fraction", 0.15, "1", "time step over the shortest contact duration of any pair",
-       "benchmarks/flux_accuracy.py: the saturated flux at theta = 0.1 and 0.02 against the "
-       "stiffest, finest setting (docs/benchmarks/flux_accuracy.md)", positive=True, maximum=2.0, bed=True),
+       "benchmarks/flux_accuracy.py: at theta = 0.1 the flux does not change from 0.1 to 0.2 "
+       "(-2.8, -2.6, -2.4 +- 1 % against t_c 2e-5 s, dt_fraction 0.05); 0.15 is the longest "
+       "step with the restitution within 1 % (benchmarks/accuracy.py)", positive=True,
+       maximum=2.0, bed=True),
     _P("friction", 0.5, "1", "Coulomb friction coefficient (contact_model=friction only)",
        "typical for quartz sand", minimum=0.0, bed=True),
     _P("neighbor_skin", 0.75, "D", "neighbour-list skin (LAMMPS rebuilds the list whenever a "
