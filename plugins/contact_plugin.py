@@ -82,20 +82,22 @@ def build(quiet: bool = True) -> Path:
 
 
 def library() -> Path:
-    """The built plugin, building it first if it is missing or out of date."""
+    """The built plugin, building it first if it is missing or out of date; checked to be
+    a loadable LAMMPS plugin (LAMMPS's `plugin load` only warns about a file it cannot
+    open, and the run would then fail later on an unknown pair style)."""
     if not up_to_date():
         build()
+    try:
+        getattr(ctypes.CDLL(str(LIBRARY)), "lammpsplugin_init")
+    except (OSError, AttributeError) as exc:
+        raise PluginError(f"{LIBRARY} is not a loadable LAMMPS plugin ({exc}): `make setup` "
+                          f"rebuilds it, {FALLBACK}") from None
     return LIBRARY
 
 
 def load(lmp) -> None:
     """``plugin load`` the plugin into the LAMMPS instance ``lmp``."""
     path = library()
-    try:  # LAMMPS only warns about a file it cannot open: check it is a plugin first
-        getattr(ctypes.CDLL(str(path)), "lammpsplugin_init")
-    except (OSError, AttributeError) as exc:
-        raise PluginError(f"{path} is not a loadable LAMMPS plugin ({exc}): `make setup` "
-                          f"rebuilds it, {FALLBACK}") from None
     try:
         lmp.command(f"plugin load {path}")
     except Exception as exc:  # noqa: BLE001 - LAMMPS errors arrive as plain exceptions

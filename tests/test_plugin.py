@@ -215,8 +215,10 @@ def test_a_plugin_that_cannot_be_built_says_how_to_go_on(monkeypatch, tmp_path, 
     assert out.is_file()
 
 
-def test_a_plugin_of_another_lammps_is_refused_in_one_line(monkeypatch, tmp_path):
-    """A file that is not a LAMMPS plugin: `plugin load` fails, the error says so."""
+def test_a_broken_plugin_file_is_refused_in_one_line(monkeypatch, tmp_path, capsys, bed_file):
+    """A file that is not a LAMMPS plugin (LAMMPS itself would only warn): loading it and a
+    run both fail in one line naming the way on, the run before anything is written."""
+    from saltation import cli
     from saltation.plugins import contact_plugin
 
     fake = tmp_path / "lib" / "saltation_contact.so"
@@ -230,6 +232,12 @@ def test_a_plugin_of_another_lammps_is_refused_in_one_line(monkeypatch, tmp_path
             contact_plugin.load(lmp)
     finally:
         lmp.close()
+    out = tmp_path / "r.h5"
+    assert cli.main(["run", "--bed", str(bed_file), "--theta", "0.05", "--duration", "0.001",
+                     "--seed", "1", "--out", str(out), "--quiet", "--no-dump"]) == 2
+    msg = capsys.readouterr().err.strip()
+    assert len(msg.splitlines()) == 1 and "not a loadable LAMMPS plugin" in msg
+    assert not any(tmp_path.glob("r.*"))
 
 
 # --- fix saltation/step against the five fixes it replaces -------------------------------
