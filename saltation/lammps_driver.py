@@ -74,7 +74,8 @@ def run_template(lmp, name: str, variables: dict[str, Any]) -> Path:
     path = INPUTS_DIR / name
     if not path.is_file():
         raise FileNotFoundError(f"LAMMPS template {path} is missing")
-    variables = {"inputs_dir": str(INPUTS_DIR), **variables}
+    # standalone = 0: the template only sets the system up, Python drives the runs
+    variables = {"inputs_dir": str(INPUTS_DIR), "standalone": 0, **variables}
     for key, value in variables.items():
         text = _format(value)
         if any(c in text for c in " \t"):
