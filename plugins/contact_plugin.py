@@ -21,7 +21,8 @@ from saltation.parameters import ConfigError
 
 SOURCE = Path(__file__).resolve().parent / "contact"
 LIBRARY = SOURCE / "lib" / "saltation_contact.so"
-FALLBACK = "or run with `--set pair_backend=granular` (LAMMPS's own pair granular, 3-5x slower)"
+FALLBACK = ("or run with `--set pair_backend=granular` (LAMMPS's own pair granular, 2.5-4 times "
+            "slower per step)")
 
 
 class PluginError(ConfigError):
