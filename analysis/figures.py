@@ -7,7 +7,6 @@ The numbering follows docs/model.md (figures):
 """
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import h5py
@@ -18,6 +17,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from saltation import datafile  # noqa: E402
+from saltation.atomic import atomic_path  # noqa: E402
 from saltation.analysis.results import read_summary, sustained  # noqa: E402
 
 
@@ -25,9 +25,8 @@ def _save(fig, out):
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     for path in (out, out.with_suffix(".pdf")):
-        tmp = path.with_name(path.stem + ".partial" + path.suffix)
-        fig.savefig(tmp, dpi=150, bbox_inches="tight")
-        os.replace(tmp, path)
+        with atomic_path(path, keep_suffix=True) as tmp:
+            fig.savefig(tmp, dpi=150, bbox_inches="tight")
     plt.close(fig)
 
 

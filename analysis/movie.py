@@ -8,7 +8,6 @@ GIF through Pillow (matplotlib's PillowWriter); .mp4 through ffmpeg if it is ins
 """
 from __future__ import annotations
 
-import os
 import shutil
 from pathlib import Path
 
@@ -21,6 +20,7 @@ import numpy as np  # noqa: E402
 
 from saltation.analysis.dump import read_dump  # noqa: E402
 from saltation.analysis.figures import floor_of, grain_discs  # noqa: E402
+from saltation.atomic import atomic_path  # noqa: E402
 from saltation.parameters import ConfigError  # noqa: E402
 
 
@@ -110,8 +110,7 @@ def render_movie(dump, out, fps=12.0, window=None, every=1, top=None, dpi=80):
     anim = FuncAnimation(fig, draw, frames=len(frames), blit=False)
     writer = PillowWriter(fps=fps) if out.suffix == ".gif" else FFMpegWriter(fps=fps)
     out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(out.stem + ".partial" + out.suffix)
-    anim.save(tmp, writer=writer, dpi=dpi)
+    with atomic_path(out, keep_suffix=True) as tmp:
+        anim.save(tmp, writer=writer, dpi=dpi)
     plt.close(fig)
-    os.replace(tmp, out)
     return len(frames)

@@ -68,13 +68,13 @@ def write_summary(rows, out):
     import csv
     import os
 
+    from saltation.atomic import atomic_path
+
     rows = sorted(rows, key=lambda r: (r["start"], r["scene"], r["theta"], r["seed"]))
-    tmp = str(out) + ".partial"
-    with open(tmp, "w", newline="") as fh:
+    with atomic_path(out) as tmp, open(tmp, "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
-    os.replace(tmp, out)
 
 
 def read_summary(path) -> list[dict]:

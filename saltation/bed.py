@@ -10,12 +10,12 @@ under gravity, with no wind, until the fastest one is slower than
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 
 import numpy as np
 
 from saltation import datafile, parameters, physics
+from saltation.atomic import atomic_path, write_text
 from saltation.lammps_driver import new_lammps, run_template
 from saltation.progress import Progress
 from saltation.system import mobile_views, system_variables
@@ -98,9 +98,8 @@ def prepare_bed(out: str | Path, seed: int, overrides: dict | None = None, quiet
         a = mobile_views(lmp)
         mob = a["type"] == datafile.MOBILE
         top = float((a["x"][mob, 1] + a["radius"][mob]).max())
-        tmp = out.with_name(out.name + ".partial")
-        lmp.command(f"write_data {tmp} nocoeff")
-        os.replace(tmp, out)
+        with atomic_path(out) as tmp:
+            lmp.command(f"write_data {tmp} nocoeff")
     finally:
         lmp.close()
     from saltation.provenance import versions
@@ -109,9 +108,6 @@ def prepare_bed(out: str | Path, seed: int, overrides: dict | None = None, quiet
             "n_mobile": int(md.size), "n_floor": int(n_floor),
             "highest_grain_top_D": top / D, "parameters": p, "units": parameters.units(),
             "versions": versions()}
-    meta = out.with_name(out.name + ".json")
-    tmpm = meta.with_name(meta.name + ".partial")
-    tmpm.write_text(json.dumps(info, indent=1, default=float))
-    os.replace(tmpm, meta)
+    write_text(out.with_name(out.name + ".json"), json.dumps(info, indent=1, default=float))
     progress.done(f"settled after {t:.3f} s (fastest grain {vmax:.1e} m/s) -> {out}")
     return info

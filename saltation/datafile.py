@@ -1,10 +1,11 @@
 """LAMMPS data files (atom_style sphere, 2D) written from numpy arrays."""
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import numpy as np
+
+from saltation.atomic import write_text
 
 MOBILE, FLOOR = 1, 2
 
@@ -29,9 +30,7 @@ def write_data(path, *, types, diameters, density, x, y, box_width, box_height,
     lines += ["", "Velocities", ""]
     for i in range(n):
         lines.append(f"{i + 1} {_f(vx[i])} {_f(vy[i])} 0.0 0.0 0.0 0.0")
-    tmp = Path(f"{path}.partial")
-    tmp.write_text("\n".join(lines) + "\n")
-    os.replace(tmp, path)
+    write_text(path, "\n".join(lines) + "\n")
 
 
 def read_header(path) -> dict:

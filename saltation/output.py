@@ -2,11 +2,12 @@
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 
 import h5py
 import numpy as np
+
+from saltation.atomic import atomic_path
 
 
 def _attr(value):
@@ -23,9 +24,7 @@ def write_h5(path: str | Path, attrs: dict, groups: dict[str, dict[str, np.ndarr
 
     The file is written as ``path.partial`` and renamed when complete.
     """
-    path = Path(path)
-    tmp = path.with_name(path.name + ".partial")
-    with h5py.File(tmp, "w") as h5:
+    with atomic_path(path) as tmp, h5py.File(tmp, "w") as h5:
         for key, value in attrs.items():
             h5.attrs[key] = _attr(value)
         for gname, datasets in groups.items():
@@ -37,7 +36,6 @@ def write_h5(path: str | Path, attrs: dict, groups: dict[str, dict[str, np.ndarr
             for key, value in (group_attrs or {}).get(gname, {}).items():
                 g.attrs[key] = _attr(value)
         h5.attrs["complete"] = True
-    os.replace(tmp, path)
 
 
 def read_attrs(path) -> dict:

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from saltation import datafile, parameters, physics
+from saltation.atomic import atomic_path, partial_path, write_text
 from saltation.lammps_driver import new_lammps, run_template
 from saltation.parameters import ConfigError
 from saltation.plugins import wind
@@ -176,7 +177,7 @@ def run(spec: RunSpec, quiet: bool = False) -> dict:
 
     spec.out.parent.mkdir(parents=True, exist_ok=True)
     dump_path = spec.out.with_suffix(".dump")
-    dump_tmp = dump_path.with_name(dump_path.name + ".partial")
+    dump_tmp = partial_path(dump_path)
     lmp, fix = open_system(spec, flux_every, dump_every, dump_tmp)
     try:
         natoms = lmp.get_natoms()
@@ -189,14 +190,13 @@ def run(spec: RunSpec, quiet: bool = False) -> dict:
         summary = _loop(lmp, fix, spec, p, rng, dt, total, chunk, period, natoms, width, quiet)
         wall = time.perf_counter() - wall0
         if spec.final_state is not None:
-            tmp = spec.final_state.with_name(spec.final_state.name + ".partial")
-            lmp.command(f"write_data {tmp} nocoeff")
-            _write_wind_state(wind_state_path(spec.final_state), fix, step_time=dt)
-            os.replace(tmp, spec.final_state)
+            with atomic_path(spec.final_state) as tmp:
+                lmp.command(f"write_data {tmp} nocoeff")
+                _write_wind_state(wind_state_path(spec.final_state), fix, step_time=dt)
     finally:
         lmp.close()
     if dump_every:
-        os.replace(dump_tmp, dump_path)
+        os.replace(dump_tmp, dump_path)  # LAMMPS wrote the dump under its partial name
     summary.update(wall_time=wall, wind_carried=bool(carried), release=release, dt=dt,
                    dump_every=dump_every, flux_every=flux_every, kn=cc.kn, kn_unit=cc.kn_unit,
                    t_c_shortest=cc.t_c_shortest)
@@ -237,9 +237,7 @@ def _write_wind_state(path, fix, step_time):
     state = {"slab_edges": fix.edges()[:-1].tolist(), "slab_edges.unit": "m",
              "tau_g": fix.tau.tolist(), "tau_g.unit": "Pa", "u_star": fix.u_star,
              "u_star.unit": "m/s", "time": fix._last_step * step_time, "time.unit": "s"}
-    tmp = path.with_name(path.name + ".partial")
-    tmp.write_text(json.dumps(state))
-    os.replace(tmp, path)
+    write_text(path, json.dumps(state))
 
 
 def _read_wind_state(path, fix) -> bool:

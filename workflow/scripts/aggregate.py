@@ -4,11 +4,11 @@ import sys
 
 sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (set by Snakemake)
 import json
-import os
 
 import h5py
 
 from saltation import parameters
+from saltation.atomic import write_text
 from saltation.analysis.aggregate import study_numbers
 from saltation.analysis.results import read_summary
 
@@ -23,6 +23,4 @@ numbers["units"] = {"theta": "1", "q": "q / (rho_s sqrt((s-1) g D^3))", "t_s": "
                     "t0": "s", "focus height": "m above h0"}
 numbers["config"] = snakemake.config  # noqa: F821
 out = snakemake.output[0]  # noqa: F821
-with open(out + ".partial", "w") as fh:
-    json.dump(numbers, fh, indent=1, default=float)
-os.replace(out + ".partial", out)
+write_text(out, json.dumps(numbers, indent=1, default=float))
