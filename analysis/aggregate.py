@@ -44,9 +44,15 @@ def by_theta(rows, scene, start="rest"):
     return out
 
 
-def onset(points, majority=0.5):
+# a theta counts as sustained when transport lived in more than this share of its seeds;
+# the onset bracket, the jump test and the study numbers all use it through onset()
+SUSTAINED_MAJORITY = 0.5
+
+
+def onset(points):
     """Bracket of the onset in theta: the largest theta where transport died in most
-    seeds below the smallest theta above which it was sustained in most seeds.
+    seeds below the smallest theta above which it was sustained in most seeds (more than
+    SUSTAINED_MAJORITY of them).
 
     Returns {"theta": midpoint, "err": half-width, "below", "above", "monotone"}; NaN
     where the sweep does not bracket the onset. ``monotone`` is False when transport
@@ -55,7 +61,7 @@ def onset(points, majority=0.5):
     """
     order = np.argsort([p["theta"] for p in points])
     th = np.array([points[i]["theta"] for i in order])
-    ok = np.array([points[i]["sustained"] > majority for i in order])
+    ok = np.array([points[i]["sustained"] > SUSTAINED_MAJORITY for i in order])
     monotone = bool(np.all(np.diff(ok.astype(int)) >= 0))
     if ok.all() or not ok.any():
         return {"theta": math.nan, "err": math.nan, "below": math.nan, "above": math.nan,
