@@ -64,6 +64,9 @@ rule figures:
         study="results/study.json",
         runs=all_runs(),
         profiles=profile_files(),
+        # figure 4: one seed's profiles of the plain scene; figure 5: the plain scene's
+        profiles_first_seed=profile_files(["plain"], SEEDS[:1]),
+        profiles_plain=profile_files(["plain"]),
         strong=strong_files(),
     output:
         **{n: (report(p, category="Figures", caption=f"../report/{n}.rst")

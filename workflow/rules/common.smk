@@ -70,10 +70,12 @@ def continuation_start(wildcards):
     return f"results/continuation/{wildcards.scene}/theta{prev}/seed{wildcards.seed}.final.data"
 
 
-def profile_files():
-    """Per-run analyses of the from-rest runs (grain profiles only where there is a dump)."""
+def profile_files(scenes=None, seeds=None):
+    """Per-run analyses of the from-rest runs (grain profiles only where there is a dump),
+    of the given scenes and seeds (default: all of the config)."""
     return expand("results/profiles/{scene}/theta{theta}/seed{seed}.h5",
-                  scene=SCENES, theta=THETAS, seed=SEEDS)
+                  scene=SCENES if scenes is None else [s for s in scenes if s in SCENES],
+                  theta=THETAS, seed=SEEDS if seeds is None else seeds)
 
 
 def strong_files():

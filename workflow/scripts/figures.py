@@ -39,11 +39,11 @@ figures.flux_vs_time([pa for pa, _ in order[:4]], out.fig2_flux_vs_time)
 figures.onset(study["branches"], study, out.fig3_onset)
 profiles = list(smk.input.profiles)
 if "fig4_momentum_transfer" in out.keys():
-    # one seed's profiles (the first); figure 5 draws the seed means its focus is made of
-    seed0 = [pa for pa in profiles if pa.endswith(f"seed{smk.config['seeds'][0]}.h5")
-             and "/plain/" in pa]
+    # one seed's profiles (the first) of the plain scene, as the rule selects them; figure 5
+    # draws the seed means its focus is made of (any scene where the study has no plain one)
+    seed0 = list(smk.input.profiles_first_seed)
     figures.momentum_transfer(seed0 or profiles, out.fig4_momentum_transfer, D)
-    plain = [pa for pa in profiles if "/plain/" in pa]
+    plain = list(smk.input.profiles_plain) or profiles
     above = [pa for pa in plain if not np.isfinite(tc) or attrs(pa)["theta"] > tc]
     figures.wind_focus(above or plain, study.get("focus", {}), out.fig5_wind_focus, D)
 if "fig6_feedback" in out.keys():
