@@ -27,7 +27,7 @@ import numpy as np
 
 from common import DOCS, WORK, saltating_state, sh, table, write_doc
 
-from saltation.analysis.results import saturated_flux
+from saltation.statistics import saturated_flux
 
 BASE = {"contact_time": 3e-5, "dt_fraction": 0.15, "callback_interval": 20,
         "wind_update_interval": 500, "slab_height": 0.5, "restitution_correction": True,

@@ -18,7 +18,7 @@ import numpy as np
 
 from common import WORK, Timer, bed, median, saltating_state, sh, table, write_doc
 
-from saltation.analysis.results import saturated_flux
+from saltation.statistics import saturated_flux
 from saltation.simulation import _perturb, check_run, open_system
 
 

@@ -24,6 +24,7 @@ from saltation.plugins.wind_fix import WindFix
 from saltation.progress import Progress
 from saltation.scenes import (SCENES, choose_perturbed, lift_clear, release_positions,
                               surface_grains)
+from saltation.stopping import flux_known, last_active_time, transport_died
 from saltation.system import mobile_views, system_variables
 
 
@@ -310,9 +311,9 @@ def _loop(lmp, fix, spec, p, rng, dt, total, chunk, period, natoms, width, quiet
         if lmp.get_natoms() != natoms:
             raise RunError(f"step {step}: {natoms - lmp.get_natoms()} grains were lost: the time "
                            "step is too large for the contacts (lower dt_fraction)")
-        for k in range(n_seen, len(fix.flux_t)):
-            if fix.flux_q[k] > p["settle_flux_threshold"] or fix.flux_vmax[k] > p["settle_speed"]:
-                t_active = fix.flux_t[k]
+        t_active = last_active_time(fix.flux_t[n_seen:], fix.flux_q[n_seen:],
+                                    fix.flux_vmax[n_seen:], p["settle_flux_threshold"],
+                                    p["settle_speed"], since=t_active)
         n_seen = len(fix.flux_t)
         t = step * dt
         if next_perturb is not None and step == next_perturb:
@@ -322,11 +323,12 @@ def _loop(lmp, fix, spec, p, rng, dt, total, chunk, period, natoms, width, quiet
             setup = True
         q = fix.flux_q[-1] if fix.flux_q else 0.0
         progress.update(t, f"q~ = {q:8.5f}  h0 = {fix.h0 / D:5.2f} D")
-        if p["stop_when_settled"] and t - t_active >= hold:
+        if p["stop_when_settled"] and transport_died(t, t_active, hold):
             settled = True
             break
         # two checks in a row: the 8-block error scatters, one dip below target is not enough
-        hits = hits + 1 if _precise_enough(fix, p, t) else 0
+        hits = hits + 1 if flux_known(fix.flux_t, fix.flux_q, t, p["flux_precision"],
+                                      p["flux_min_time"]) else 0
         if hits >= 2:
             precise = t
             break
@@ -351,16 +353,6 @@ def _missing_grains(lmp, natoms) -> str:
         return ""
     more = f" and {len(gone) - 8} more" if len(gone) > 8 else ""
     return f"; grains {', '.join(map(str, gone[:8]))}{more} left the box"
-
-
-def _precise_enough(fix, p, t):
-    """True once the saturated flux (rule of analysis.results) has reached flux_precision."""
-    if p["flux_precision"] <= 0 or t < p["flux_min_time"] or len(fix.flux_q) < 16:
-        return False
-    from saltation.analysis.results import saturated_flux
-
-    q, err, _ = saturated_flux(np.asarray(fix.flux_t), np.asarray(fix.flux_q))
-    return q > 0 and err <= p["flux_precision"] * q
 
 
 def _perturb(lmp, fix, p, rng, width):

@@ -201,7 +201,7 @@ def test_the_precision_stop_ends_a_run_once_the_flux_is_known(bed_file, tmp_path
                      overrides={"flux_precision": target, "flux_min_time": 0.04})
     summary = run(spec, quiet=True)
     assert summary["stopped_precise"] and summary["duration_simulated"] < 0.5
-    from saltation.analysis.results import saturated_flux
+    from saltation.statistics import saturated_flux
 
     with h5py.File(out) as h5:
         q, err, _ = saturated_flux(h5["flux/time"][:], h5["flux/q"][:])
