@@ -109,6 +109,20 @@ def load(lmp) -> None:
                           f"`make setup` rebuilds it, {FALLBACK}")
 
 
+def overlap_record(lmp):
+    """A live numpy view of the deepest contact pair saltation/contact has seen in ``lmp``:
+    [overlap / pair mean diameter, grain id, grain id, step]; None for another pair style."""
+    getter = lmp.lib["lammps_extract_pair"]  # a fresh handle: its types are ours to set
+    getter.argtypes = [ctypes.c_void_p, ctypes.c_char_p]
+    getter.restype = ctypes.c_void_p
+    ptr = getter(lmp.lmp, b"overlap")
+    if not ptr:
+        return None
+    import numpy as np
+
+    return np.ctypeslib.as_array(ctypes.cast(ptr, ctypes.POINTER(ctypes.c_double)), shape=(4,))
+
+
 if __name__ == "__main__":
     try:
         print(f"built {build(quiet=True)}")

@@ -34,6 +34,7 @@ import math
 import numpy as np
 
 from saltation.plugins import wind
+from saltation.plugins.contact_plugin import overlap_record
 
 
 def _view(address, shape, ctype):
@@ -153,11 +154,7 @@ class WindFix:
             setter(lmp.lmp, fix_id.encode(), self._cfunc, None)
         # the project's pair style records the deepest contact of every step itself: read
         # that record instead of searching all pairs here (pair granular has none)
-        getter = lmp.lib["lammps_extract_pair"]
-        getter.argtypes = [addr, ctypes.c_char_p]
-        getter.restype = addr
-        ptr = getter(lmp.lmp, b"overlap")
-        self._overlap_record = _view(ptr, (4,), ctypes.c_double) if ptr else None
+        self._overlap_record = overlap_record(lmp)
 
     def callback(self, caller, step, nlocal, tag, x, f):
         if self.error is not None:

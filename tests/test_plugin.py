@@ -303,13 +303,9 @@ def test_the_pair_records_the_deepest_contact_of_every_step(saltating_state):
     try:
         run_template(lmp, "bed.lmp", v)
         lmp.command("run 0")
-        getter = lmp.lib["lammps_extract_pair"]
-        import ctypes
+        from saltation.plugins.contact_plugin import overlap_record
 
-        getter.argtypes = [ctypes.c_void_p, ctypes.c_char_p]
-        getter.restype = ctypes.c_void_p
-        rec = np.ctypeslib.as_array(ctypes.cast(getter(lmp.lmp, b"overlap"),
-                                                ctypes.POINTER(ctypes.c_double)), shape=(4,))
+        rec = overlap_record(lmp)
         width = p["box_width"] * D
         best = (0.0, None)
         n_all = lmp.get_natoms()
