@@ -326,3 +326,15 @@ def test_the_pair_records_the_deepest_contact_of_every_step(saltating_state):
         assert int(rec[3]) == best[2]
     finally:
         lmp.close()
+
+
+def test_the_correction_limit_is_the_same_in_python_and_in_the_plugin():
+    """parameters.OMEGA_LIMIT refuses a too long step before LAMMPS starts; the plugin's
+    DampingTable has the same limit in C++ (one number, written twice: kept equal here)."""
+    import re
+
+    from saltation.plugins.contact_plugin import SOURCE
+
+    header = (SOURCE / "discrete_damping.h").read_text()
+    m = re.search(r"OMEGA_LIMIT\s*=\s*([0-9.eE+-]+)\s*;", header)
+    assert m and float(m.group(1)) == parameters.OMEGA_LIMIT
