@@ -207,25 +207,52 @@ def solid_fraction(y, radius, n, dy, width, out):
         out[k] /= width * dy
 
 
-def grain_surface(phi, dy, diameter):
-    """Top of the resting bed (m) from the solid fraction per slab.
+@jit
+def _merge_sorted(a, b, lo, hi):
+    """The values of the sorted arrays a and b within [lo, hi], sorted (duplicates kept)."""
+    out = np.empty(a.size + b.size)
+    i = j = n = 0
+    while i < a.size or j < b.size:
+        if j >= b.size or (i < a.size and a[i] <= b[j]):
+            v = a[i]
+            i += 1
+        else:
+            v = b[j]
+            j += 1
+        if lo <= v <= hi:
+            out[n] = v
+            n += 1
+    return out[:n]
 
-    phi is smoothed with a running mean over one diameter; phi_bed is the largest
-    smoothed value; the surface is where the smoothed fraction, going up from that
-    maximum, first falls below phi_bed / 2 (linear interpolation between slab centres).
+
+@jit
+def grain_surface(phi, dy, diameter):
+    """Top of the resting bed (m) from the solid fraction per slab (docs/model.md, wind).
+
+    phi is taken uniform within each slab. Its running mean over one diameter, centred on
+    the height y, s(y) = (Phi(y + D/2) - Phi(y - D/2)) / D with Phi the cumulative solid
+    height, is then linear between the heights where y +- D/2 is a slab edge, so it is
+    evaluated there and its half-maximum crossing is exact: phi_bed is the largest s, and
+    the surface is where s, going up from that maximum, first falls to phi_bed / 2.
+    (A running mean of round(D/dy) slabs placed at slab centres is off-centre by half a
+    slab for an even count: 0.25 D too high at the default slab height D/2.)
     """
-    w = max(1, int(round(diameter / dy)))
-    smooth = np.convolve(phi, np.ones(w) / w, mode="same")
-    k = int(np.argmax(smooth))
-    half = 0.5 * smooth[k]
+    edges = np.arange(phi.size + 1) * dy
+    cumulative = np.zeros(phi.size + 1)
+    cumulative[1:] = np.cumsum(phi) * dy
+    r = 0.5 * diameter
+    y = _merge_sorted(edges - r, edges + r, 0.0, edges[-1])
+    s = (np.interp(y + r, edges, cumulative) - np.interp(y - r, edges, cumulative)) / diameter
+    k = int(np.argmax(s))
+    half = 0.5 * s[k]
     if half <= 0.0:
         return 0.0
-    while k + 1 < smooth.size and smooth[k + 1] >= half:
+    while k + 1 < s.size and s[k + 1] > half:
         k += 1
-    if k + 1 >= smooth.size:
-        return (k + 0.5) * dy
-    a, b = smooth[k], smooth[k + 1]
-    return (k + 0.5 + (a - half) / (a - b)) * dy
+    if k + 1 >= s.size:
+        return y[k]
+    a, b = s[k], s[k + 1]
+    return y[k] + (a - half) / (a - b) * (y[k + 1] - y[k])
 
 
 def surface_of_grains(y, radius, dy, width, diameter, phi):

@@ -116,17 +116,47 @@ def test_solid_fraction_integrates_each_disc_exactly():
     assert phi[k] * width * dy == pytest.approx(seg(hi) - seg(lo), rel=1e-12)
 
 
-def test_grain_surface_of_a_packed_layer():
-    # three rows of touching discs of diameter D (square packing), top of the grains at 3 D
-    width = 50 * D
-    xs = (np.arange(50) + 0.5) * D
-    y = np.concatenate([np.full(50, (j + 0.5) * D) for j in range(3)])
-    x = np.tile(xs, 3)
-    r = np.full(x.size, D / 2)
-    phi = np.zeros(150)
-    wind.solid_fraction(y, r, y.size, D / 4, width, phi)
-    h = wind.grain_surface(phi, D / 4, D)
-    assert abs(h - 3 * D) < D  # docs/model.md (wind): within one diameter of the top
+def _square_packing(rows, bottom, columns=50):
+    """rows of touching discs of diameter D on a square lattice, lowest grain bottom at bottom"""
+    y = np.concatenate([np.full(columns, bottom + (j + 0.5) * D) for j in range(rows)])
+    return y, np.full(y.size, D / 2), columns * D
+
+
+def _surface(y, r, width, dy, height=12 * D):
+    phi = np.zeros(int(round(height / dy)))
+    wind.solid_fraction(y, r, y.size, dy, width, phi)
+    return wind.grain_surface(phi, dy, D)
+
+
+@pytest.mark.parametrize("slabs_per_diameter", [2, 3, 4])
+def test_grain_surface_of_square_packings(slabs_per_diameter):
+    # Three rows of touching discs, top of the grains at bottom + 3 D. The running mean
+    # over one D of a square packing is exactly phi_bed / 2 at the top of the grains, so
+    # the surface is bottom + 3 D; with phi uniform within a slab the error is at most
+    # 0.010 D at D/2 (0.0026 D at D/3, 0.0011 D at D/4) over offsets of the packing
+    # against the slabs; the issue's bound is 0.02 D. A window off-centre by half a slab
+    # is 0.25 D (D/2) or 0.125 D (D/4) off.
+    dy = D / slabs_per_diameter
+    for bottom in np.linspace(0.0, D, 21):
+        h = _surface(*_square_packing(3, bottom), dy)
+        assert abs(h - (bottom + 3 * D)) < 0.02 * D, (bottom, h)
+    # a packing aligned with the slab edges is exact
+    assert _surface(*_square_packing(3, 0.0), dy) == pytest.approx(3 * D, abs=1e-9 * D)
+
+
+@pytest.mark.parametrize("slabs_per_diameter", [2, 3, 4])
+def test_grain_surface_of_a_hexagonal_packing_matches_fine_slabs(slabs_per_diameter):
+    # Four rows of a hexagonal packing (row spacing sqrt(3)/2 D): the reference is the same
+    # rule on slabs of D/64, where slab discretisation is below 1e-4 D; the bound as above.
+    # (solid_fraction sees heights only, so the rows' horizontal shift does not enter)
+    columns, spacing = 50, math.sqrt(3) / 2 * D
+    for bottom in np.linspace(0.0, D, 7):
+        y = np.concatenate([np.full(columns, bottom + 0.5 * D + j * spacing) for j in range(4)])
+        r = np.full(y.size, D / 2)
+        fine = _surface(y, r, columns * D, D / 64)
+        assert bottom + 3 * spacing < fine < bottom + 3 * spacing + D  # inside the top row
+        coarse = _surface(y, r, columns * D, D / slabs_per_diameter)
+        assert abs(coarse - fine) < 0.02 * D, (bottom, coarse, fine)
 
 
 def test_max_overlap_finds_the_worst_pair_across_the_periodic_edge():
