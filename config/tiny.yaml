@@ -6,6 +6,7 @@ scenes: [plain]
 seeds: [1]
 duration: 0.1
 dump: true
+checkpoint_interval: 0.02  # s: the killed-and-resumed test resumes a run from a checkpoint
 continuation:
   from_theta: 0.1
   thetas: [0.05]

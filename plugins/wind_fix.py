@@ -108,6 +108,37 @@ class WindFix:
         self.max_overlap_pair = (-1, -1)  # grain ids
         self.error: tuple[int, str] | None = None  # (step, message)
 
+    # -- checkpoints (saltation/checkpoint.py) --------------------------------------------
+    _STATE_ARRAYS = ("ut", "ub", "yl", "tau", "binned", "phi")
+    _STATE_SCALARS = ("weight", "origin", "h0", "clipped", "_last_step", "n_callbacks", "n_lid",
+                      "max_overlap", "max_overlap_step")
+    _RECORDS = ("flux_t", "flux_q", "flux_vmax", "wind_t", "wind_u", "wind_tau", "wind_h0",
+                "wind_origin", "wind_tau_bed", "wind_fluid_bed", "wind_clipped", "wind_u5")
+
+    def state(self) -> dict:
+        """Everything the fix carries from one step to the next, and its records."""
+        arrays = {k: getattr(self, k).copy() for k in self._STATE_ARRAYS}
+        rows = {"wind_u": self.nslab + 1, "wind_tau": self.nslab}
+        for k in self._RECORDS:
+            arrays["record." + k] = (np.asarray(getattr(self, k)).reshape(-1, rows[k])
+                                     if k in rows else np.asarray(getattr(self, k), dtype=float))
+        scalars = {k: getattr(self, k) for k in self._STATE_SCALARS}
+        scalars = {k: v.item() if isinstance(v, np.generic) else v for k, v in scalars.items()}
+        scalars["max_overlap_pair"] = list(self.max_overlap_pair)
+        return {"arrays": arrays, "scalars": scalars}
+
+    def restore(self, state: dict) -> None:
+        """Go on from ``state()`` of a fix built with the same parameters."""
+        for k in self._STATE_ARRAYS:
+            getattr(self, k)[:] = state["arrays"][k]
+        for k in self._RECORDS:
+            values = state["arrays"]["record." + k]
+            setattr(self, k, list(values) if values.ndim > 1 else values.tolist())
+        scalars = dict(state["scalars"])
+        self.max_overlap_pair = tuple(scalars.pop("max_overlap_pair"))
+        for k, v in scalars.items():
+            setattr(self, k, v)
+
     # -- LAMMPS side ---------------------------------------------------------------------
     def register(self, lmp, fix_id: str = "wind") -> None:
         """Register the callback on LAMMPS's fix external ``fix_id``.

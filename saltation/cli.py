@@ -8,6 +8,7 @@ import argparse
 import sys
 
 from saltation import parameters
+from saltation.checkpoint import DEFAULT_INTERVAL
 from saltation.parameters import ConfigError
 
 
@@ -39,6 +40,12 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--continue", dest="cont", action="store_true",
                    help="continuation run: the bed is the --final-state of another run (grains "
                    "keep their velocities, none are released)")
+    r.add_argument("--checkpoint-interval", type=float, metavar="T",
+                   help="physical time (s) between checkpoints in OUT's folder RUN.checkpoint/ "
+                   f"(default {DEFAULT_INTERVAL:g} s; 0: none; runs no longer than T write none)")
+    r.add_argument("--resume", action="store_true",
+                   help="go on from the last checkpoint of --out if there is one (else start "
+                   "from the beginning); the result is that of an uninterrupted run")
     r.add_argument("--quiet", action="store_true")
 
     m = sub.add_parser("movie", help="a movie of a run from its dump: grains at true size "
@@ -100,7 +107,8 @@ def main(argv=None) -> int:
         spec = check_run(args.bed, args.scene, args.duration, args.seed, args.out,
                          theta=args.theta, u_star=args.u_star, overrides=overrides,
                          dump=not args.no_dump, final_state=args.final_state,
-                         release=not args.cont)
+                         release=not args.cont, checkpoint_interval=args.checkpoint_interval,
+                         resume=args.resume)
         try:
             summary = run(spec, quiet=args.quiet)
         except RunError as exc:

@@ -15,8 +15,9 @@ from pathlib import Path
 
 import numpy as np
 
-from saltation import datafile, parameters, physics
+from saltation import checkpoint, datafile, parameters, physics
 from saltation.atomic import atomic_path, partial_path, write_text
+from saltation.checkpoint import LoopState
 from saltation.lammps_driver import new_lammps, run_template
 from saltation.parameters import ConfigError
 from saltation.plugins import wind
@@ -46,10 +47,21 @@ class RunSpec:
     final_state: Path | None = None
     release: bool = True  # False for a continuation run (the bed is a saltating state)
     floor: bool = True  # the bed has floor grains
+    checkpoint_interval: float = checkpoint.DEFAULT_INTERVAL  # s of physical time; 0: none
+    resume: bool = False  # go on from the last checkpoint of ``out`` if there is one
+    restart: Path | None = None  # a LAMMPS restart of the bed (continuations), read instead
+
+
+def restart_of(data_file) -> Path:
+    """The LAMMPS restart written beside a --final-state data file: the same grains, with
+    the friction variant's contact history, which a data file cannot hold."""
+    data_file = Path(data_file)
+    return data_file.with_name(data_file.name + ".restart")
 
 
 def check_run(bed, scene, duration, seed, out, theta=None, u_star=None, overrides=None,
-              dump=True, final_state=None, release=True) -> RunSpec:
+              dump=True, final_state=None, release=True, checkpoint_interval=None,
+              resume=False) -> RunSpec:
     """Validate every input of a run; raise ConfigError with one clear message."""
     p = parameters.resolve(overrides)
     if (theta is None) == (u_star is None):
@@ -103,11 +115,22 @@ def check_run(bed, scene, duration, seed, out, theta=None, u_star=None, override
     seed = parameters.check_seed(seed)
     if release:
         _check_release(bed, p)
-    return RunSpec(bed=bed, theta=theta, u_star=u_star, scene=scene, duration=duration,
+    if checkpoint_interval is None:
+        checkpoint_interval = checkpoint.DEFAULT_INTERVAL
+    checkpoint_interval = float(checkpoint_interval)
+    if not (math.isfinite(checkpoint_interval) and checkpoint_interval >= 0):
+        raise ConfigError(f"the checkpoint interval must be >= 0 s (0: no checkpoints), got "
+                          f"{checkpoint_interval}")
+    restart = restart_of(bed) if not release and restart_of(bed).is_file() else None
+    spec = RunSpec(bed=bed, theta=theta, u_star=u_star, scene=scene, duration=duration,
                    seed=int(seed), out=out, p=p, dump=dump,
                    final_state=Path(final_state) if final_state else None,
-                   release=bool(release),
-                   floor=head["types"].get(datafile.FLOOR, 0) > 0)
+                   release=bool(release), floor=head["types"].get(datafile.FLOOR, 0) > 0,
+                   checkpoint_interval=checkpoint_interval, resume=bool(resume),
+                   restart=restart)
+    if resume:
+        checkpoint.latest(spec)  # a checkpoint of another run is an error now, not later
+    return spec
 
 
 def _surface_and_tops(x, y, radius, mobile, p):
@@ -160,58 +183,103 @@ def _autocorrelation_lag1(series):
     return float(np.dot(s[:-1], s[1:]) / den) if den > 0 else float("nan")
 
 
-def run(spec: RunSpec, quiet: bool = False) -> dict:
-    """Run the simulation described by ``spec``; return the summary written as attributes."""
+@dataclass(frozen=True)
+class Schedule:
+    """The intervals of a run in steps, each a multiple of callback_interval."""
+    dt: float  # s
+    total: int
+    chunk: int  # between health checks and progress updates
+    flux_every: int
+    dump_every: int  # 0: no dump
+    period: int  # between perturbations (0: none)
+    checkpoint_every: int  # 0: no checkpoints
+
+
+def schedule(spec: RunSpec, dt: float) -> Schedule:
     p = spec.p
-    D = p["diameter"]
-    cc = physics.contact_coefficients(p)
-    dt = cc.dt
     n_cb = p["callback_interval"]
-    total = _steps(spec.duration, dt, n_cb)
-    chunk = _steps(p["check_interval"], dt, n_cb)
     flux_every = _steps(p["flux_interval"], dt, n_cb)
     dumping = spec.dump and p["dump_interval"] > 0
-    dump_every = _steps(p["dump_interval"], dt, flux_every) if dumping else 0
-    period = _steps(p["perturb_period"], dt, n_cb) if spec.scene == "perturb" else 0
-    width = p["box_width"] * D
+    total = _steps(spec.duration, dt, n_cb)
+    every = _steps(spec.checkpoint_interval, dt, n_cb) if spec.checkpoint_interval > 0 else 0
+    return Schedule(dt=dt, total=total, chunk=_steps(p["check_interval"], dt, n_cb),
+                    flux_every=flux_every,
+                    dump_every=_steps(p["dump_interval"], dt, flux_every) if dumping else 0,
+                    period=_steps(p["perturb_period"], dt, n_cb) if spec.scene == "perturb" else 0,
+                    checkpoint_every=every if every < total else 0)
+
+
+def run(spec: RunSpec, quiet: bool = False) -> dict:
+    """Run the simulation described by ``spec``; return the summary written as attributes.
+    With ``spec.resume`` it goes on from the last checkpoint of ``spec.out`` if any."""
+    p = spec.p
+    cc = physics.contact_coefficients(p)
+    dt = cc.dt
+    plan = schedule(spec, dt)
+    width = p["box_width"] * p["diameter"]
     rng = np.random.default_rng(spec.seed)
+    resumed = checkpoint.latest(spec) if spec.resume else None
 
     spec.out.parent.mkdir(parents=True, exist_ok=True)
     dump_path = spec.out.with_suffix(".dump")
     dump_tmp = partial_path(dump_path)
-    lmp, fix = open_system(spec, flux_every, dump_every, dump_tmp)
+    if resumed is not None and plan.dump_every:
+        checkpoint.truncate_dump(dump_tmp, resumed.dump_bytes, resumed.step)
+    lmp, fix = open_system(spec, plan.flux_every, plan.dump_every, dump_tmp, resumed)
     try:
         natoms = lmp.get_natoms()
-        release = _release_grains(lmp, p, rng, width) if spec.release else _no_release()
-        carried = not spec.release and _read_wind_state(wind_state_path(spec.bed), fix)
+        if resumed is None:
+            release = _release_grains(lmp, p, rng, width) if spec.release else _no_release()
+            carried = not spec.release and _read_wind_state(wind_state_path(spec.bed), fix)
+            state = LoopState(next_perturb=plan.period if plan.period else -1)
+        else:
+            fix.restore(resumed.fix)
+            rng.bit_generator.state = resumed.rng
+            release, carried, state = resumed.release, resumed.carried, resumed.loop
+            state.resumed_at.append(state.step * dt)
         # the objects made so far live as long as the run: keep the garbage collector off
         # them (its passes were 3 % of a run's time)
         gc.freeze()
-        wall0 = time.perf_counter()
-        summary = _loop(lmp, fix, spec, p, rng, dt, total, chunk, period, natoms, width, quiet)
-        wall = time.perf_counter() - wall0
+        wall0, wall_before = time.perf_counter(), state.wall_time
+
+        def save(st):
+            st.wall_time = wall_before + time.perf_counter() - wall0
+            size = dump_tmp.stat().st_size if plan.dump_every and dump_tmp.is_file() else 0
+            checkpoint.save(lmp, spec, st, fix.state(), rng, release, carried, size)
+
+        summary = _loop(lmp, fix, spec, plan, state, rng, natoms, quiet, save)
+        wall = wall_before + time.perf_counter() - wall0
         if spec.final_state is not None:
             with atomic_path(spec.final_state) as tmp:
                 lmp.command(f"write_data {tmp} nocoeff")
-                _write_wind_state(wind_state_path(spec.final_state), fix, step_time=dt)
+            with atomic_path(restart_of(spec.final_state)) as tmp:
+                lmp.command(f"write_restart {tmp}")
+            _write_wind_state(wind_state_path(spec.final_state), fix, step_time=dt)
     finally:
         lmp.close()
-    if dump_every:
+    if plan.dump_every:
         os.replace(dump_tmp, dump_path)  # LAMMPS wrote the dump under its partial name
     summary.update(wall_time=wall, wind_carried=bool(carried), release=release, dt=dt,
-                   dump_every=dump_every, flux_every=flux_every, kn=cc.kn, kn_unit=cc.kn_unit,
-                   t_c_shortest=cc.t_c_shortest)
-    _write_result(spec, fix, summary, dump_path if dump_every else None)
+                   dump_every=plan.dump_every, flux_every=plan.flux_every, kn=cc.kn,
+                   kn_unit=cc.kn_unit, t_c_shortest=cc.t_c_shortest,
+                   resumed_at=np.asarray(state.resumed_at, dtype=float))
+    _write_result(spec, fix, summary, dump_path if plan.dump_every else None)
+    checkpoint.remove(spec.out)
     return summary
 
 
-def open_system(spec: RunSpec, flux_every: int, dump_every: int = 0, dump_file=None):
-    """LAMMPS with the run template read and the wind fix registered (nothing run yet)."""
+def open_system(spec: RunSpec, flux_every: int, dump_every: int = 0, dump_file=None,
+                resumed: checkpoint.Checkpoint | None = None):
+    """LAMMPS with the run template read and the wind fix registered (nothing run yet).
+    The grains come from the checkpoint ``resumed`` (its step goes on), else from the
+    bed's restart (a continuation: its time starts at 0) or its data file."""
     p = spec.p
     dt = physics.contact_coefficients(p).dt
-    variables = system_variables(p, str(spec.bed), floor=spec.floor)
+    restart = resumed.restart if resumed is not None else spec.restart
+    variables = system_variables(p, str(spec.bed), floor=spec.floor, restart=restart)
     variables.update(callback_interval=p["callback_interval"], dump_every=dump_every,
-                     dump_file=str(dump_file))
+                     dump_file=str(dump_file), dump_append=1 if resumed is not None else 0,
+                     reset_step=1 if restart is not None and resumed is None else 0)
     lmp = new_lammps(log_file=spec.out.with_suffix(".lammps.log"))
     try:
         run_template(lmp, "run.lmp", variables)
@@ -275,71 +343,89 @@ def _release_grains(lmp, p, rng, width):
     return {"id": a["id"][chosen].copy(), "x": xs, "y": ys}
 
 
-def _loop(lmp, fix, spec, p, rng, dt, total, chunk, period, natoms, width, quiet):
+def _loop(lmp, fix, spec, plan: Schedule, state: LoopState, rng, natoms, quiet, save):
+    """Advance LAMMPS chunk by chunk from ``state`` until the duration, the death of
+    transport or the precision stop; perturb, and ``save(state)`` a checkpoint, on
+    their schedules. Returns the summary of the time loop."""
+    p = spec.p
+    dt = plan.dt
     D = p["diameter"]
-    step = 0
+    width = p["box_width"] * D
     setup = True
-    next_perturb = period if period else None
-    perturb_t, perturb_n = [], []
-    t_active = 0.0
-    n_seen = 0
     settled = False
     precise = None  # time at which the saturated flux reached flux_precision
-    hits = 0
     # with perturbations, transport must stay dead across one perturbation to count as died
-    hold = p["settle_hold"] + (p["perturb_period"] if period else 0.0)
+    hold = p["settle_hold"] + (p["perturb_period"] if plan.period else 0.0)
     progress = Progress(spec.duration, f"{spec.scene} theta={spec.theta:.4g}", quiet=quiet)
-    while step < total:
-        n = min(chunk, total - step)
-        if next_perturb is not None:
-            n = min(n, next_perturb - step)
-        try:
-            lmp.command(f"run {n} pre {'yes' if setup else 'no'} post no")
-        except Exception as exc:  # LAMMPS errors arrive as plain exceptions
-            now = int(lmp.get_thermo("step"))
-            lost = _missing_grains(lmp, natoms)
-            raise RunError(f"LAMMPS stopped at step {now} (t = {now * dt:.5f} s): "
-                           f"{str(exc).splitlines()[0]}{lost}. "
-                           "Lost atoms or a blow-up usually mean the time step is too large "
-                           "for the contact stiffness (lower dt_fraction) or the contacts are "
-                           "too soft (lower contact_time).") from None
+    while state.step < plan.total:
+        n = min(plan.chunk, plan.total - state.step)
+        if state.next_perturb >= 0:
+            n = min(n, state.next_perturb - state.step)
+        if plan.checkpoint_every:
+            n = min(n, plan.checkpoint_every - state.step % plan.checkpoint_every)
+        _advance(lmp, n, setup, natoms, dt)
         setup = False
-        step += n
-        if fix.error is not None:
-            s, msg = fix.error
-            raise RunError(f"step {s} (t = {s * dt:.5f} s): {msg}")
-        if lmp.get_natoms() != natoms:
-            raise RunError(f"step {step}: {natoms - lmp.get_natoms()} grains were lost: the time "
-                           "step is too large for the contacts (lower dt_fraction)")
-        t_active = last_active_time(fix.flux_t[n_seen:], fix.flux_q[n_seen:],
-                                    fix.flux_vmax[n_seen:], p["settle_flux_threshold"],
-                                    p["settle_speed"], since=t_active)
-        n_seen = len(fix.flux_t)
-        t = step * dt
-        if next_perturb is not None and step == next_perturb:
-            perturb_n.append(_perturb(lmp, fix, p, rng, width))
-            perturb_t.append(t)
-            next_perturb += period
+        state.step += n
+        _check_health(lmp, fix, natoms, state.step, dt)
+        state.t_active = last_active_time(fix.flux_t[state.n_seen:], fix.flux_q[state.n_seen:],
+                                          fix.flux_vmax[state.n_seen:],
+                                          p["settle_flux_threshold"], p["settle_speed"],
+                                          since=state.t_active)
+        state.n_seen = len(fix.flux_t)
+        t = state.step * dt
+        if state.step == state.next_perturb:
+            state.perturb_n.append(_perturb(lmp, fix, p, rng, width))
+            state.perturb_t.append(t)
+            state.next_perturb += plan.period
             setup = True
         q = fix.flux_q[-1] if fix.flux_q else 0.0
         progress.update(t, f"q~ = {q:8.5f}  h0 = {fix.h0 / D:5.2f} D")
-        if p["stop_when_settled"] and transport_died(t, t_active, hold):
+        if p["stop_when_settled"] and transport_died(t, state.t_active, hold):
             settled = True
             break
         # two checks in a row: the 8-block error scatters, one dip below target is not enough
-        hits = hits + 1 if flux_known(fix.flux_t, fix.flux_q, t, p["flux_precision"],
-                                      p["flux_min_time"]) else 0
-        if hits >= 2:
+        state.hits = state.hits + 1 if flux_known(fix.flux_t, fix.flux_q, t,
+                                                  p["flux_precision"], p["flux_min_time"]) else 0
+        if state.hits >= 2:
             precise = t
             break
-    t_end = step * dt
-    ending = ("transport died at t_s = %.3f s" % t_active if settled else
+        if plan.checkpoint_every and state.step % plan.checkpoint_every == 0 \
+                and state.step < plan.total:
+            save(state)
+            setup = True  # the resumed run starts with a full set-up: so does this one
+    t_end = state.step * dt
+    ending = ("transport died at t_s = %.3f s" % state.t_active if settled else
               "flux known to %.3g" % p["flux_precision"] if precise else "done")
     progress.done(f"{ending}, simulated {t_end:.3f} s")
     return {"duration_simulated": t_end, "settled": settled,
             "stopped_precise": precise is not None,
-            "settle_time": t_active if settled else float("nan"),
-            "perturb_time": np.array(perturb_t), "perturb_count": np.array(perturb_n, dtype=int)}
+            "settle_time": state.t_active if settled else float("nan"),
+            "perturb_time": np.array(state.perturb_t),
+            "perturb_count": np.array(state.perturb_n, dtype=int)}
+
+
+def _advance(lmp, n, setup, natoms, dt):
+    """``run n`` in LAMMPS; a LAMMPS error becomes a RunError naming step and grains."""
+    try:
+        lmp.command(f"run {n} pre {'yes' if setup else 'no'} post no")
+    except Exception as exc:  # LAMMPS errors arrive as plain exceptions
+        now = int(lmp.get_thermo("step"))
+        lost = _missing_grains(lmp, natoms)
+        raise RunError(f"LAMMPS stopped at step {now} (t = {now * dt:.5f} s): "
+                       f"{str(exc).splitlines()[0]}{lost}. "
+                       "Lost atoms or a blow-up usually mean the time step is too large "
+                       "for the contact stiffness (lower dt_fraction) or the contacts are "
+                       "too soft (lower contact_time).") from None
+
+
+def _check_health(lmp, fix, natoms, step, dt):
+    """Raise RunError if the wind fix recorded an error or grains were lost."""
+    if fix.error is not None:
+        s, msg = fix.error
+        raise RunError(f"step {s} (t = {s * dt:.5f} s): {msg}")
+    if lmp.get_natoms() != natoms:
+        raise RunError(f"step {step}: {natoms - lmp.get_natoms()} grains were lost: the time "
+                       "step is too large for the contacts (lower dt_fraction)")
 
 
 def _missing_grains(lmp, natoms) -> str:
@@ -388,6 +474,8 @@ def _write_result(spec: RunSpec, fix: WindFix, summary: dict, dump_path):
         "settle_time": summary["settle_time"], "settle_time.unit": "s",
         "dt": summary["dt"], "dt.unit": "s", "wall_time": summary["wall_time"],
         "wall_time.unit": "s (the time loop only: no set-up, no output)",
+        "checkpoint_interval": spec.checkpoint_interval, "checkpoint_interval.unit": "s",
+        "resumed_at": summary["resumed_at"], "resumed_at.unit": "s",
         "wind_carried": summary["wind_carried"], "kn": summary["kn"], "kn.unit": summary["kn_unit"],
         "t_c_shortest": summary["t_c_shortest"], "t_c_shortest.unit": "s",
         "flux_scale": physics.flux_scale(p), "flux_scale.unit": "kg/(m s)",

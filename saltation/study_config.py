@@ -30,6 +30,10 @@ def schema() -> dict:
             "duration": {"type": "number", "exclusiveMinimum": 0,
                          "description": "physical time per run (s)"},
             "dump": {"type": "boolean", "default": True},
+            "checkpoint_interval": {
+                "type": "number", "minimum": 0,
+                "description": "physical time between a run's checkpoints (s; 0: none); "
+                               "default: that of `saltation run --checkpoint-interval`"},
             "continuation": {
                 "type": "object", "additionalProperties": False,
                 "description": "step theta down from a saltating state: the first theta "

@@ -18,14 +18,17 @@ TANGENTIAL = {
 INTEGRATOR = {"normal": "nve", "viscous": "nve", "friction": "nve/sphere"}
 
 
-def system_variables(p: dict, data_file: str, floor: bool = True) -> dict:
+def system_variables(p: dict, data_file: str, floor: bool = True, restart=None) -> dict:
     """The LAMMPS variables of lammps_inputs/system.lmp. ``floor``: the data file has
-    floor grains (then no bottom wall is needed under them)."""
+    floor grains (then no bottom wall is needed under them). ``restart``: a LAMMPS
+    restart of the same grains, read instead of the data file."""
     cc = physics.contact_coefficients(p)
     model = p["contact_model"]
     plugin = parameters.uses_plugin(p)
     return {
         "data_file": str(data_file),
+        "from_restart": 0 if restart is None else 1,
+        "restart_file": "none" if restart is None else str(restart),
         "plugin": 1 if plugin else 0,
         "plugin_file": str(contact_plugin.library()) if plugin else "none",
         "law": "letter" if model == "letter" else "pair",

@@ -9,6 +9,7 @@ import sys
 import time
 from pathlib import Path
 
+import h5py
 import pytest
 import yaml
 
@@ -106,8 +107,8 @@ def _recorded_runs(workdir):
 
 @pytest.mark.slow
 def test_tiny_sweep_killed_resumed_and_extended(tmp_path):
-    """About 1.5 minutes: kill the sweep while a run is running, after its first run has
-    finished; resume; add a theta."""
+    """About 1.5 minutes: kill the sweep while a run is running and has written a
+    checkpoint, after its first run has finished; resume; add a theta."""
     cfg = ROOT / "config" / "tiny.yaml"
     args = ["--configfile", cfg, "--directory", tmp_path, "--cores", "1",
             "--workflow-profile", ROOT / "workflow" / "profiles" / "default"]
@@ -121,11 +122,17 @@ def test_tiny_sweep_killed_resumed_and_extended(tmp_path):
         return [p for p in (tmp_path / "results").rglob("*.lammps.log")
                 if not p.with_suffix("").with_suffix(".h5").exists()]
 
-    # kill it while the job after the first finished run is running
-    while not (_recorded_runs(tmp_path) and running()) and time.time() < deadline \
+    def checkpointed():
+        """Runs under way that have written a checkpoint (config/tiny.yaml: every 0.02 s)."""
+        return [p for p in running()
+                if list(p.parent.glob(p.name.split(".")[0] + ".checkpoint/step*.npz"))]
+
+    # kill it while the job after the first finished run is running, once it has written
+    # a checkpoint
+    while not (_recorded_runs(tmp_path) and checkpointed()) and time.time() < deadline \
             and proc.poll() is None:
-        time.sleep(0.05)
-    killed = running()
+        time.sleep(0.02)
+    killed = checkpointed()
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
     assert killed, "the sweep should have been killed while a run was running"
@@ -146,6 +153,8 @@ def test_tiny_sweep_killed_resumed_and_extended(tmp_path):
     snakemake(*args, cwd=tmp_path)
     for p, mtime in done.items():
         assert p.stat().st_mtime == mtime, f"{p} was recomputed"
+    with h5py.File(killed_h5) as h5:  # the killed job went on from its checkpoint
+        assert h5.attrs["resumed_at"].size == 1 and h5.attrs["resumed_at"][0] > 0
     rows = (tmp_path / "results" / "summary.csv").read_text().splitlines()
     assert len(rows) == 1 + 3  # two thetas from rest, one continuation step
     assert rows[0].startswith("theta,u_star,scene,seed,start,q_sat,q_sat_err,")

@@ -29,6 +29,10 @@ _RESOLVED = resolve_parameters(config["parameters"])
 def fingerprint(names=None):
     return run_fingerprint(config["parameters"], names)
 
+# the runs' checkpoints: the command line's default unless the config sets an interval
+CHECKPOINTS = ("--checkpoint-interval %r" % config["checkpoint_interval"]
+               if "checkpoint_interval" in config else "")
+
 # a dump per run only when asked and with a dump interval
 DUMPS = bool(config["dump"]) and _RESOLVED["dump_interval"] > 0
 

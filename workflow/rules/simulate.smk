@@ -1,5 +1,7 @@
 # Beds (one per seed), runs (one per theta, scene and seed), continuation runs that
 # step theta down from a saltating state, and one run at a strong wind (figure 6).
+# Runs write checkpoints (saltation/checkpoint.py) and are started with --resume: a job
+# that was killed goes on from its last checkpoint when the workflow is run again.
 
 
 rule bed:
@@ -27,11 +29,13 @@ rule run:
         h5="results/runs/{scene}/theta{theta}/seed{seed}.h5",
         state="results/runs/{scene}/theta{theta}/seed{seed}.final.data",
         wind="results/runs/{scene}/theta{theta}/seed{seed}.final.data.wind.json",
+        restart="results/runs/{scene}/theta{theta}/seed{seed}.final.data.restart",
         **({"dump": "results/runs/{scene}/theta{theta}/seed{seed}.dump"} if DUMPS else {}),
     params:
         cli=SALTATION,
         sets=set_args(),
         fingerprint=fingerprint(),
+        checkpoints=CHECKPOINTS,
         duration=config["duration"],
         dump="" if DUMPS else "--no-dump",
     log:
@@ -43,21 +47,26 @@ rule run:
     shell:
         "{params.cli} run --bed {input.bed} --theta {wildcards.theta} --scene {wildcards.scene} "
         "--duration {params.duration} --seed {wildcards.seed} --out {output.h5} "
-        "--final-state {output.state} {params.dump} {params.sets} > {log} 2>&1"
+        "--final-state {output.state} {params.dump} --resume {params.checkpoints} "
+        "{params.sets} > {log} 2>&1"
 
 
 rule continuation:
     input:
         state=continuation_start,
         wind=lambda wc: continuation_start(wc) + ".wind.json",
+        # read instead of the data file: it keeps the friction variant's contact history
+        restart=lambda wc: continuation_start(wc) + ".restart",
     output:
         h5="results/continuation/{scene}/theta{theta}/seed{seed}.h5",
         state="results/continuation/{scene}/theta{theta}/seed{seed}.final.data",
         wind="results/continuation/{scene}/theta{theta}/seed{seed}.final.data.wind.json",
+        restart="results/continuation/{scene}/theta{theta}/seed{seed}.final.data.restart",
     params:
         cli=SALTATION,
         sets=set_args(),
         fingerprint=fingerprint(),
+        checkpoints=CHECKPOINTS,
         duration=CONT["duration"] if CONT else 0,
     log:
         "results/logs/continuation_{scene}_theta{theta}_seed{seed}.log",
@@ -68,7 +77,8 @@ rule continuation:
     shell:
         "{params.cli} run --bed {input.state} --continue --theta {wildcards.theta} "
         "--scene {wildcards.scene} --duration {params.duration} --seed {wildcards.seed} "
-        "--out {output.h5} --final-state {output.state} --no-dump {params.sets} > {log} 2>&1"
+        "--out {output.h5} --final-state {output.state} --no-dump --resume "
+        "{params.checkpoints} {params.sets} > {log} 2>&1"
 
 
 rule strong_wind:
@@ -80,6 +90,7 @@ rule strong_wind:
         cli=SALTATION,
         sets=set_args(),
         fingerprint=fingerprint(),
+        checkpoints=CHECKPOINTS,
         u_star=STRONG["u_star"] if STRONG else 0,
         duration=STRONG["duration"] if STRONG else 0,
     log:
@@ -90,5 +101,6 @@ rule strong_wind:
         "../envs/saltation.yaml"
     shell:
         "{params.cli} run --bed {input.bed} --u-star {params.u_star} --scene plain "
-        "--duration {params.duration} --seed 1 --out {output.h5} --no-dump {params.sets} "
+        "--duration {params.duration} --seed 1 --out {output.h5} --no-dump --resume "
+        "{params.checkpoints} {params.sets} "
         "--set stop_when_settled=false --set flux_precision=0 > {log} 2>&1"
