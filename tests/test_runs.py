@@ -63,8 +63,26 @@ def test_h0_at_the_bed_surface_when_nothing_moves(quiet_bed_run, bed_file):
     r = a["diameter"][mob] / 2
     top = surface_grains(a["x"][mob], a["y"][mob], r, spec.p["box_width"] * D, D, hg[0], D)
     surface = float(np.mean(a["y"][mob][top] + r[top]))  # mean top of the surface grains
-    assert np.all(np.abs(h0 - surface) < D)
-    assert np.all(np.abs(hg - surface) < D)
+    # the grain surface (half the bed's solid fraction over one D) lies 0.013-0.019 D above
+    # the mean top of the surface grains for the beds of seeds 1-3; a window off-centre by
+    # half a slab put it 0.25 D higher
+    assert np.all(np.abs(hg - surface) < 0.05 * D)
+    # bed_rule = letter: with nothing moving the wind is the log law from hg, which reaches
+    # 0.1 u* at y0 exp(0.1 kappa) = 0.0347 D above hg (the grain rule would give hg itself);
+    # at the first update (tau still 0 but for one relaxation step); later the drag held by
+    # the resting surface grains counts as grain stress, slows the wind near the bed and
+    # raises h0 (to 0.045 D above hg after 0.3 s), never lowers it
+    p = spec.p
+    expected = p["roughness"] * D * np.exp(p["bed_wind_threshold"] * p["von_karman"])
+    assert h0[0] - hg[0] == pytest.approx(expected, abs=1e-3 * D)
+    assert np.all(h0 - hg > expected - 1e-3 * D) and np.all(h0 - hg < 0.1 * D)
+    # and the wind is zero below h0, end to end: in every recorded profile
+    with h5py.File(spec.out) as h5:
+        u, heights, u_star = h5["wind/u"][:], h5["wind/heights"][:], h5.attrs["u_star"]
+    for k in range(u.shape[0]):
+        below = heights < h0[k]
+        assert below.any() and np.all(u[k, below] == 0.0)
+        assert u[k, ~below][0] >= 0.1 * u_star * (1 - 1e-6)
 
 
 def test_result_file_has_the_promised_content(quiet_bed_run):
