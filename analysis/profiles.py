@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 from MDAnalysis.analysis.base import AnalysisBase
 
-from saltation.plugins import wind
+from saltation.grain_surface import solid_fraction
 
 
 class GrainProfiles(AnalysisBase):
@@ -73,7 +73,7 @@ class GrainProfiles(AnalysisBase):
         m = np.asarray(ts.data["mass"], dtype=np.float64)
         vx = ts.velocities[:, 0].astype(np.float64)
         keep = (y + r > 0.0) & (y - r < self.edges[-1] - self.edges[0])
-        wind.solid_fraction(y[keep], r[keep], int(keep.sum()), self.dy, self.width, self._phi)
+        solid_fraction(y[keep], r[keep], int(keep.sum()), self.dy, self.width, self._phi)
         self._phi_sum += self._phi
         k = np.floor(y / self.dy).astype(int)
         inside = (k >= 0) & (k < self._q_sum.size)

@@ -33,7 +33,9 @@ import math
 
 import numpy as np
 
-from saltation.plugins import wind
+from saltation import fluid_forces, wind_profile
+from saltation.grain_surface import surface_of_grains
+from saltation.plugins import wind_kernels
 from saltation.plugins.contact_plugin import overlap_record
 
 
@@ -60,12 +62,12 @@ class WindFix:
         self.area = self.width * D  # horizontal cross-section L_x D (m^2)
         self.lid_y = float(lid_y)
         self.nslab = int(math.ceil(self.lid_y / self.dy))
-        self.law = wind.DRAG_LAWS[p["drag_law"]]
+        self.law = fluid_forces.DRAG_LAWS[p["drag_law"]]
         self.lift_ratio = p["lift_ratio"] if lift else 0.0
         self.n_cb = int(p["callback_interval"])
         self.n_wind = int(p["wind_update_interval"])
         self.n_overlap = int(p["overlap_check_interval"])
-        self.alpha = wind.relaxation_fraction(self.n_wind * self.dt, p["wind_relaxation_time"])
+        self.alpha = wind_profile.relaxation_fraction(self.n_wind * self.dt, p["wind_relaxation_time"])
         self.threshold = p["bed_wind_threshold"] * self.u_star if p["bed_rule"] == "letter" else None
         self.flux_every = int(record_flux_every)
         # q~ is undefined without gravity (single-grain checks): recorded as NaN
@@ -226,7 +228,7 @@ class WindFix:
         else:
             re_visc = self.p["air_viscosity"] / (self.rho_a * 2.0 * radius)
         weight = 0.0 if repeat else float(self.n_cb)
-        px, vmax, bad, lid = wind.apply_fluid_forces(
+        px, vmax, bad, lid = wind_kernels.apply_fluid_forces(
             x, v, radius, mass, types, 1, f, re_visc, self.rho_a, self.law, self.lift_ratio,
             self.ut, self.ub, self.yl, self.origin, self.y0, self.h0, self.kappa, self.dy,
             self.binned, weight, self.lid_y)
@@ -269,7 +271,7 @@ class WindFix:
     def largest_overlap(self, x, radius, nlocal):
         """(overlap / mean diameter, i, j) of the most overlapping pair, with the fix's
         cell-list work arrays (set at the first callback)."""
-        return wind.max_overlap(x, radius, nlocal, self.width, self._cell, self._head,
+        return wind_kernels.max_overlap(x, radius, nlocal, self.width, self._cell, self._head,
                                 self._nxt, self._cidx)
 
     # -- the profile ---------------------------------------------------------------------
@@ -277,7 +279,7 @@ class WindFix:
         """Relax the grain stress towards the last interval's mean and rebuild the profile."""
         mode = self.p["wind_mode"]
         if not first and mode == "feedback":
-            tau_new = wind.grain_stress_at_edges(self.binned, self.weight, self.area)
+            tau_new = wind_profile.grain_stress_at_edges(self.binned, self.weight, self.area)
             self.tau += self.alpha * (tau_new - self.tau)
         self.binned[:] = 0.0
         self.weight = 0.0
@@ -289,21 +291,21 @@ class WindFix:
             self.ub[:] = self.u_star
             self.yl[:] = 0.0
             return
-        self.origin = wind.surface_of_grains(x[:nlocal, 1], radius, self.dy, self.width,
+        self.origin = surface_of_grains(x[:nlocal, 1], radius, self.dy, self.width,
                                              self.D, self.phi)
-        self.clipped = wind.integrate_profile(self.tau, self.u_star, self.rho_a, self.kappa,
+        self.clipped = wind_profile.integrate_profile(self.tau, self.u_star, self.rho_a, self.kappa,
                                               self.y0, self.origin, self.dy, self.ut, self.ub,
                                               self.yl)
         if self.threshold is None:
             self.h0 = self.origin
         else:
-            self.h0 = wind.wind_threshold_height(self.threshold, self.ut, self.ub, self.yl,
+            self.h0 = wind_profile.wind_threshold_height(self.threshold, self.ut, self.ub, self.yl,
                                                  self.origin, self.y0, self.kappa, self.dy)
 
     def wind_speed(self, y):
         """Wind speed (m/s) of the current profile at heights y (m)."""
         y = np.atleast_1d(np.asarray(y, dtype=float))
-        return wind.winds_at(y, self.ut, self.ub, self.yl, self.origin, self.y0, self.h0,
+        return wind_profile.winds_at(y, self.ut, self.ub, self.yl, self.origin, self.y0, self.h0,
                              self.kappa, self.dy, np.empty_like(y))
 
     def edges(self):

@@ -16,7 +16,6 @@ import numpy as np
 from saltation import datafile, parameters, physics
 from saltation.bed import floor_layer
 from saltation.lammps_driver import new_lammps, run_template
-from saltation.plugins import wind
 from saltation.simulation import check_run, run
 from saltation.system import mobile_views, system_variables
 
@@ -55,7 +54,7 @@ def single_grain_run(workdir, grain, duration, overrides, u_star=1e-9, scene="pl
 
 
 def reference_drag_coefficient(re, law):
-    """C_d of the drag laws, written out here independently of plugins/wind.py (which
+    """C_d of the drag laws, written out here independently of saltation/fluid_forces.py (which
     computes C_d |v_r| in a rearranged form for speed): the reference must not share
     the fix's code."""
     if law == "cheng":

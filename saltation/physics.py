@@ -1,7 +1,7 @@
 """Pure functions of the model that are not fluid forces: scales, grain sizes, contacts.
 
-Fluid forces and the wind profile are in ``plugins/wind.py``. Everything here is
-plain numpy and is tested against closed forms in ``tests/test_physics.py``.
+Fluid forces are in ``fluid_forces.py``, the wind profile in ``wind_profile.py``.
+Everything here is plain numpy and is tested against closed forms in ``tests/test_physics.py``.
 """
 from __future__ import annotations
 

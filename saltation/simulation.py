@@ -18,9 +18,9 @@ import numpy as np
 from saltation import checkpoint, datafile, parameters, physics
 from saltation.atomic import atomic_path, partial_path, write_text
 from saltation.checkpoint import LoopState
+from saltation.grain_surface import surface_of_grains
 from saltation.lammps_driver import new_lammps, run_template
 from saltation.parameters import ConfigError
-from saltation.plugins import wind
 from saltation.plugins.wind_fix import WindFix
 from saltation.progress import Progress
 from saltation.scenes import (SCENES, choose_perturbed, lift_clear, release_positions,
@@ -139,7 +139,7 @@ def _surface_and_tops(x, y, radius, mobile, p):
     D = p["diameter"]
     width = p["box_width"] * D
     phi = np.zeros(int(math.ceil(p["box_height"] / p["slab_height"])))
-    surface = wind.surface_of_grains(y, radius, p["slab_height"] * D, width, D, phi)
+    surface = surface_of_grains(y, radius, p["slab_height"] * D, width, D, phi)
     mob = np.flatnonzero(mobile)
     top = mob[surface_grains(x[mob], y[mob], radius[mob], width, D, surface, D)]
     return surface, top

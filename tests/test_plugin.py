@@ -295,7 +295,7 @@ def test_the_pair_records_the_deepest_contact_of_every_step(saltating_state):
     """The plugin's record of the deepest contact (read by the wind fix instead of a search
     of all pairs) against a search after every one of 300 steps: the same overlap (to
     rounding: the same positions, the same formula) and the same two grains."""
-    from saltation.plugins import wind
+    from saltation.plugins import wind_kernels
 
     p = parameters.resolve({})
     v = system_variables(p, str(saltating_state))
@@ -315,7 +315,7 @@ def test_the_pair_records_the_deepest_contact_of_every_step(saltating_state):
             if step:
                 lmp.command("run 1 pre no post no")
             a = mobile_views(lmp)
-            ov, i, j = wind.max_overlap(a["x"], a["radius"], len(a["id"]), width, 1.4 * D,
+            ov, i, j = wind_kernels.max_overlap(a["x"], a["radius"], len(a["id"]), width, 1.4 * D,
                                         head, nxt, cidx)
             pair = {int(a["id"][i]), int(a["id"][j])}
             floor = {int(t) for t, ty in zip(a["id"], a["type"]) if ty == datafile.FLOOR}

@@ -1,10 +1,12 @@
-"""Fluid forces and the wind profile (plugins/wind.py) against closed forms."""
+"""Fluid forces, the wind profile and the grain surface against closed forms
+(saltation/fluid_forces.py, wind_profile.py, grain_surface.py; plugins/wind_kernels.py)."""
 import math
 
 import numpy as np
 import pytest
 
-from saltation.plugins import wind
+from saltation import fluid_forces, grain_surface, wind_profile
+from saltation.plugins import wind_kernels
 
 RHO, MU, KAPPA, D = 1.174, 1.8702e-5, 0.4, 2e-4
 Y0 = D / 30
@@ -15,11 +17,11 @@ def test_cheng_drag_matches_the_formula_and_stokes_limit():
     for speed in (1e-3, 0.1, 1.0, 5.0):
         re = speed / visc
         cd = ((32 / re) ** (2 / 3) + 1) ** 1.5
-        fx, fy = wind.drag_force(-speed, 0.0, D, RHO, visc, wind.CHENG)
+        fx, fy = fluid_forces.drag_force(-speed, 0.0, D, RHO, visc, fluid_forces.CHENG)
         assert fx == pytest.approx(math.pi * D**2 / 8 * RHO * cd * speed**2, rel=1e-12)
         assert fy == 0.0
     # Re -> 0: C_d -> 32/Re, F -> 4 pi mu D v (to first order in Re^(2/3))
-    fx, _ = wind.drag_force(-1e-9, 0.0, D, RHO, visc, wind.CHENG)
+    fx, _ = fluid_forces.drag_force(-1e-9, 0.0, D, RHO, visc, fluid_forces.CHENG)
     assert fx == pytest.approx(4 * math.pi * MU * D * 1e-9, rel=1e-4)
 
 
@@ -28,7 +30,7 @@ def test_schiller_naumann_drag():
     speed = 1.0
     re = speed / visc
     cd = 24 / re * (1 + 0.15 * re**0.687)
-    fx, _ = wind.drag_force(-speed, 0.0, D, RHO, visc, wind.SCHILLER_NAUMANN)
+    fx, _ = fluid_forces.drag_force(-speed, 0.0, D, RHO, visc, fluid_forces.SCHILLER_NAUMANN)
     assert fx == pytest.approx(math.pi * D**2 / 8 * RHO * cd, rel=1e-12)
 
 
@@ -36,7 +38,7 @@ def test_lift_is_upward_in_shear_and_follows_the_formula():
     visc = MU / (RHO * D)
     u, dudy, vx = 3.0, 500.0, 1.0
     vr = vx - u
-    fl = wind.lift_force(vr, 0.0, u, dudy, vx, D, RHO, visc, wind.CHENG, 0.425)
+    fl = fluid_forces.lift_force(vr, 0.0, u, dudy, vx, D, RHO, visc, fluid_forces.CHENG, 0.425)
     re = abs(vr) / visc
     cd = ((32 / re) ** (2 / 3) + 1) ** 1.5
     assert fl == pytest.approx(math.pi * D**3 / 4 * RHO * 0.425 * cd * (u - vx) * dudy, rel=1e-12)
@@ -45,14 +47,14 @@ def test_lift_is_upward_in_shear_and_follows_the_formula():
 
 def _profile(tau, origin, u_star=0.5, dy=D / 2, n=150):
     ut, ub, yl = np.zeros(n), np.zeros(n), np.zeros(n)
-    clipped = wind.integrate_profile(tau, u_star, RHO, KAPPA, Y0, origin, dy, ut, ub, yl)
+    clipped = wind_profile.integrate_profile(tau, u_star, RHO, KAPPA, Y0, origin, dy, ut, ub, yl)
     return ut, ub, yl, clipped
 
 
 def _u(y, prof, origin, h0, dy=D / 2):
     ut, ub, yl, _ = prof
     out = np.empty_like(y)
-    return wind.winds_at(y, ut, ub, yl, origin, Y0, h0, KAPPA, dy, out)
+    return wind_profile.winds_at(y, ut, ub, yl, origin, Y0, h0, KAPPA, dy, out)
 
 
 def test_no_grain_stress_gives_the_log_law_to_rounding():
@@ -92,14 +94,14 @@ def test_prescribed_stress_satisfies_the_discrete_equation_and_momentum_balance(
 
 def test_grain_stress_sums_the_forces_above_each_edge():
     binned = np.array([4.0, 2.0, 0.0, 1.0]) * 10.0  # forces (N) x weight 10 steps
-    tau = wind.grain_stress_at_edges(binned, 10.0, area=2.0)
+    tau = wind_profile.grain_stress_at_edges(binned, 10.0, area=2.0)
     np.testing.assert_allclose(tau, [3.5, 1.5, 0.5, 0.5])
 
 
 def test_threshold_height_of_the_log_law():
     origin = 3.0 * D
     ut, ub, yl, _ = _profile(np.zeros(150), origin)
-    h = wind.wind_threshold_height(0.05, ut, ub, yl, origin, Y0, KAPPA, D / 2)
+    h = wind_profile.wind_threshold_height(0.05, ut, ub, yl, origin, Y0, KAPPA, D / 2)
     assert h == pytest.approx(origin + Y0 * math.exp(KAPPA * 0.05 / 0.5), rel=1e-12)
 
 
@@ -107,7 +109,7 @@ def test_solid_fraction_integrates_each_disc_exactly():
     y = np.array([1.0 * D, 2.3 * D]); r = np.array([0.5 * D, 0.6 * D])
     dy, width = D / 4, 10 * D
     phi = np.zeros(20)
-    wind.solid_fraction(y, r, 2, dy, width, phi)
+    grain_surface.solid_fraction(y, r, 2, dy, width, phi)
     assert phi.sum() * width * dy == pytest.approx(math.pi * (r**2).sum(), rel=1e-12)
     # the slab through the first disc's centre of height dy holds a known segment area
     k = int(1.0 * D / dy)
@@ -124,8 +126,8 @@ def _square_packing(rows, bottom, columns=50):
 
 def _surface(y, r, width, dy, height=12 * D):
     phi = np.zeros(int(round(height / dy)))
-    wind.solid_fraction(y, r, y.size, dy, width, phi)
-    return wind.grain_surface(phi, dy, D)
+    grain_surface.solid_fraction(y, r, y.size, dy, width, phi)
+    return grain_surface.grain_surface(phi, dy, D)
 
 
 @pytest.mark.parametrize("slabs_per_diameter", [2, 3, 4])
@@ -165,7 +167,7 @@ def test_max_overlap_finds_the_worst_pair_across_the_periodic_edge():
     r = np.full(4, D / 2)
     cell = width / 19
     head = np.full(19 * 12, -1, dtype=np.int64)
-    ov, i, j = wind.max_overlap(x, r, 4, width, cell, head, np.empty(4, np.int64), np.empty(4, np.int64))
+    ov, i, j = wind_kernels.max_overlap(x, r, 4, width, cell, head, np.empty(4, np.int64), np.empty(4, np.int64))
     assert ov == pytest.approx(0.6, rel=1e-9) and {i, j} == {0, 1}
     assert (head == -1).all()  # left ready for the next call
 
@@ -191,7 +193,7 @@ def test_max_overlap_matches_all_pairs_on_random_discs(rows):
                 dx = (x[b, 0] - x[a, 0] + width / 2) % width - width / 2
                 rs = r[a] + r[b]
                 best = max(best, (rs - np.hypot(dx, x[b, 1] - x[a, 1])) / rs)
-        ov, i, j = wind.max_overlap(x, r, n, width, width / ncx, head, nxt, cidx)
+        ov, i, j = wind_kernels.max_overlap(x, r, n, width, width / ncx, head, nxt, cidx)
         assert ov == pytest.approx(best, abs=1e-12) and best > 0.1
         assert (head == -1).all()
 
@@ -203,25 +205,25 @@ VISC = MU / (RHO * D)
 OBLIQUE = (-0.6, 0.8)  # |v_r| = 1 m/s exactly
 
 
-@pytest.mark.parametrize("law", [wind.CHENG, wind.SCHILLER_NAUMANN])
+@pytest.mark.parametrize("law", [fluid_forces.CHENG, fluid_forces.SCHILLER_NAUMANN])
 def test_drag_on_an_oblique_relative_velocity(law):
     vrx, vry = OBLIQUE
     re = 1.0 / VISC
-    cd = (((32 / re) ** (2 / 3) + 1) ** 1.5 if law == wind.CHENG
+    cd = (((32 / re) ** (2 / 3) + 1) ** 1.5 if law == fluid_forces.CHENG
           else 24 / re * (1 + 0.15 * re**0.687))
     c = math.pi * D**2 / 8 * RHO * cd * 1.0  # |v_r| = 1
-    fx, fy = wind.drag_force(vrx, vry, D, RHO, VISC, law)
+    fx, fy = fluid_forces.drag_force(vrx, vry, D, RHO, VISC, law)
     assert fx == pytest.approx(-c * vrx, rel=1e-12)
     assert fy == pytest.approx(-c * vry, rel=1e-12)
 
 
 def test_schiller_naumann_above_re_1000_is_constant_cd():
     speed = 1500.0 * VISC * 1.2  # Re = 1800
-    fx, _ = wind.drag_force(-speed, 0.0, D, RHO, VISC, wind.SCHILLER_NAUMANN)
+    fx, _ = fluid_forces.drag_force(-speed, 0.0, D, RHO, VISC, fluid_forces.SCHILLER_NAUMANN)
     assert fx == pytest.approx(math.pi * D**2 / 8 * RHO * 0.44 * speed**2, rel=1e-12)
     # continuity is not claimed by the law; just below, the Re < 1000 formula applies
     s2 = 999.0 * VISC
-    fx2, _ = wind.drag_force(-s2, 0.0, D, RHO, VISC, wind.SCHILLER_NAUMANN)
+    fx2, _ = fluid_forces.drag_force(-s2, 0.0, D, RHO, VISC, fluid_forces.SCHILLER_NAUMANN)
     cd = 24 / 999.0 * (1 + 0.15 * 999.0**0.687)
     assert fx2 == pytest.approx(math.pi * D**2 / 8 * RHO * cd * s2**2, rel=1e-12)
 
@@ -230,7 +232,7 @@ def test_lift_on_an_oblique_relative_velocity():
     vrx, vry = OBLIQUE
     u, dudy = 3.0, 500.0
     vx = u + vrx
-    fl = wind.lift_force(vrx, vry, u, dudy, vx, D, RHO, VISC, wind.CHENG, 0.425)
+    fl = fluid_forces.lift_force(vrx, vry, u, dudy, vx, D, RHO, VISC, fluid_forces.CHENG, 0.425)
     re = 1.0 / VISC  # from |v_r| = 1, not from v_rx alone
     cd = ((32 / re) ** (2 / 3) + 1) ** 1.5
     assert fl == pytest.approx(math.pi * D**3 / 4 * RHO * 0.425 * cd * (u - vx) * dudy, rel=1e-12)
@@ -247,9 +249,9 @@ def test_threshold_height_of_a_clipped_feedback_profile():
     ut, ub, yl, clipped = _profile(tau, origin, u_star, dy, n)
     assert clipped >= 3
     thr = 0.1 * u_star
-    h0 = wind.wind_threshold_height(thr, ut, ub, yl, origin, Y0, KAPPA, dy)
+    h0 = wind_profile.wind_threshold_height(thr, ut, ub, yl, origin, Y0, KAPPA, dy)
     assert h0 > origin + 2 * D  # above the clipped slabs, not at the log law's origin
-    u_at = lambda y: wind.wind_at(y, ut, ub, yl, origin, Y0, origin, KAPPA, dy)[0]
+    u_at = lambda y: wind_profile.wind_at(y, ut, ub, yl, origin, Y0, origin, KAPPA, dy)[0]
     assert u_at(h0) == pytest.approx(thr, rel=1e-9)
     assert u_at(h0 - 1e-3 * D) < thr
 
@@ -261,7 +263,7 @@ def _kernel(x, v, radius, mass, types, re_visc, u=2.0, weight=10.0, nslab=8, dy=
     f = np.full((len(mass), 3), 7.0)  # garbage the kernel must overwrite
     binned = np.zeros(nslab)
     ut, ub, yl = np.zeros(nslab), np.full(nslab, u), np.zeros(nslab)  # u = u everywhere
-    out = wind.apply_fluid_forces(x, v, radius, mass, types, 1, f, re_visc, RHO, wind.CHENG,
+    out = wind_kernels.apply_fluid_forces(x, v, radius, mass, types, 1, f, re_visc, RHO, fluid_forces.CHENG,
                                   0.0, ut, ub, yl, -1.0, Y0, -1.0, KAPPA, dy, binned, weight,
                                   7.5 * D)
     return f, binned, out
@@ -280,7 +282,7 @@ def test_force_kernel_bins_filters_and_sums_the_mass_flux():
     assert np.all(f[3] == 0.0)  # the floor feels no wind
     expect = np.zeros(8)
     for i in (0, 1, 2, 4):
-        fx, fy = wind.drag_force(v[i, 0] - 2.0, v[i, 1], 2 * radius[i], RHO, VISC, wind.CHENG)
+        fx, fy = fluid_forces.drag_force(v[i, 0] - 2.0, v[i, 1], 2 * radius[i], RHO, VISC, fluid_forces.CHENG)
         assert f[i, 0] == pytest.approx(fx, rel=1e-12) and f[i, 1] == pytest.approx(fy, rel=1e-12)
         assert f[i, 2] == 0.0
         expect[int(x[i, 1] / D)] += 10.0 * fx  # by the slab of the grain's centre
@@ -307,9 +309,9 @@ def test_force_kernel_with_the_grains_own_reynolds_number():
     visc = MU / (RHO * 2 * radius)
     f, _, _ = _kernel(x, v, radius, np.ones(2), np.array([1, 1]), visc)
     for i in range(2):
-        fx, _ = wind.drag_force(-2.0, 0.0, 2 * radius[i], RHO, visc[i], wind.CHENG)
+        fx, _ = fluid_forces.drag_force(-2.0, 0.0, 2 * radius[i], RHO, visc[i], fluid_forces.CHENG)
         assert f[i, 0] == pytest.approx(fx, rel=1e-12)
-    mean = wind.drag_force(-2.0, 0.0, 2 * radius[0], RHO, VISC, wind.CHENG)[0]
+    mean = fluid_forces.drag_force(-2.0, 0.0, 2 * radius[0], RHO, VISC, fluid_forces.CHENG)[0]
     assert abs(f[0, 0] / mean - 1) > 1e-3  # the own-d Reynolds number made a difference
 
 
@@ -339,7 +341,7 @@ def test_the_grain_stress_relaxes_by_alpha_towards_the_newest():
     fix.binned[10] = 3.0 * n_wind  # 3 N in slab 10 for the whole interval
     fix.weight = float(n_wind)
     fix.update_profile(x, r, 40)
-    new = wind.grain_stress_at_edges(np.r_[np.zeros(10), 3.0 * n_wind, np.zeros(fix.nslab - 11)],
+    new = wind_profile.grain_stress_at_edges(np.r_[np.zeros(10), 3.0 * n_wind, np.zeros(fix.nslab - 11)],
                                      float(n_wind), fix.area)
     np.testing.assert_allclose(fix.tau, old + alpha * (new - old), rtol=1e-12, atol=1e-15)
     assert fix.weight == 0.0 and np.all(fix.binned == 0.0)  # the interval starts anew

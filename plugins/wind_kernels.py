@@ -1,0 +1,147 @@
+"""The wind fix's compiled loops over all grains (called by wind_fix.py): the fluid force
+of every mobile grain with its binning into slabs, and the overlap search of pair
+granular runs. The physics they apply is in saltation/fluid_forces.py and
+saltation/wind_profile.py."""
+from __future__ import annotations
+
+import math
+
+
+from saltation.compiled import jit
+from saltation.fluid_forces import drag_force, lift_force
+from saltation.wind_profile import wind_at
+
+
+@jit
+def apply_fluid_forces(x, v, radius, mass, types, mobile_type, f, re_visc, rho_a, law,
+                       lift_ratio, ut, ub, yl, origin, y0, h0, kappa, dy, binned_force,
+                       weight, lid_y):
+    """Write drag (and lift if lift_ratio > 0) into f for every mobile grain.
+
+    Adds weight * F_x into binned_force by slab of the grain centre. Returns
+    (sum m v_x (kg m/s), fastest speed (m/s), index of a non-finite grain or -1,
+    1 if a grain touches the lid else 0).
+    """
+    n = f.shape[0]
+    nslab = binned_force.shape[0]
+    px = 0.0
+    vmax = 0.0
+    bad = -1
+    lid = 0
+    last_visc = -1.0
+    a = -1.0
+    for i in range(n):
+        if types[i] != mobile_type:
+            f[i, 0] = 0.0
+            f[i, 1] = 0.0
+            f[i, 2] = 0.0
+            continue
+        yi = x[i, 1]
+        vx = v[i, 0]
+        vy = v[i, 1]
+        if not (math.isfinite(yi) and math.isfinite(x[i, 0]) and math.isfinite(vx)
+                and math.isfinite(vy)):
+            bad = i
+            f[i, 0] = 0.0
+            f[i, 1] = 0.0
+            f[i, 2] = 0.0
+            continue
+        d = 2.0 * radius[i]
+        u, dudy = wind_at(yi, ut, ub, yl, origin, y0, h0, kappa, dy)
+        vrx = vx - u
+        if re_visc[i] != last_visc:  # the same for every grain with the mean-D Reynolds number
+            last_visc = re_visc[i]
+            a = (32.0 * last_visc) ** (2.0 / 3.0)
+        fx, fy = drag_force(vrx, vy, d, rho_a, last_visc, law, a)
+        if lift_ratio > 0.0:
+            fy += lift_force(vrx, vy, u, dudy, vx, d, rho_a, last_visc, law, lift_ratio, a)
+        f[i, 0] = fx
+        f[i, 1] = fy
+        f[i, 2] = 0.0
+        k = int(yi / dy)
+        if k < 0:
+            k = 0
+        elif k >= nslab:
+            k = nslab - 1
+        binned_force[k] += weight * fx
+        px += mass[i] * vx
+        s = vx * vx + vy * vy
+        if s > vmax:
+            vmax = s
+        if yi + radius[i] >= lid_y:
+            lid = 1
+    return px, math.sqrt(vmax), bad, lid
+
+
+@jit
+def max_overlap(x, radius, n, width, cell, head, nxt, cidx):
+    """Largest overlap over the pair's mean diameter among n discs (periodic in x).
+
+    Cell list with square cells of side ``cell`` (>= the largest diameter); grains
+    above the top row of cells count in the top row (still exact: a pair closer than
+    one cell stays within neighbouring rows). Work arrays: head (one entry per cell,
+    all -1 on entry, and left so: only the cells used are cleared afterwards, which
+    costs n operations instead of one per cell), nxt and cidx (length >= n).
+    Returns (ratio, i, j) with -1 indices when nothing overlaps.
+    """
+    ncx = max(int(width / cell), 1)
+    ncy = head.shape[0] // ncx
+    inv = ncx / width
+    for i in range(n):
+        a = int(x[i, 0] * inv)
+        if a < 0:
+            a += ncx
+        elif a >= ncx:
+            a -= ncx
+        b = int(x[i, 1] / cell)
+        if b < 0:
+            b = 0
+        elif b >= ncy:
+            b = ncy - 1
+        c = b * ncx + a
+        cidx[i] = c
+        nxt[i] = head[c]
+        head[c] = i
+    best = 0.0
+    bi = -1
+    bj = -1
+    half = 0.5 * width
+    for i in range(n):
+        c = cidx[i]
+        a0 = c % ncx
+        b0 = c // ncx
+        for db in range(0, 2):
+            b = b0 + db
+            if b >= ncy:
+                continue
+            for da in range(-1, 2):
+                if db == 0 and da < 0:
+                    continue  # each neighbouring cell pair once
+                if ncx < 3 and da != 0:
+                    continue
+                a = a0 + da
+                if a < 0:
+                    a += ncx
+                elif a >= ncx:
+                    a -= ncx
+                j = head[b * ncx + a]
+                while j >= 0:
+                    if db != 0 or da != 0 or j > i:
+                        dx = x[j, 0] - x[i, 0]
+                        if dx > half:
+                            dx -= width
+                        elif dx < -half:
+                            dx += width
+                        dyy = x[j, 1] - x[i, 1]
+                        rs = radius[i] + radius[j]
+                        d2 = dx * dx + dyy * dyy
+                        if d2 < rs * rs:
+                            ov = (rs - math.sqrt(d2)) / rs
+                            if ov > best:
+                                best = ov
+                                bi = i
+                                bj = j
+                    j = nxt[j]
+    for i in range(n):
+        head[cidx[i]] = -1
+    return best, bi, bj
