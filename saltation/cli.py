@@ -1,4 +1,4 @@
-"""Command line: ``saltation bed``, ``saltation run``, ``saltation movie``, ``saltation params``.
+"""Command line: ``saltation bed``, ``run``, ``movie``, ``check`` (a study config), ``params``.
 
 Exit codes: 0 success, 2 bad input (nothing written), 3 numerically unstable run.
 """
@@ -59,6 +59,10 @@ def _parser() -> argparse.ArgumentParser:
     m.add_argument("--top", type=float, help="height shown, in D (default: where 99.9 %% of "
                    "the grains are, at least 20 D)")
 
+    c = sub.add_parser("check", help="check a study config (the one Snakemake would read) "
+                       "without running anything")
+    c.add_argument("config", help="study config YAML, e.g. config/onset.yaml")
+
     pp = sub.add_parser("params", help="print the table of parameters (markdown)")
     pp.add_argument("--readme", metavar="FILE",
                     help="replace the parameter table in FILE (e.g. README.md) instead")
@@ -81,6 +85,13 @@ def main(argv=None) -> int:
                 parameters.update_table_in(args.readme)
             else:
                 print(parameters.markdown_table())
+            return 0
+        if args.command == "check":
+            from saltation.study_config import load_and_validate
+
+            config = load_and_validate(args.config)
+            runs = len(config["thetas"]) * len(config["scenes"]) * len(config["seeds"])
+            print(f"{args.config}: a valid study config ({runs} runs from rest)")
             return 0
         if args.command == "movie":
             from saltation.analysis.movie import render_movie

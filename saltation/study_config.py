@@ -98,6 +98,25 @@ def validate(config: dict) -> dict:
     return config
 
 
+def load_and_validate(path) -> dict:
+    """Read a study config file and ``validate`` it; a missing or unreadable file, or one
+    that is not a YAML mapping, is a ConfigError too."""
+    import yaml
+
+    try:
+        with open(path) as fh:
+            config = yaml.safe_load(fh)
+    except OSError as exc:
+        raise ConfigError(f"cannot read the study config {path}: {exc.strerror}") from None
+    except yaml.YAMLError as exc:
+        first = str(exc).splitlines()[0]
+        raise ConfigError(f"the study config {path} is not valid YAML ({first})") from None
+    if not isinstance(config, dict):
+        raise ConfigError(f"the study config {path} must be a mapping of keys (thetas, seeds, "
+                          "duration, ...)")
+    return validate(config)
+
+
 def theta_label(theta: float) -> str:
     """Path label of a Shields number (rounded: no float noise in file names)."""
     return f"{float(theta):.6g}"

@@ -45,6 +45,8 @@ RUN_CASES = [
     (["--theta", "0.1", "--bed", "MISSING"], "does not exist"),
     (["--theta", "0.1", "--set", "contact_model=letter", "--set", "pair_backend=granular"],
      "pair_backend=plugin"),
+    (["--theta", "0.1", "--checkpoint-interval", "-1"], "checkpoint interval must be >= 0"),
+    (["--theta", "0.1", "--checkpoint-interval", "nan"], "checkpoint interval must be >= 0"),
 ]
 
 
@@ -92,6 +94,45 @@ def test_bad_bed_input(tmp_path, capsys, extra, words):
     assert code == 2 and words in err, err
     assert err.startswith("saltation: error:") and "\n" not in err
     assert _files(tmp_path) == before
+
+
+GOOD_STUDY = "thetas: [0.01, 0.02]\nseeds: [1]\nduration: 1.0\n"
+STUDY_CASES = [  # (the config file's text, words of the message); MISSING: no such file
+    ("MISSING", "cannot read the study config"),
+    ("thetas: [0.01\n", "is not valid YAML"),
+    ("- 0.01\n- 0.02\n", "must be a mapping"),
+    ("seeds: [1]\nduration: 1.0\n", "'thetas' is a required property"),
+    (GOOD_STUDY + "thetaz: [0.1]\n", "'thetaz' was unexpected"),
+    (GOOD_STUDY.replace("0.01", "-0.01"), "config error at thetas/0"),
+    (GOOD_STUDY.replace("1.0", "0"), "config error at duration"),
+    (GOOD_STUDY + "scenes: [windy]\n", "config error at scenes/0"),
+    (GOOD_STUDY + "parameters:\n  restitution: 1.5\n", "1.5 is greater than the maximum of 0.99"),
+    (GOOD_STUDY + "parameters:\n  restitutoin: 0.3\n", "'restitutoin' was unexpected"),
+    (GOOD_STUDY + "checkpoint_interval: -1\n", "config error at checkpoint_interval"),
+    (GOOD_STUDY + "continuation:\n  from_theta: 0.05\n  thetas: [0.01]\n",
+     "is not one of `thetas`"),
+    (GOOD_STUDY + "continuation:\n  from_theta: 0.02\n  thetas: [0.03]\n", "must decrease"),
+]
+
+
+@pytest.mark.parametrize("text, words", STUDY_CASES)
+def test_bad_study_config(tmp_path, text, words):
+    path = tmp_path / "study.yaml"
+    if text != "MISSING":
+        path.write_text(text)
+    before = _files(tmp_path)
+    proc = subprocess.run([sys.executable, "-m", "saltation.cli", "check", str(path)],
+                          capture_output=True, text=True)
+    err = proc.stderr.strip()
+    assert proc.returncode == 2 and words in err, err
+    assert err.startswith("saltation: error:") and "\n" not in err
+    assert _files(tmp_path) == before
+
+
+def test_a_good_study_config_passes_the_check(tmp_path, capsys):
+    (tmp_path / "study.yaml").write_text(GOOD_STUDY + "scenes: [plain, lift]\n")
+    assert main(["check", str(tmp_path / "study.yaml")]) == 0
+    assert "a valid study config (4 runs from rest)" in capsys.readouterr().out
 
 
 def test_exit_codes_of_the_installed_command(bed_file, tmp_path):
