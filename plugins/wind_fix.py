@@ -67,7 +67,8 @@ class WindFix:
         self.n_cb = int(p["callback_interval"])
         self.n_wind = int(p["wind_update_interval"])
         self.n_overlap = int(p["overlap_check_interval"])
-        self.alpha = wind_profile.relaxation_fraction(self.n_wind * self.dt, p["wind_relaxation_time"])
+        self.alpha = wind_profile.relaxation_fraction(self.n_wind * self.dt,
+                                                      p["wind_relaxation_time"])
         self.threshold = p["bed_wind_threshold"] * self.u_star if p["bed_rule"] == "letter" else None
         self.flux_every = int(record_flux_every)
         # q~ is undefined without gravity (single-grain checks): recorded as NaN
@@ -272,7 +273,7 @@ class WindFix:
         """(overlap / mean diameter, i, j) of the most overlapping pair, with the fix's
         cell-list work arrays (set at the first callback)."""
         return wind_kernels.max_overlap(x, radius, nlocal, self.width, self._cell, self._head,
-                                self._nxt, self._cidx)
+                                        self._nxt, self._cidx)
 
     # -- the profile ---------------------------------------------------------------------
     def update_profile(self, x, radius, nlocal, first=False):
@@ -291,22 +292,23 @@ class WindFix:
             self.ub[:] = self.u_star
             self.yl[:] = 0.0
             return
-        self.origin = surface_of_grains(x[:nlocal, 1], radius, self.dy, self.width,
-                                             self.D, self.phi)
-        self.clipped = wind_profile.integrate_profile(self.tau, self.u_star, self.rho_a, self.kappa,
-                                              self.y0, self.origin, self.dy, self.ut, self.ub,
-                                              self.yl)
+        self.origin = surface_of_grains(x[:nlocal, 1], radius, self.dy, self.width, self.D,
+                                        self.phi)
+        self.clipped = wind_profile.integrate_profile(self.tau, self.u_star, self.rho_a,
+                                                      self.kappa, self.y0, self.origin, self.dy,
+                                                      self.ut, self.ub, self.yl)
         if self.threshold is None:
             self.h0 = self.origin
         else:
-            self.h0 = wind_profile.wind_threshold_height(self.threshold, self.ut, self.ub, self.yl,
-                                                 self.origin, self.y0, self.kappa, self.dy)
+            self.h0 = wind_profile.wind_threshold_height(self.threshold, self.ut, self.ub,
+                                                         self.yl, self.origin, self.y0,
+                                                         self.kappa, self.dy)
 
     def wind_speed(self, y):
         """Wind speed (m/s) of the current profile at heights y (m)."""
         y = np.atleast_1d(np.asarray(y, dtype=float))
-        return wind_profile.winds_at(y, self.ut, self.ub, self.yl, self.origin, self.y0, self.h0,
-                             self.kappa, self.dy, np.empty_like(y))
+        return wind_profile.winds_at(y, self.ut, self.ub, self.yl, self.origin, self.y0,
+                                     self.h0, self.kappa, self.dy, np.empty_like(y))
 
     def edges(self):
         return np.arange(self.nslab + 1) * self.dy

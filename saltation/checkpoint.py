@@ -147,12 +147,25 @@ def remove(out) -> None:
     shutil.rmtree(directory(out), ignore_errors=True)
 
 
-def truncate_dump(dump_path: Path, nbytes: int, step: int) -> None:
+_SNAPSHOT = b"ITEM: TIMESTEP\n"
+
+
+def truncate_dump(dump_path: Path, nbytes: int, step: int, block: int = 1 << 20) -> None:
     """Cut the dump back to what it held at the checkpoint, minus the snapshot of the
-    checkpoint's own step, which the resumed run's set-up writes again."""
+    checkpoint's own step, which the resumed run's set-up writes again. Only the last
+    snapshot before ``nbytes`` is read (backwards, a block at a time), not the dump."""
     if not dump_path.is_file():
         return
     with open(dump_path, "r+b") as fh:
-        head = fh.read(nbytes)
-        at = head.rfind(b"ITEM: TIMESTEP\n%d\n" % step)
-        fh.truncate(at if at >= 0 else nbytes)
+        pos = nbytes
+        while pos > 0:
+            start = max(0, pos - block)
+            fh.seek(start)  # (the overlap finds a header that straddles two blocks)
+            at = fh.read(min(pos + len(_SNAPSHOT), nbytes) - start).rfind(_SNAPSHOT)
+            if at >= 0:
+                fh.seek(start + at + len(_SNAPSHOT))
+                if fh.readline().strip() == b"%d" % step:
+                    nbytes = start + at
+                break
+            pos = start
+        fh.truncate(nbytes)

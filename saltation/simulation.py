@@ -48,7 +48,8 @@ class RunSpec:
     release: bool = True  # False for a continuation run (the bed is a saltating state)
     floor: bool = True  # the bed has floor grains
     checkpoint_interval: float = checkpoint.DEFAULT_INTERVAL  # s of physical time; 0: none
-    resume: bool = False  # go on from the last checkpoint of ``out`` if there is one
+    # the last checkpoint of ``out`` to go on from (check_run(resume=True) found it)
+    resume_from: checkpoint.Checkpoint | None = None
     restart: Path | None = None  # a LAMMPS restart of the bed (continuations), read instead
 
 
@@ -126,10 +127,9 @@ def check_run(bed, scene, duration, seed, out, theta=None, u_star=None, override
                    seed=int(seed), out=out, p=p, dump=dump,
                    final_state=Path(final_state) if final_state else None,
                    release=bool(release), floor=head["types"].get(datafile.FLOOR, 0) > 0,
-                   checkpoint_interval=checkpoint_interval, resume=bool(resume),
-                   restart=restart)
-    if resume:
-        checkpoint.latest(spec)  # a checkpoint of another run is an error now, not later
+                   checkpoint_interval=checkpoint_interval, restart=restart)
+    if resume:  # a checkpoint of another run is an error now, not later
+        spec.resume_from = checkpoint.latest(spec)
     return spec
 
 
@@ -211,14 +211,14 @@ def schedule(spec: RunSpec, dt: float) -> Schedule:
 
 def run(spec: RunSpec, quiet: bool = False) -> dict:
     """Run the simulation described by ``spec``; return the summary written as attributes.
-    With ``spec.resume`` it goes on from the last checkpoint of ``spec.out`` if any."""
+    With ``spec.resume_from`` it goes on from that checkpoint."""
     p = spec.p
     cc = physics.contact_coefficients(p)
     dt = cc.dt
     plan = schedule(spec, dt)
     width = p["box_width"] * p["diameter"]
     rng = np.random.default_rng(spec.seed)
-    resumed = checkpoint.latest(spec) if spec.resume else None
+    resumed = spec.resume_from
 
     spec.out.parent.mkdir(parents=True, exist_ok=True)
     dump_path = spec.out.with_suffix(".dump")

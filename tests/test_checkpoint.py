@@ -75,17 +75,20 @@ def test_a_killed_run_resumes_to_the_uninterrupted_result(bed_file, tmp_path, va
     for key in ("duration_simulated", "health.max_overlap", "health.lid_contact_share"):
         assert attrs_a[key] == attrs_b[key], key
     if "--no-dump" not in variant:  # the dump was cut back to the checkpoint and appended
-        assert straight.with_suffix(".dump").read_bytes() == killed.with_suffix(".dump").read_bytes()
+        dumps = [path.with_suffix(".dump").read_bytes() for path in (straight, killed)]
+        assert dumps[0] == dumps[1]
 
 
 def test_resume_without_a_checkpoint_starts_afresh(bed_file, tmp_path):
     out = tmp_path / "fresh.h5"
     spec = check_run(bed_file, "plain", 0.02, 2, out, theta=0.1, dump=False, resume=True)
+    assert spec.resume_from is None
     summary = run(spec, quiet=True)
     assert summary["resumed_at"].size == 0 and out.is_file()
 
 
-def test_a_checkpoint_of_another_run_is_refused_before_lammps_starts(bed_file, tmp_path):
+def test_a_checkpoint_of_another_run_is_refused_before_lammps_starts(bed_file, tmp_path,
+                                                                     monkeypatch):
     out = tmp_path / "r.h5"
     spec = check_run(bed_file, "plain", 0.04, 2, out, theta=0.1, dump=False,
                      checkpoint_interval=0.01)
@@ -93,17 +96,16 @@ def test_a_checkpoint_of_another_run_is_refused_before_lammps_starts(bed_file, t
     class Stop(Exception):
         pass
 
+    save = checkpoint.save
+
     def stop_after_first(*args, **kwargs):
         save(*args, **kwargs)
         raise Stop
 
-    save = checkpoint.save
-    checkpoint.save = stop_after_first
-    try:
-        with pytest.raises(Stop):
-            run(spec, quiet=True)
-    finally:
-        checkpoint.save = save
+    monkeypatch.setattr(checkpoint, "save", stop_after_first)
+    with pytest.raises(Stop):
+        run(spec, quiet=True)
+    monkeypatch.undo()
     assert list(checkpoint.directory(out).glob("step*.npz"))
     with pytest.raises(ConfigError, match=r"another run \(it differs in theta\)"):
         check_run(bed_file, "plain", 0.04, 2, out, theta=0.05, dump=False, resume=True)
@@ -112,3 +114,20 @@ def test_a_checkpoint_of_another_run_is_refused_before_lammps_starts(bed_file, t
                   overrides={"restitution": 0.5})
     # a longer duration is allowed: the run goes on further
     assert check_run(bed_file, "plain", 0.08, 2, out, theta=0.1, dump=False, resume=True)
+
+
+@pytest.mark.parametrize("block", [1 << 20, 7, 15])  # blocks far smaller than a snapshot too
+def test_the_dump_is_cut_back_to_the_checkpoint(tmp_path, block):
+    frames = [b"ITEM: TIMESTEP\n%d\nITEM: NUMBER OF ATOMS\n2\n" % s + b"1 2 3\n" * 500
+              for s in (0, 100, 200, 300)]
+    dump = tmp_path / "r.dump.partial"
+    at_checkpoint = len(b"".join(frames[:3]))  # the size when step 200 was checkpointed
+    # the checkpoint's own snapshot goes (the resumed set-up writes it again), as does
+    # what the killed run wrote after the checkpoint
+    dump.write_bytes(b"".join(frames))
+    checkpoint.truncate_dump(dump, at_checkpoint, 200, block=block)
+    assert dump.read_bytes() == b"".join(frames[:2])
+    # a checkpoint at a step with no snapshot keeps all it had
+    dump.write_bytes(b"".join(frames))
+    checkpoint.truncate_dump(dump, at_checkpoint, 250, block=block)
+    assert dump.read_bytes() == b"".join(frames[:3])
