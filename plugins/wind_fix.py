@@ -44,6 +44,51 @@ def _view(address, shape, ctype):
     return np.ctypeslib.as_array(ctypes.cast(address, ctypes.POINTER(ctype)), shape=shape)
 
 
+class Records:
+    """Everything the wind fix records during a run, by group, with units: the one place
+    the result file's series come from (as MDAnalysis keeps what an analysis produces in
+    one documented ``results``). The run appends to lists; ``arrays`` gives numpy arrays.
+    """
+    UNITS = {
+        "flux": {"time": "s", "q": "1 (q / (rho_s sqrt((s-1) g D^3)))", "vmax": "m/s"},
+        "wind": {"time": "s", "u": "m/s", "tau_g": "Pa", "h0": "m", "h_grain": "m",
+                 "tau_bed_ratio": "rho_a u*^2", "fluid_bed_ratio": "rho_a u*^2",
+                 "clipped_fraction": "1", "u_5D": "m/s"},
+    }
+    NOTES = {
+        "flux": "q~ = sum m v_x / (L_x D) / flux_scale, with the half-step velocity seen by "
+                "the wind fix",
+        "wind": "u at slab edges; tau_g (relaxed grain stress) at slab lower edges",
+    }
+
+    def __init__(self, nslab: int):
+        self.flux = {name: [] for name in self.UNITS["flux"]}
+        self.wind = {name: [] for name in self.UNITS["wind"]}
+        # the profile series are rows: u on the nslab + 1 slab edges, tau_g on nslab edges
+        self._columns = {("wind", "u"): nslab + 1, ("wind", "tau_g"): nslab}
+
+    def groups(self) -> dict:
+        return {"flux": self.flux, "wind": self.wind}
+
+    def arrays(self) -> dict:
+        """{group: {name: numpy array}}: rows for u and tau_g (empty ones keep their width)."""
+        out = {}
+        for group, series in self.groups().items():
+            out[group] = {}
+            for name, values in series.items():
+                cols = self._columns.get((group, name))
+                out[group][name] = (np.asarray(values).reshape(-1, cols) if cols else
+                                    np.asarray(values, dtype=float))
+        return out
+
+    def restore(self, arrays: dict) -> None:
+        """Go on from ``arrays()`` of records of the same slabs."""
+        for group, series in self.groups().items():
+            for name in series:
+                values = arrays[group][name]
+                series[name] = list(values) if values.ndim > 1 else values.tolist()
+
+
 class WindFix:
     """State and callback of the wind fix. Construct, then ``register(lmp, "wind")``."""
 
@@ -91,19 +136,7 @@ class WindFix:
         self._nlocal = -1
         self._lmp = None
 
-        # records
-        self.flux_t: list[float] = []
-        self.flux_q: list[float] = []
-        self.flux_vmax: list[float] = []
-        self.wind_t: list[float] = []
-        self.wind_u: list[np.ndarray] = []
-        self.wind_tau: list[np.ndarray] = []
-        self.wind_h0: list[float] = []
-        self.wind_origin: list[float] = []
-        self.wind_tau_bed: list[float] = []
-        self.wind_fluid_bed: list[float] = []
-        self.wind_clipped: list[float] = []
-        self.wind_u5: list[float] = []
+        self.records = Records(n)
         self.n_callbacks = 0
         self.n_lid = 0
         self.max_overlap = 0.0
@@ -115,16 +148,12 @@ class WindFix:
     _STATE_ARRAYS = ("ut", "ub", "yl", "tau", "binned", "phi")
     _STATE_SCALARS = ("weight", "origin", "h0", "clipped", "_last_step", "n_callbacks", "n_lid",
                       "max_overlap", "max_overlap_step")
-    _RECORDS = ("flux_t", "flux_q", "flux_vmax", "wind_t", "wind_u", "wind_tau", "wind_h0",
-                "wind_origin", "wind_tau_bed", "wind_fluid_bed", "wind_clipped", "wind_u5")
 
     def state(self) -> dict:
         """Everything the fix carries from one step to the next, and its records."""
         arrays = {k: getattr(self, k).copy() for k in self._STATE_ARRAYS}
-        rows = {"wind_u": self.nslab + 1, "wind_tau": self.nslab}
-        for k in self._RECORDS:
-            arrays["record." + k] = (np.asarray(getattr(self, k)).reshape(-1, rows[k])
-                                     if k in rows else np.asarray(getattr(self, k), dtype=float))
+        for group, series in self.records.arrays().items():
+            arrays.update({f"record.{group}.{name}": v for name, v in series.items()})
         scalars = {k: getattr(self, k) for k in self._STATE_SCALARS}
         scalars = {k: v.item() if isinstance(v, np.generic) else v for k, v in scalars.items()}
         scalars["max_overlap_pair"] = list(self.max_overlap_pair)
@@ -134,9 +163,9 @@ class WindFix:
         """Go on from ``state()`` of a fix built with the same parameters."""
         for k in self._STATE_ARRAYS:
             getattr(self, k)[:] = state["arrays"][k]
-        for k in self._RECORDS:
-            values = state["arrays"]["record." + k]
-            setattr(self, k, list(values) if values.ndim > 1 else values.tolist())
+        arrays = state["arrays"]
+        self.records.restore({group: {name: arrays[f"record.{group}.{name}"] for name in series}
+                              for group, series in self.records.groups().items()})
         scalars = dict(state["scalars"])
         self.max_overlap_pair = tuple(scalars.pop("max_overlap_pair"))
         for k, v in scalars.items():
@@ -262,9 +291,10 @@ class WindFix:
                                     f"contact_time or dt_fraction)")
                 return
         if step % self.flux_every == 0:
-            self.flux_t.append(step * self.dt)
-            self.flux_q.append(px * self.flux_norm)
-            self.flux_vmax.append(vmax)
+            flux = self.records.flux
+            flux["time"].append(step * self.dt)
+            flux["q"].append(px * self.flux_norm)
+            flux["vmax"].append(vmax)
         if step % self.n_wind == 0 and self.weight > 0:
             self.update_profile(x, radius, nlocal)
             self.record_profile(step * self.dt)
@@ -314,14 +344,15 @@ class WindFix:
         return np.arange(self.nslab + 1) * self.dy
 
     def record_profile(self, t):
-        self.wind_t.append(t)
-        self.wind_u.append(self.wind_speed(self.edges()).astype(np.float32))
-        self.wind_tau.append(self.tau.astype(np.float32))
-        self.wind_h0.append(self.h0)
-        self.wind_origin.append(self.origin)
+        wind = self.records.wind
+        wind["time"].append(t)
+        wind["u"].append(self.wind_speed(self.edges()).astype(np.float32))
+        wind["tau_g"].append(self.tau.astype(np.float32))
+        wind["h0"].append(self.h0)
+        wind["h_grain"].append(self.origin)
         kb = min(max(int(self.h0 / self.dy), 0), self.nslab - 1)
-        self.wind_tau_bed.append(self.tau[kb] / (self.rho_a * self.u_star**2))
-        self.wind_fluid_bed.append((self.ut[kb] / self.u_star) ** 2)
+        wind["tau_bed_ratio"].append(self.tau[kb] / (self.rho_a * self.u_star**2))
+        wind["fluid_bed_ratio"].append((self.ut[kb] / self.u_star) ** 2)
         above = np.arange(self.nslab) * self.dy >= self.origin
-        self.wind_clipped.append(self.clipped / max(int(above.sum()), 1))
-        self.wind_u5.append(float(self.wind_speed(self.h0 + 5.0 * self.D)[0]))
+        wind["clipped_fraction"].append(self.clipped / max(int(above.sum()), 1))
+        wind["u_5D"].append(float(self.wind_speed(self.h0 + 5.0 * self.D)[0]))

@@ -262,7 +262,8 @@ def run(spec: RunSpec, quiet: bool = False) -> dict:
     summary.update(wall_time=wall, wind_carried=bool(carried), release=release, dt=dt,
                    dump_every=plan.dump_every, flux_every=plan.flux_every, kn=cc.kn,
                    kn_unit=cc.kn_unit, t_c_shortest=cc.t_c_shortest,
-                   resumed_at=np.asarray(state.resumed_at, dtype=float))
+                   resumed_at=np.asarray(state.resumed_at, dtype=float),
+                   health=_health(fix, dt))
     _write_result(spec, fix, summary, dump_path if plan.dump_every else None)
     checkpoint.remove(spec.out)
     return summary
@@ -357,6 +358,7 @@ def _loop(lmp, fix, spec, plan: Schedule, state: LoopState, rng, natoms, quiet, 
     # with perturbations, transport must stay dead across one perturbation to count as died
     hold = p["settle_hold"] + (p["perturb_period"] if plan.period else 0.0)
     progress = Progress(spec.duration, f"{spec.scene} theta={spec.theta:.4g}", quiet=quiet)
+    flux = fix.records.flux
     while state.step < plan.total:
         n = min(plan.chunk, plan.total - state.step)
         if state.next_perturb >= 0:
@@ -367,24 +369,24 @@ def _loop(lmp, fix, spec, plan: Schedule, state: LoopState, rng, natoms, quiet, 
         setup = False
         state.step += n
         _check_health(lmp, fix, natoms, state.step, dt)
-        state.t_active = last_active_time(fix.flux_t[state.n_seen:], fix.flux_q[state.n_seen:],
-                                          fix.flux_vmax[state.n_seen:],
+        n = state.n_seen
+        state.t_active = last_active_time(flux["time"][n:], flux["q"][n:], flux["vmax"][n:],
                                           p["settle_flux_threshold"], p["settle_speed"],
                                           since=state.t_active)
-        state.n_seen = len(fix.flux_t)
+        state.n_seen = len(flux["time"])
         t = state.step * dt
         if state.step == state.next_perturb:
             state.perturb_n.append(_perturb(lmp, fix, p, rng, width))
             state.perturb_t.append(t)
             state.next_perturb += plan.period
             setup = True
-        q = fix.flux_q[-1] if fix.flux_q else 0.0
+        q = flux["q"][-1] if flux["q"] else 0.0
         progress.update(t, f"q~ = {q:8.5f}  h0 = {fix.h0 / D:5.2f} D")
         if p["stop_when_settled"] and transport_died(t, state.t_active, hold):
             settled = True
             break
         # two checks in a row: the 8-block error scatters, one dip below target is not enough
-        state.hits = state.hits + 1 if flux_known(fix.flux_t, fix.flux_q, t,
+        state.hits = state.hits + 1 if flux_known(flux["time"], flux["q"], t,
                                                   p["flux_precision"], p["flux_min_time"]) else 0
         if state.hits >= 2:
             precise = t
@@ -454,16 +456,34 @@ def _perturb(lmp, fix, p, rng, width):
     return int(chosen.size)
 
 
+def _health(fix: WindFix, dt: float) -> dict:
+    """The run's health figures from the fix's counters and records: lid contacts, the
+    deepest overlap, the stress balance at the bed, clipping and oscillation of the
+    profile (means over the second half of the profile updates)."""
+    wind = fix.records.wind
+    tau_bed = np.asarray(wind["tau_bed_ratio"])
+    fluid_bed = np.asarray(wind["fluid_bed_ratio"])
+    half = slice(tau_bed.size // 2, None)
+    return {
+        "lid_contact_share": fix.n_lid / max(fix.n_callbacks, 1),
+        "max_overlap": fix.max_overlap, "max_overlap.unit": "pair mean diameter",
+        "max_overlap_time": fix.max_overlap_step * dt,
+        "max_overlap_grains": list(fix.max_overlap_pair),
+        "tau_bed_ratio_mean": float(np.mean(tau_bed[half])) if tau_bed.size else float("nan"),
+        "stress_balance_mean": float(np.mean((tau_bed + fluid_bed)[half])) if tau_bed.size
+        else float("nan"),
+        "clipped_fraction_mean": float(np.mean(np.asarray(wind["clipped_fraction"])[half]))
+        if tau_bed.size else float("nan"),
+        "oscillation_lag1": _autocorrelation_lag1(wind["u_5D"]),
+    }
+
+
 def _write_result(spec: RunSpec, fix: WindFix, summary: dict, dump_path):
     from saltation.output import write_h5
     from saltation.provenance import versions
 
     p = spec.p
     ver = versions()
-    rho_us2 = p["air_density"] * spec.u_star**2
-    tau_bed = np.asarray(fix.wind_tau_bed)
-    fluid_bed = np.asarray(fix.wind_fluid_bed)
-    half = slice(tau_bed.size // 2, None)
     attrs = {
         "theta": spec.theta, "u_star": spec.u_star, "u_star.unit": "m/s", "scene": spec.scene,
         "seed": spec.seed, "bed": str(spec.bed), "continuation": not spec.release,
@@ -486,44 +506,16 @@ def _write_result(spec: RunSpec, fix: WindFix, summary: dict, dump_path):
     for name, value in p.items():
         attrs[name] = value
         attrs[name + ".unit"] = parameters.BY_NAME[name].unit
-    health = {
-        "lid_contact_share": fix.n_lid / max(fix.n_callbacks, 1),
-        "max_overlap": fix.max_overlap, "max_overlap.unit": "pair mean diameter",
-        "max_overlap_time": fix.max_overlap_step * summary["dt"],
-        "max_overlap_grains": list(fix.max_overlap_pair),
-        "tau_bed_ratio_mean": float(np.mean(tau_bed[half])) if tau_bed.size else float("nan"),
-        "stress_balance_mean": float(np.mean((tau_bed + fluid_bed)[half])) if tau_bed.size
-        else float("nan"),
-        "clipped_fraction_mean": float(np.mean(np.asarray(fix.wind_clipped)[half]))
-        if fix.wind_clipped else float("nan"),
-        "oscillation_lag1": _autocorrelation_lag1(fix.wind_u5),
-    }
-    attrs.update({"health." + k: v for k, v in health.items()})
-    groups = {
-        "flux": {"time": np.asarray(fix.flux_t), "q": np.asarray(fix.flux_q),
-                 "vmax": np.asarray(fix.flux_vmax)},
-        "wind": {"time": np.asarray(fix.wind_t), "heights": fix.edges(),
-                 "u": np.asarray(fix.wind_u).reshape(-1, fix.nslab + 1),
-                 "tau_g": np.asarray(fix.wind_tau).reshape(-1, fix.nslab),
-                 "h0": np.asarray(fix.wind_h0), "h_grain": np.asarray(fix.wind_origin),
-                 "tau_bed_ratio": tau_bed, "fluid_bed_ratio": fluid_bed,
-                 "clipped_fraction": np.asarray(fix.wind_clipped),
-                 "u_5D": np.asarray(fix.wind_u5)},
-        "perturbations": {"time": summary["perturb_time"], "count": summary["perturb_count"]},
-        "release": {"id": summary["release"]["id"], "x": summary["release"]["x"],
-                    "y": summary["release"]["y"]},
-    }
-    group_attrs = {
-        "flux": {"time.unit": "s", "q.unit": "1 (q / (rho_s sqrt((s-1) g D^3)))",
-                 "vmax.unit": "m/s", "note": "q~ = sum m v_x / (L_x D) / flux_scale, with the "
-                 "half-step velocity seen by the wind fix"},
-        "wind": {"time.unit": "s", "heights.unit": "m", "u.unit": "m/s", "tau_g.unit": "Pa",
-                 "h0.unit": "m", "h_grain.unit": "m", "tau_bed_ratio.unit": "rho_a u*^2",
-                 "fluid_bed_ratio.unit": "rho_a u*^2", "u_5D.unit": "m/s",
-                 "note": "u at slab edges; tau_g (relaxed grain stress) at slab lower edges"},
-        "perturbations": {"time.unit": "s", "count.unit": "grains lifted"},
-        "release": {"x.unit": "m", "y.unit": "m"},
-    }
-    summary["health"] = health
-    summary["rho_a_u_star2"] = rho_us2
+    attrs.update({"health." + k: v for k, v in summary["health"].items()})
+    groups = fix.records.arrays()
+    groups["wind"]["heights"] = fix.edges()
+    groups["perturbations"] = {"time": summary["perturb_time"], "count": summary["perturb_count"]}
+    groups["release"] = {k: summary["release"][k] for k in ("id", "x", "y")}
+    group_attrs = {group: {f"{name}.unit": unit for name, unit in units.items()}
+                   for group, units in fix.records.UNITS.items()}
+    for group, note in fix.records.NOTES.items():
+        group_attrs[group]["note"] = note
+    group_attrs["wind"]["heights.unit"] = "m"
+    group_attrs["perturbations"] = {"time.unit": "s", "count.unit": "grains lifted"}
+    group_attrs["release"] = {"x.unit": "m", "y.unit": "m"}
     write_h5(spec.out, attrs, groups, group_attrs)
