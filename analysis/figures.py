@@ -243,7 +243,7 @@ def momentum_transfer(profile_paths, out, diameter):
     ax.axvline(0, color="0.6", lw=0.6)
     # two columns, between the bed's peak of f (bottom) and the inset (top right): one
     # column of ten theta reached into the inset
-    ax.legend(fontsize=7, loc="lower right", ncol=2, bbox_to_anchor=(1.0, 0.12))
+    ax.legend(fontsize=7, loc="lower right", ncol=2, bbox_to_anchor=(1.0, 0.09))
     ins.set_xscale("log")
     ins.set_xlabel("concentration", fontsize=7)
     ins.set_ylabel("y / D", fontsize=7)
