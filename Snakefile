@@ -31,3 +31,4 @@ rule all:
         "results/summary.csv",
         "results/study.json",
         list(figure_outputs().values()),
+        ["results/lifetimes.csv"] if LIFE else [],

@@ -66,22 +66,28 @@ def median_lifetime(lifetimes, died, confidence: float = 0.95) -> tuple[float, f
 
 
 def run_rows(study: Path, law: str) -> list[dict]:
-    """One row per run of a study's results/summary.csv: died (lifetime = the settle time)
-    or alive at the cap (lifetime = the cap, the duration requested)."""
+    """One row per independent run of a study: its runs from rest (results/summary.csv;
+    the stepped-down chain is left out, its steps are not independent) and its lifetime
+    runs (results/lifetimes.csv, if the config has `lifetime`). A run died (lifetime =
+    its settle time, the last time transport was active) or was alive at the cap
+    (lifetime = the cap)."""
     config = json.loads((study / "results" / "study.json").read_text())["config"]
-    cap = float(config["duration"])
-    cont = config.get("continuation") or {}
+    tables = [("rest", study / "results" / "summary.csv", float(config["duration"]))]
+    if config.get("lifetime"):
+        tables.append(("saltating", study / "results" / "lifetimes.csv",
+                       float(config["lifetime"]["duration"])))
     rows = []
-    with open(study / "results" / "summary.csv") as fh:
-        for r in csv.DictReader(fh):
-            start = "rest" if r["start"] == "rest" else "saltating"
-            run_cap = cap if start == "rest" else float(cont.get("duration", cap))
-            died = r["settled"] == "True"
-            rows.append({"law": law, "start": start, "theta": float(r["theta"]),
-                         "seed": int(r["seed"]), "outcome": "died" if died else "alive",
-                         "lifetime": float(r["settle_time"]) if died else run_cap,
-                         "cap": run_cap, "q_sat": float(r["q_sat"]),
-                         "q_sat_err": float(r["q_sat_err"])})
+    for start, path, cap in tables:
+        with open(path) as fh:
+            for r in csv.DictReader(fh):
+                if start == "rest" and r["start"] != "rest":
+                    continue
+                died = r["settled"] == "True"
+                rows.append({"law": law, "start": start, "theta": float(r["theta"]),
+                             "seed": int(r["seed"]), "outcome": "died" if died else "alive",
+                             "lifetime": float(r["settle_time"]) if died else cap,
+                             "cap": cap, "q_sat": float(r["q_sat"]),
+                             "q_sat_err": float(r["q_sat_err"])})
     return rows
 
 

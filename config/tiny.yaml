@@ -1,5 +1,5 @@
 # A tiny sweep for the test suite: two theta values, one seed, short runs, one
-# continuation step and a short strong-wind run, so every rule runs once.
+# continuation step, one lifetime run and a short strong-wind run, so every rule runs once.
 name: tiny
 thetas: [0.005, 0.1]
 scenes: [plain]
@@ -11,6 +11,10 @@ continuation:
   from_theta: 0.1
   thetas: [0.05]
   duration: 0.05
+lifetime:            # the saturated state at 0.1 continued at 0.05 (analysis/survival.py)
+  from_theta: 0.1
+  thetas: [0.05]
+  duration: 0.03
 strong_wind:
   u_star: 1.4
   duration: 0.03

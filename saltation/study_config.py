@@ -41,12 +41,21 @@ def schema() -> dict:
                                " every next one the final state of the one before",
                 "required": ["from_theta", "thetas"],
                 "properties": {
-                    "from_theta": {"type": "number", "exclusiveMinimum": 0},
-                    "thetas": {"type": "array", "minItems": 1,
-                               "items": {"type": "number", "exclusiveMinimum": 0}},
-                    "scene": {"enum": list(SCENES), "default": "plain"},
+                    **_continued_runs(),
                     "duration": {"type": "number", "exclusiveMinimum": 0,
                                  "description": "physical time per step (s); default: duration"},
+                }},
+            "lifetime": {
+                "type": "object", "additionalProperties": False,
+                "description": "lifetime of the saltating state: the final state of every "
+                               "seed's from-rest run at `from_theta` continued at each theta "
+                               "of `thetas` (not a chain: each from the same saturated state)",
+                "required": ["from_theta", "thetas", "duration"],
+                "properties": {
+                    **_continued_runs(),
+                    "duration": {"type": "number", "exclusiveMinimum": 0,
+                                 "description": "the cap (s): runs stop earlier when "
+                                                "transport dies"},
                 }},
             "strong_wind": {
                 "type": "object", "additionalProperties": False,
@@ -65,6 +74,29 @@ def schema() -> dict:
     }
 
 
+def _continued_runs() -> dict:
+    """The schema of what `continuation` and `lifetime` share: where their runs start
+    (the from-rest runs at from_theta of a scene) and at which theta they go on."""
+    return {"from_theta": {"type": "number", "exclusiveMinimum": 0},
+            "thetas": {"type": "array", "minItems": 1,
+                       "items": {"type": "number", "exclusiveMinimum": 0}},
+            "scene": {"enum": list(SCENES), "default": "plain"}}
+
+
+def _check_start(config: dict, key: str, why: str) -> dict:
+    """The `key` block (continuation or lifetime) with its scene filled in; its runs must
+    start from runs the study makes."""
+    block = config[key]
+    block.setdefault("scene", "plain")
+    if block["from_theta"] not in config["thetas"]:
+        raise ConfigError(f"config error at {key}/from_theta: {block['from_theta']} is not "
+                          f"one of `thetas` ({why})")
+    if block["scene"] not in config["scenes"]:
+        raise ConfigError(f"config error at {key}/scene: {block['scene']!r} is not one of "
+                          "`scenes`")
+    return block
+
+
 def validate(config: dict) -> dict:
     """Fill defaults and check ``config``; raise ConfigError naming the bad key."""
     sch = schema()
@@ -77,20 +109,15 @@ def validate(config: dict) -> dict:
         where = "/".join(str(p) for p in e.absolute_path) or "(top level)"
         raise ConfigError(f"config error at {where}: {e.message}")
     parameters.resolve(config["parameters"])  # cross-checks of the parameter table
-    cont = config.get("continuation")
-    if cont is not None:
-        cont.setdefault("scene", "plain")
+    if config.get("continuation") is not None:
+        cont = _check_start(config, "continuation", "the continuation starts from that run")
         cont.setdefault("duration", config["duration"])
-        if cont["from_theta"] not in config["thetas"]:
-            raise ConfigError(f"config error at continuation/from_theta: {cont['from_theta']} "
-                              "is not one of `thetas` (the continuation starts from that run)")
-        if cont["scene"] not in config["scenes"]:
-            raise ConfigError(f"config error at continuation/scene: {cont['scene']!r} is not "
-                              "one of `scenes`")
         steps = [cont["from_theta"], *cont["thetas"]]
         if any(b >= a for a, b in zip(steps, steps[1:])):
             raise ConfigError("config error at continuation/thetas: they must decrease, "
                               f"starting below from_theta ({steps})")
+    if config.get("lifetime") is not None:
+        _check_start(config, "lifetime", "the saturated states are its runs")
     strong = config.get("strong_wind")
     if strong is not None:
         strong.setdefault("u_star", 1.4)

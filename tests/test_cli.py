@@ -112,6 +112,9 @@ STUDY_CASES = [  # (the config file's text, words of the message); MISSING: no s
     (GOOD_STUDY + "continuation:\n  from_theta: 0.05\n  thetas: [0.01]\n",
      "is not one of `thetas`"),
     (GOOD_STUDY + "continuation:\n  from_theta: 0.02\n  thetas: [0.03]\n", "must decrease"),
+    (GOOD_STUDY + "lifetime:\n  from_theta: 0.05\n  thetas: [0.01]\n  duration: 5\n",
+     "lifetime/from_theta: 0.05 is not one of `thetas`"),
+    (GOOD_STUDY + "lifetime:\n  from_theta: 0.02\n  thetas: [0.01]\n", "'duration' is a required"),
 ]
 
 

@@ -41,15 +41,20 @@ def test_median_lifetime_without_censoring_and_when_most_runs_survive():
 def test_run_rows_read_a_study(tmp_path):
     (tmp_path / "results").mkdir()
     (tmp_path / "results" / "study.json").write_text(
-        '{"config": {"duration": 10.0, "continuation": {"duration": 5.0}}}')
+        '{"config": {"duration": 10.0, "lifetime": {"duration": 5.0}}}')
+    header = "theta,seed,start,q_sat,q_sat_err,settle_time,settled\n"
     (tmp_path / "results" / "summary.csv").write_text(
-        "theta,seed,start,q_sat,q_sat_err,settle_time,settled\n"
-        "0.012,1,rest,0.0,0.0,0.17,True\n0.012,2,rest,0.0016,0.0002,nan,False\n"
-        "0.01,1,continued,0.0009,0.0001,nan,False\n")
+        header + "0.012,1,rest,0.0,0.0,0.17,True\n0.012,2,rest,0.0016,0.0002,nan,False\n"
+        "0.01,1,continued,0.0009,0.0001,nan,False\n")  # a chain step: not independent
+    (tmp_path / "results" / "lifetimes.csv").write_text(
+        header + "0.01,1,continued,0.0009,0.0001,nan,False\n0.01,2,continued,0,0,2.4,True\n")
     rows = survival.run_rows(tmp_path, "normal")
     assert [(r["start"], r["outcome"], r["lifetime"], r["cap"]) for r in rows] == [
         ("rest", "died", 0.17, 10.0), ("rest", "alive", 10.0, 10.0),
-        ("saltating", "alive", 5.0, 5.0)]
+        ("saltating", "alive", 5.0, 5.0), ("saltating", "died", 2.4, 5.0)]
     table = survival.per_theta(rows)
     rest = next(t for t in table if t["start"] == "rest")
     assert (rest["runs"], rest["alive"], rest["q_alive"]) == (2, 1, 0.0016)
+    salt = next(t for t in table if t["start"] == "saltating")
+    # one of two dies at 2.4 s: S falls to exactly 1/2 there, the median lifetime
+    assert (salt["runs"], salt["alive"], salt["median_lifetime"]) == (2, 1, 2.4)

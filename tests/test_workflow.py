@@ -162,6 +162,13 @@ def test_tiny_sweep_killed_resumed_and_extended(tmp_path):
         fig = next((tmp_path / "results" / "figures").glob(f"fig{n}_*.png"))
         assert fig.stat().st_size > 10_000 and fig.with_suffix(".pdf").exists()
     assert (tmp_path / "results" / "study.json").exists()
+    # the lifetime run (config/tiny.yaml) and the survival table built from the study
+    from saltation.analysis import survival
+
+    rows = survival.run_rows(tmp_path, "normal")
+    assert [(r["start"], r["theta"], r["cap"]) for r in rows if r["start"] == "saltating"] \
+        == [("saltating", 0.05, 0.03)]
+    assert sum(r["start"] == "rest" for r in rows) == 2
     snakemake("--configfile", cfg, "--directory", tmp_path, "--report",
               tmp_path / "report.html", cwd=tmp_path)
     report = (tmp_path / "report.html").read_text(errors="replace")

@@ -44,6 +44,19 @@ rule summary:
         "../scripts/summary.py"
 
 
+rule lifetimes:
+    input:
+        runs=lifetime_runs(),
+    output:
+        "results/lifetimes.csv",
+    log:
+        "results/logs/lifetimes.log",
+    conda:
+        "../envs/saltation.yaml"
+    script:
+        "../scripts/lifetimes.py"
+
+
 rule aggregate:
     input:
         summary="results/summary.csv",

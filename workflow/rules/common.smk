@@ -42,6 +42,8 @@ SEEDS = [int(s) for s in config["seeds"]]
 CONT = config.get("continuation")
 CONT_THETAS = [theta_label(t) for t in CONT["thetas"]] if CONT else []
 STRONG = config.get("strong_wind")
+LIFE = config.get("lifetime")
+LIFE_THETAS = [theta_label(t) for t in LIFE["thetas"]] if LIFE else []
 
 
 def set_args(names=None):
@@ -72,6 +74,20 @@ def continuation_start(wildcards):
         return f"results/runs/{wildcards.scene}/theta{prev}/seed{wildcards.seed}.final.data"
     prev = CONT_THETAS[i - 1]
     return f"results/continuation/{wildcards.scene}/theta{prev}/seed{wildcards.seed}.final.data"
+
+
+def lifetime_runs():
+    if not LIFE:
+        return []
+    return expand("results/lifetime/{scene}/theta{theta}/seed{seed}.h5",
+                  scene=LIFE["scene"], theta=LIFE_THETAS, seed=SEEDS)
+
+
+def lifetime_start(wildcards):
+    """The saturated state a lifetime run continues: its seed's from-rest run at
+    lifetime/from_theta."""
+    theta = theta_label(LIFE["from_theta"])
+    return f"results/runs/{wildcards.scene}/theta{theta}/seed{wildcards.seed}.final.data"
 
 
 def profile_files(scenes=None, seeds=None):

@@ -81,6 +81,31 @@ rule continuation:
         "{params.checkpoints} {params.sets} > {log} 2>&1"
 
 
+rule lifetime:
+    input:
+        state=lifetime_start,
+        wind=lambda wc: lifetime_start(wc) + ".wind.json",
+        restart=lambda wc: lifetime_start(wc) + ".restart",
+    output:
+        h5="results/lifetime/{scene}/theta{theta}/seed{seed}.h5",
+    params:
+        cli=SALTATION,
+        sets=set_args(),
+        fingerprint=fingerprint(),
+        checkpoints=CHECKPOINTS,
+        duration=LIFE["duration"] if LIFE else 0,
+    log:
+        "results/logs/lifetime_{scene}_theta{theta}_seed{seed}.log",
+    benchmark:
+        "results/benchmarks/lifetime_{scene}_theta{theta}_seed{seed}.tsv"
+    conda:
+        "../envs/saltation.yaml"
+    shell:
+        "{params.cli} run --bed {input.state} --continue --theta {wildcards.theta} "
+        "--scene {wildcards.scene} --duration {params.duration} --seed {wildcards.seed} "
+        "--out {output.h5} --no-dump --resume {params.checkpoints} {params.sets} > {log} 2>&1"
+
+
 rule strong_wind:
     input:
         bed="results/beds/bed_seed1.data",
