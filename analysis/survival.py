@@ -52,14 +52,17 @@ def median_lifetime(lifetimes, died, confidence: float = 0.95) -> tuple[float, f
         return math.inf, math.inf, math.inf
     sf = survival_curve(lifetimes, died)
     with warnings.catch_warnings():
-        # where every run at risk dies (or S = 1) the Greenwood band is undefined: NaN,
-        # which never counts as a crossing below
+        # where every run at risk dies (or S = 1) the Greenwood band is undefined (NaN)
         warnings.simplefilter("ignore", RuntimeWarning)
         band = sf.confidence_interval(confidence_level=confidence)
     times = sf.quantiles
+    estimate = sf.evaluate(times)
 
     def crossing(curve):
-        below = np.flatnonzero(curve.evaluate(times) <= 0.5)
+        # where the band is undefined (S = 0 after the last death) it is S itself
+        values = curve.evaluate(times)
+        values = np.where(np.isnan(values), estimate, values)
+        below = np.flatnonzero(values <= 0.5)
         return float(times[below[0]]) if below.size else math.inf
 
     return crossing(sf), crossing(band.low), crossing(band.high)
@@ -125,7 +128,9 @@ def markdown(table: list[dict]) -> str:
                      f"{t['alive']}/{t['runs']} ({t['share_low']:.2f} - {t['share_high']:.2f}) | "
                      f"{s(t['median_lifetime'], '.3f')} ({s(t['median_low'], '.3f')} - "
                      f"{s(t['median_high'], '.3f')}) | {t['cap']:g} | "
-                     f"{s(t['q_alive'], '.4f')} +- {s(t['q_alive_err'], '.4f')} |")
+                     f"{s(t['q_alive'], '.4f')}"
+                     + ("" if math.isnan(t["q_alive_err"]) else f" +- {t['q_alive_err']:.4f}")
+                     + " |")
     return "\n".join(lines) + "\n"
 
 

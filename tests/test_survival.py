@@ -32,6 +32,8 @@ def test_median_lifetime_without_censoring_and_when_most_runs_survive():
     # no censoring: S falls to 1/2 at the second of four deaths
     med, lo, hi = survival.median_lifetime([1.0, 2.0, 3.0, 4.0], [True] * 4)
     assert med == 2.0 and lo <= med <= hi
+    # every run died: the interval ends at the last death at the latest, where S = 0
+    assert hi <= 4.0
     # three of four alive at the cap: more than half outlive it, the median is beyond
     med, _, _ = survival.median_lifetime([0.3, 10, 10, 10], [True, False, False, False])
     assert med == math.inf
