@@ -66,6 +66,12 @@ def schema() -> dict:
                                "description": "shear velocity (m/s); docs/model.md (figures): 1.4 m/s"},
                     "duration": {"type": "number", "exclusiveMinimum": 0, "default": 0.5},
                 }},
+            "records": {
+                "type": "array", "uniqueItems": True, "default": ["rest", "saltating"],
+                "items": {"enum": ["rest", "saltating"]},
+                "description": "which runs leave a per-run record (records/, small JSON "
+                               "meant to be committed; target `records`): the runs from "
+                               "rest and/or the lifetime runs of the saltating state"},
             "report": {"type": "boolean", "default": True,
                        "description": "annotate the figures for `snakemake --report`"},
             "parameters": {"type": "object", "additionalProperties": False, "default": {},
