@@ -4,7 +4,7 @@ VENV    := .venv
 BIN     := $(VENV)/bin
 CORES   ?= 2
 
-.PHONY: setup test test-fast test-slurm study onset variants seeds variants-table claim7 report bench clean help
+.PHONY: setup test test-fast test-slurm study onset variants seeds variants-table claim7 statistics statistics-report report bench clean help
 
 help:
 	@echo "make study   set up, run the default sweep (about 4 min on 2 cores), draw the figures"
@@ -15,6 +15,8 @@ help:
 	@echo "make variants  the variant studies of config/variants/ in studies/ and their comparison"
 	@echo "make seeds   seeds 2 and 3 across the onset of three variants (config/seeds/), then the variants table"
 	@echo "make claim7  claim 7: the reference and the scaled-grain studies and docs/claim7.md (about 25 min on 2 cores)"
+	@echo "make statistics  the onset statistics of config/statistics/ (CPU hours; resumable, records committed), then docs/statistics/"
+	@echo "make statistics-report  docs/onset_statistics.csv and docs/statistics/ from the records so far (a minute)"
 	@echo "make report  the browsable Snakemake report of the last study: results/report.html"
 	@echo "make bench   the benchmarks of docs/benchmarks/ (about 2 h on 2 cores; the flux accuracy one is most of it)"
 	@echo "make setup   only create .venv and install the project"
@@ -52,6 +54,19 @@ study: setup
 onset: setup
 	$(BIN)/snakemake --directory studies/onset --configfile config/onset.yaml \
 		--workflow-profile workflow/profiles/default
+
+# the onset statistics (issue 12): every study of config/statistics/ (only the runs that have
+# no record in studies/statistics/NAME/records/), then the report from all records so far
+STATISTICS ?= $(basename $(notdir $(wildcard config/statistics/*.yaml)))
+statistics: setup
+	status=0; for s in $(STATISTICS); do \
+		$(BIN)/snakemake records --directory studies/statistics/$$s \
+			--configfile config/statistics/$$s.yaml --workflow-profile workflow/profiles/default \
+			|| status=1; done; \
+	$(MAKE) statistics-report; exit $$status
+
+statistics-report: setup
+	$(BIN)/snakemake -s workflow/statistics.smk --cores 1
 
 VARIANTS ?= $(basename $(notdir $(wildcard config/variants/*.yaml)))
 variants: setup

@@ -70,3 +70,30 @@ def comparison_figure(rows, p, out):
     ax.set_title(f"D = {p['diameter'] * 1e3:.2f} mm: simulation and measured-flux laws")
     ax.legend(fontsize=7)
     _save(fig, out)
+
+
+FIELD_THRESHOLDS = Path(__file__).resolve().parents[1] / "data" / "field_thresholds.csv"
+
+
+def field_thresholds(path=FIELD_THRESHOLDS, gravity: float = 9.81) -> list[dict]:
+    """The impact (cessation) and fluid (initiation) thresholds measured at Martin and
+    Kok's field sites (data/field_thresholds.csv, with its sources) as Shields numbers
+    theta = tau / ((rho_grain - rho_air) g d50), with errors (1 sigma) from the stress
+    fit errors and the spread of the samples' d50 (which dominates), and their ratio
+    theta_it / theta_ft (the d50 cancels in it)."""
+    out = []
+    for r in read_laws(path):
+        d, sd = float(r["d50_mm"]) * 1e-3, float(r["d50_spread_mm"]) * 1e-3
+        scale = (float(r["rho_grain_kg_m3"]) - float(r["rho_air_kg_m3"])) * gravity * d
+        row = {"site": r["site"], "d50_mm": float(r["d50_mm"])}
+        for kind in ("it", "ft"):
+            tau, err = float(r[f"tau_{kind}_Pa"]), float(r[f"tau_{kind}_err_Pa"])
+            theta = tau / scale
+            row[f"theta_{kind}"] = theta
+            row[f"theta_{kind}_err"] = theta * math.hypot(err / tau, sd / d)
+        ratio = row["theta_it"] / row["theta_ft"]
+        row["ratio"] = ratio
+        row["ratio_err"] = ratio * math.hypot(float(r["tau_it_err_Pa"]) / float(r["tau_it_Pa"]),
+                                              float(r["tau_ft_err_Pa"]) / float(r["tau_ft_Pa"]))
+        out.append(row)
+    return out

@@ -3,8 +3,8 @@ with its Wilson interval, the Kaplan-Meier survival curve of lifetimes right-cen
 the cap (scipy.stats.ecdf on CensoredData), its median with an interval, and the table of
 every run that the study's claims are built from.
 
-    python -m saltation.analysis.survival normal=studies/ignition_coarse_normal \\
-        letter=studies/ignition_coarse_letter --out docs/onset_statistics.csv
+    python -m saltation.analysis.survival studies/statistics/*/records \\
+        --out docs/onset_statistics.csv --table docs/statistics/table.md
 """
 from __future__ import annotations
 
@@ -31,7 +31,9 @@ def wilson_interval(alive: int, n: int, confidence: float = 0.95) -> tuple[float
     share = alive / n
     centre = (share + z * z / (2 * n)) / (1 + z * z / n)
     half = z / (1 + z * z / n) * math.sqrt(share * (1 - share) / n + z * z / (4 * n * n))
-    return share, max(0.0, centre - half), min(1.0, centre + half)
+    # (the clamps to the share take off round-off: 0 of n has its lower bound at 0 exactly)
+    low, high = min(share, max(0.0, centre - half)), max(share, min(1.0, centre + half))
+    return share, float(low), float(high)
 
 
 def survival_curve(lifetimes, died):
@@ -68,52 +70,221 @@ def median_lifetime(lifetimes, died, confidence: float = 0.95) -> tuple[float, f
     return crossing(sf), crossing(band.low), crossing(band.high)
 
 
-def run_rows(study: Path, law: str) -> list[dict]:
-    """One row per independent run of a study: its runs from rest (results/summary.csv;
-    the stepped-down chain is left out, its steps are not independent) and its lifetime
-    runs (results/lifetimes.csv, if the config has `lifetime`). A run died (lifetime =
-    its settle time, the last time transport was active) or was alive at the cap
-    (lifetime = the cap)."""
-    config = json.loads((study / "results" / "study.json").read_text())["config"]
-    tables = [("rest", study / "results" / "summary.csv", float(config["duration"]))]
-    if config.get("lifetime"):
-        tables.append(("saltating", study / "results" / "lifetimes.csv",
-                       float(config["lifetime"]["duration"])))
-    rows = []
-    for start, path, cap in tables:
-        with open(path) as fh:
-            for r in csv.DictReader(fh):
-                if start == "rest" and r["start"] != "rest":
-                    continue
-                died = r["settled"] == "True"
-                rows.append({"law": law, "start": start, "theta": float(r["theta"]),
-                             "seed": int(r["seed"]), "outcome": "died" if died else "alive",
-                             "lifetime": float(r["settle_time"]) if died else cap,
-                             "cap": cap, "q_sat": float(r["q_sat"]),
-                             "q_sat_err": float(r["q_sat_err"])})
-    return rows
+def record(h5_path, start: str) -> dict:
+    """The per-run record of a run's HDF5 file (a row of docs/onset_statistics.csv and
+    what it was made with): ``start`` is "rest" (a run from rest) or "saltating" (a
+    lifetime run). A run died (lifetime = its settle time, the last time transport was
+    active) or was alive at the cap (lifetime = the cap, the requested duration)."""
+    import h5py
+
+    from saltation.analysis.results import summarise
+
+    row = summarise(h5_path)
+    with h5py.File(h5_path, "r") as h5:
+        a = h5.attrs
+        config = json.loads(a["config"])
+        versions = json.loads(a["versions"])
+        cap = float(a["duration_requested"])
+        wall = float(a["wall_time"])
+    died = bool(row["settled"])
+    return {"law": config["contact_model"], "start": start, "theta": row["theta"],
+            "seed": row["seed"], "outcome": "died" if died else "alive",
+            "lifetime": row["settle_time"] if died else cap, "cap": cap,
+            "q_sat": row["q_sat"], "q_sat_err": row["q_sat_err"], "scene": row["scene"],
+            "duration_simulated": row["duration"], "wall_time": wall,
+            "parameters": config, "versions": versions}
+
+
+def write_record(h5_path, start: str, out) -> None:
+    """``record`` as JSON at ``out`` (atomically)."""
+    write_text(out, json.dumps(record(h5_path, start), indent=1, sort_keys=True) + "\n")
+
+
+def read_records(paths) -> list[dict]:
+    """The rows (COLUMNS, wall_time) of the per-run records at ``paths`` (JSON files, or
+    folders searched for them), sorted by law, start, theta, seed. Records of one contact
+    law made with different parameters or versions of the model are refused: they are not
+    one sample."""
+    files = []
+    for p in map(Path, paths):
+        files += sorted(p.rglob("*.json")) if p.is_dir() else [p]
+    rows, made_with = [], {}
+    for f in files:
+        r = json.loads(f.read_text())
+        key = json.dumps({"parameters": r["parameters"],
+                          "saltation": r["versions"]["saltation"]}, sort_keys=True)
+        first = made_with.setdefault(r["law"], (key, f))
+        if key != first[0]:
+            raise ValueError(f"the records {first[1]} and {f} of the contact law {r['law']!r} "
+                             "were made with different parameters or versions: keep one "
+                             "set (delete the others' records to redo those runs)")
+        rows.append({c: r[c] for c in COLUMNS} | {"wall_time": r["wall_time"]})
+    return sorted(rows, key=lambda r: (r["law"], r["start"], r["theta"], r["seed"]))
+
+
+def restricted_mean(lifetimes, died) -> float:
+    """The mean lifetime (s) restricted to the cap: the area under S(t) up to the longest
+    time. It is the mean lifetime where every run died, a lower bound of it otherwise."""
+    sf = survival_curve(lifetimes, died)
+    t = np.r_[0.0, sf.quantiles]
+    s = np.r_[1.0, sf.probabilities]
+    t_end = float(np.max(lifetimes))
+    return float(np.sum(s * np.diff(np.r_[t, t_end])))
 
 
 def per_theta(rows: list[dict]) -> list[dict]:
     """Per (law, start, theta): runs, share alive at the cap with its Wilson interval,
-    median lifetime with its interval, mean saturated flux of the live runs."""
+    median lifetime with its interval, the mean lifetime (where every run died; NaN
+    otherwise) and the mean death time of the runs that died with its standard error,
+    mean saturated flux of the live runs with its standard error, CPU time (s)."""
     out = []
     keys = sorted({(r["law"], r["start"], r["theta"]) for r in rows})
     for law, start, theta in keys:
         group = [r for r in rows if (r["law"], r["start"], r["theta"]) == (law, start, theta)]
         alive = [r for r in group if r["outcome"] == "alive"]
+        died = [r["outcome"] == "died" for r in group]
+        life = [r["lifetime"] for r in group]
         share, lo, hi = wilson_interval(len(alive), len(group))
-        med = median_lifetime([r["lifetime"] for r in group],
-                              [r["outcome"] == "died" for r in group])
+        med = median_lifetime(life, died)
+        deaths = np.array([r["lifetime"] for r in group if r["outcome"] == "died"])
         q = [r["q_sat"] for r in alive]
         out.append({"law": law, "start": start, "theta": theta, "runs": len(group),
                     "alive": len(alive), "share": share, "share_low": lo, "share_high": hi,
                     "median_lifetime": med[0], "median_low": med[1], "median_high": med[2],
+                    "mean_lifetime": float(np.mean(life)) if all(died) else math.nan,
+                    "restricted_mean": restricted_mean(life, died),
+                    "died": int(deaths.size),
+                    "mean_death": float(deaths.mean()) if deaths.size else math.nan,
+                    "mean_death_err": float(deaths.std(ddof=1) / math.sqrt(deaths.size))
+                    if deaths.size > 1 else math.nan,
                     "cap": max(r["cap"] for r in group),
                     "q_alive": float(np.mean(q)) if q else math.nan,
-                    "q_alive_err": float(np.std(q, ddof=1) / math.sqrt(len(q)))
-                    if len(q) > 1 else math.nan})
+                    # over the live runs; of one live run, its own (block) error
+                    "q_alive_err": float(np.std(q, ddof=1) / math.sqrt(len(q))) if len(q) > 1
+                    else (alive[0]["q_sat_err"] if alive else math.nan),
+                    "cpu_time": float(np.nansum([r["wall_time"] for r in group]))})
     return out
+
+
+def divergence_model(theta, t0, theta_c, p):
+    """The letter's settle time t_s = t0 [theta/(theta_c - theta)]^p (s); inf at and
+    above theta_c."""
+    theta = np.asarray(theta, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = t0 * (theta / (theta_c - theta)) ** p
+    return np.where(theta < theta_c, t, np.inf)
+
+
+def _neg_log_likelihood(x, theta, t, died, theta_floor):
+    """-log L of exponential lifetimes with mean divergence_model(theta), right-censored
+    at t where not died. x = (ln t0, ln(theta_c - theta_floor), ln p)."""
+    if np.any(np.abs(x) > 30):  # far outside any lifetime of a run (e^30 s)
+        return math.inf
+    t0, theta_c, p = math.exp(x[0]), theta_floor + math.exp(x[1]), math.exp(x[2])
+    tau = divergence_model(theta, t0, theta_c, p)
+    with np.errstate(divide="ignore"):
+        rate = np.where(np.isfinite(tau), 1.0 / tau, 0.0)
+    if np.any(died & (rate == 0)):
+        return math.inf
+    return float(-np.sum(np.log(rate[died])) + np.sum(rate * t))
+
+
+def fit_divergence(theta, lifetimes, died, bootstrap: int = 200, seed: int = 0):
+    """Fit t_s = t0 [theta/(theta_c - theta)]^p to lifetimes by maximum likelihood: at
+    each theta the lifetimes are taken as exponential (memoryless decay of a metastable
+    state) with mean t_s(theta), runs alive at the cap right-censored there, so runs that
+    outlive the cap count, and theta_c lies above every theta at which a run died. The
+    95 % intervals come from ``bootstrap`` resamples of the runs at each theta.
+
+    Returns {t0, theta_c, p (best fit), *_low, *_high, n_runs, n_thetas, n_boot}."""
+    from scipy import optimize
+
+    theta, t, died = (np.asarray(a) for a in (theta, lifetimes, died))
+    theta, t, died = theta.astype(float), t.astype(float), died.astype(bool)
+    if np.unique(theta[died]).size < 3:
+        raise ValueError("the lifetime fit needs runs that died at 3 theta at least, got "
+                         f"{np.unique(theta[died]).size}")
+
+    def fit(th, tt, dd, starts=((0.0, math.log(0.002), 0.0), (-1.0, math.log(0.0005), 1.0),
+                                (1.0, math.log(0.005), -1.0))):
+        floor = float(th[dd].max())
+        best = None
+        for guess in starts:
+            r = optimize.minimize(_neg_log_likelihood, guess, args=(th, tt, dd, floor),
+                                  method="Nelder-Mead",
+                                  options={"xatol": 1e-6, "fatol": 1e-8, "maxiter": 4000})
+            if best is None or r.fun < best.fun:
+                best = r
+        x = best.x
+        return math.exp(x[0]), floor + math.exp(x[1]), math.exp(x[2])
+
+    est = fit(theta, t, died)
+    x_est = (math.log(est[0]), math.log(est[1] - float(theta[died].max())), math.log(est[2]))
+    rng = np.random.default_rng(seed)
+    groups = [np.flatnonzero(theta == v) for v in np.unique(theta)]
+    boots = []
+    for _ in range(bootstrap):
+        idx = np.concatenate([rng.choice(g, g.size) for g in groups])
+        if np.unique(theta[idx][died[idx]]).size >= 3:
+            # a resample starts from the estimate (its theta_c offset kept above the
+            # resample's own highest death)
+            boots.append(fit(theta[idx], t[idx], died[idx], starts=(x_est,)))
+    boots = np.array(boots)
+    out = {"t0": est[0], "theta_c": est[1], "p": est[2], "n_runs": int(theta.size),
+           "n_thetas": len(groups), "n_boot": len(boots)}
+    for i, name in enumerate(("t0", "theta_c", "p")):
+        lo, hi = np.percentile(boots[:, i], [2.5, 97.5]) if len(boots) else (math.nan,) * 2
+        out[name + "_low"], out[name + "_high"] = float(lo), float(hi)
+    return out
+
+
+def fit_share(theta, alive, bootstrap: int = 200, seed: int = 0):
+    """Where the share of runs alive at the cap crosses 1/2: a logistic curve
+    P(alive) = 1 / (1 + exp(-(theta - theta_50) / width)) fitted to the runs' outcomes by
+    maximum likelihood, with 95 % intervals from ``bootstrap`` resamples of the runs at
+    each theta. Returns {theta_50, width, *_low, *_high, n_runs}; NaN unless some theta
+    has fewer and some more than half of its runs alive (the data bracket the midpoint)."""
+    from scipy import optimize
+
+    theta = np.asarray(theta, dtype=float)
+    alive = np.asarray(alive, dtype=bool)
+    scale = 0.001  # the grid spacing: width in units of it keeps the fit well scaled
+
+    def fit(th, al):
+        shares = [al[th == v].mean() for v in np.unique(th)]
+        if not (min(shares) < 0.5 < max(shares)):
+            return math.nan, math.nan  # the runs do not bracket a share of 1/2
+
+        def nll(x):
+            z = (th - x[0] * scale) / (math.exp(x[1]) * scale)
+            # -log L of Bernoulli outcomes, written stably: log(1 + e^-z) etc.
+            return float(np.sum(np.logaddexp(0, -z)[al]) + np.sum(np.logaddexp(0, z)[~al]))
+
+        x0 = (np.mean(th) / scale, 0.0)
+        r = optimize.minimize(nll, x0, method="Nelder-Mead",
+                              options={"xatol": 1e-7, "fatol": 1e-9, "maxiter": 4000})
+        return r.x[0] * scale, math.exp(r.x[1]) * scale
+
+    est = fit(theta, alive)
+    rng = np.random.default_rng(seed)
+    groups = [np.flatnonzero(theta == v) for v in np.unique(theta)]
+    boots = np.array([fit(theta[i], alive[i]) for i in
+                      (np.concatenate([rng.choice(g, g.size) for g in groups])
+                       for _ in range(bootstrap))]) if math.isfinite(est[0]) else np.empty((0, 2))
+    out = {"theta_50": est[0], "width": est[1], "n_runs": int(theta.size)}
+    for i, name in enumerate(("theta_50", "width")):
+        b = boots[:, i][np.isfinite(boots[:, i])] if len(boots) else np.empty(0)
+        lo, hi = np.percentile(b, [2.5, 97.5]) if b.size else (math.nan, math.nan)
+        out[name + "_low"], out[name + "_high"] = float(lo), float(hi)
+    return out
+
+
+def csv_text(rows: list[dict]) -> str:
+    """docs/onset_statistics.csv: one line per run, COLUMNS."""
+    lines = [",".join(COLUMNS)]
+    lines += [",".join(format(r[c], ".6g") if isinstance(r[c], float) else str(r[c])
+                       for c in COLUMNS) for r in rows]
+    return "\n".join(lines) + "\n"
 
 
 def markdown(table: list[dict]) -> str:
@@ -122,33 +293,32 @@ def markdown(table: list[dict]) -> str:
         return "> cap" if x == math.inf else ("-" if math.isnan(x) else format(x, fmt))
 
     lines = ["| law | start | theta | runs | alive at the cap (95 % Wilson) | median lifetime "
-             "(s, 95 %) | cap (s) | q~ of the live runs |", "|---|---|---|---|---|---|---|---|"]
+             "(s, 95 %) | mean death time of the runs that died (s) | cap (s) | "
+             "q~ of the live runs | CPU (min) |", "|---|---|---|---|---|---|---|---|---|---|"]
     for t in table:
+        death = ("-" if t["died"] == 0 else f"{t['mean_death']:.2f}"
+                 + ("" if math.isnan(t["mean_death_err"]) else f" +- {t['mean_death_err']:.2f}")
+                 + f" ({t['died']})")
         lines.append(f"| {t['law']} | {t['start']} | {t['theta']:g} | {t['runs']} | "
                      f"{t['alive']}/{t['runs']} ({t['share_low']:.2f} - {t['share_high']:.2f}) | "
-                     f"{s(t['median_lifetime'], '.3f')} ({s(t['median_low'], '.3f')} - "
-                     f"{s(t['median_high'], '.3f')}) | {t['cap']:g} | "
+                     f"{s(t['median_lifetime'], '.2f')} ({s(t['median_low'], '.2f')} - "
+                     f"{s(t['median_high'], '.2f')}) | {death} | {t['cap']:g} | "
                      f"{s(t['q_alive'], '.4f')}"
                      + ("" if math.isnan(t["q_alive_err"]) else f" +- {t['q_alive_err']:.4f}")
-                     + " |")
+                     + f" | {t['cpu_time'] / 60:.1f} |")
     return "\n".join(lines) + "\n"
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("studies", nargs="+", metavar="LAW=DIR",
-                    help="contact law and study folder, e.g. normal=studies/ignition_normal")
+    ap.add_argument("records", nargs="+", metavar="RECORDS",
+                    help="per-run records (JSON) or folders holding them, e.g. "
+                         "studies/statistics/normal_rest/records")
     ap.add_argument("--out", required=True, help="CSV of every run (docs/onset_statistics.csv)")
     ap.add_argument("--table", help="also write the per-theta table (markdown) here")
     args = ap.parse_args(argv)
-    rows = []
-    for item in args.studies:
-        law, _, folder = item.partition("=")
-        rows += run_rows(Path(folder), law)
-    lines = [",".join(COLUMNS)]
-    lines += [",".join(format(r[c], ".6g") if isinstance(r[c], float) else str(r[c])
-                       for c in COLUMNS) for r in rows]
-    write_text(args.out, "\n".join(lines) + "\n")
+    rows = read_records(args.records)
+    write_text(args.out, csv_text(rows))
     table = markdown(per_theta(rows))
     if args.table:
         write_text(args.table, table)

@@ -34,6 +34,7 @@ def atomic_path(path, keep_suffix: bool = False):
 
 
 def write_text(path, text: str) -> None:
-    """Write ``text`` to ``path`` atomically."""
+    """Write ``text`` to ``path`` atomically (making its folder if needed)."""
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
     with atomic_path(path) as tmp:
         Path(tmp).write_text(text)

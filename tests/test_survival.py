@@ -1,4 +1,5 @@
 """Survival statistics against closed forms (analysis/survival.py)."""
+import json
 import math
 
 import numpy as np
@@ -40,23 +41,79 @@ def test_median_lifetime_without_censoring_and_when_most_runs_survive():
     assert survival.median_lifetime([10, 10], [False, False]) == (math.inf,) * 3
 
 
-def test_run_rows_read_a_study(tmp_path):
-    (tmp_path / "results").mkdir()
-    (tmp_path / "results" / "study.json").write_text(
-        '{"config": {"duration": 10.0, "lifetime": {"duration": 5.0}}}')
-    header = "theta,seed,start,q_sat,q_sat_err,settle_time,settled\n"
-    (tmp_path / "results" / "summary.csv").write_text(
-        header + "0.012,1,rest,0.0,0.0,0.17,True\n0.012,2,rest,0.0016,0.0002,nan,False\n"
-        "0.01,1,continued,0.0009,0.0001,nan,False\n")  # a chain step: not independent
-    (tmp_path / "results" / "lifetimes.csv").write_text(
-        header + "0.01,1,continued,0.0009,0.0001,nan,False\n0.01,2,continued,0,0,2.4,True\n")
-    rows = survival.run_rows(tmp_path, "normal")
+def _record(folder, **kw):
+    r = {"law": "normal", "start": "rest", "theta": 0.012, "seed": 1, "outcome": "died",
+         "lifetime": 0.17, "cap": 10.0, "q_sat": 0.0, "q_sat_err": 0.0, "wall_time": 3.0,
+         "parameters": {"contact_model": "normal", "restitution": 0.5},
+         "versions": {"saltation": "0.1.0"}} | kw
+    path = folder / r["start"] / f"theta{r['theta']:g}" / f"seed{r['seed']}.json"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(r))
+    return path
+
+
+def test_records_are_read_into_the_per_theta_table(tmp_path):
+    _record(tmp_path)
+    _record(tmp_path, seed=2, outcome="alive", lifetime=10.0, q_sat=0.0016, q_sat_err=2e-4)
+    _record(tmp_path, start="saltating", theta=0.01, outcome="alive", lifetime=5.0, cap=5.0,
+            q_sat=0.0009)
+    _record(tmp_path, start="saltating", theta=0.01, seed=2, lifetime=2.4, cap=5.0)
+    rows = survival.read_records([tmp_path])
     assert [(r["start"], r["outcome"], r["lifetime"], r["cap"]) for r in rows] == [
         ("rest", "died", 0.17, 10.0), ("rest", "alive", 10.0, 10.0),
         ("saltating", "alive", 5.0, 5.0), ("saltating", "died", 2.4, 5.0)]
     table = survival.per_theta(rows)
     rest = next(t for t in table if t["start"] == "rest")
-    assert (rest["runs"], rest["alive"], rest["q_alive"]) == (2, 1, 0.0016)
+    assert (rest["runs"], rest["alive"], rest["q_alive"], rest["died"]) == (2, 1, 0.0016, 1)
+    assert rest["mean_death"] == 0.17 and rest["cpu_time"] == 6.0
     salt = next(t for t in table if t["start"] == "saltating")
     # one of two dies at 2.4 s: S falls to exactly 1/2 there, the median lifetime
     assert (salt["runs"], salt["alive"], salt["median_lifetime"]) == (2, 1, 2.4)
+    # one run alive at the cap: no mean lifetime, the restricted mean 2.4 + 0.5 (5 - 2.4)
+    assert math.isnan(salt["mean_lifetime"])
+    assert salt["restricted_mean"] == pytest.approx(2.4 + 0.5 * 2.6, rel=1e-12)
+    lines = survival.csv_text(rows).splitlines()
+    assert lines[0] == ",".join(survival.COLUMNS) and len(lines) == 5
+    assert lines[1] == "normal,rest,0.012,1,died,0.17,10,0,0"
+
+
+def test_records_of_different_parameters_are_refused(tmp_path):
+    _record(tmp_path)
+    _record(tmp_path, seed=2, parameters={"contact_model": "normal", "restitution": 0.6})
+    with pytest.raises(ValueError, match="different parameters"):
+        survival.read_records([tmp_path])
+
+
+def test_restricted_mean_is_the_mean_when_every_run_died():
+    assert survival.restricted_mean([1.0, 2.0, 6.0], [True] * 3) == pytest.approx(3.0, rel=1e-12)
+
+
+def test_divergence_fit_recovers_the_law_it_was_drawn_from():
+    # exponential lifetimes with mean t0 [theta/(theta_c - theta)]^p, censored at a cap of
+    # 10 s, 200 runs per theta: the fit recovers theta_c to about the grid spacing over
+    # sqrt(runs) and t0, p to ~20 %; the tolerances are about three times the bootstrap
+    # spread seen for this sample, and the intervals must hold the true values
+    rng = np.random.default_rng(3)
+    t0, theta_c, p, cap = 0.2, 0.014, 1.0, 10.0
+    thetas = np.repeat(np.arange(0.006, 0.0135, 0.001), 200)
+    life = rng.exponential(survival.divergence_model(thetas, t0, theta_c, p))
+    died = life < cap
+    fit = survival.fit_divergence(thetas, np.minimum(life, cap), died, bootstrap=40)
+    assert fit["theta_c"] == pytest.approx(theta_c, abs=3e-4)
+    assert fit["t0"] == pytest.approx(t0, rel=0.3) and fit["p"] == pytest.approx(p, rel=0.3)
+    for name, true in (("theta_c", theta_c), ("p", p), ("t0", t0)):
+        assert fit[name + "_low"] <= true <= fit[name + "_high"], name
+
+
+def test_share_fit_finds_where_half_the_runs_live():
+    # outcomes drawn from a logistic curve of known midpoint and width, 100 runs per theta
+    rng = np.random.default_rng(5)
+    thetas = np.repeat(np.arange(0.010, 0.0185, 0.001), 100)
+    p_alive = 1 / (1 + np.exp(-(thetas - 0.0143) / 0.0008))
+    fit = survival.fit_share(thetas, rng.random(thetas.size) < p_alive, bootstrap=40)
+    # the midpoint is known to ~ width / sqrt(runs in the transition) ~ 1e-4
+    assert fit["theta_50"] == pytest.approx(0.0143, abs=2.5e-4)
+    assert fit["theta_50_low"] <= 0.0143 <= fit["theta_50_high"]
+    assert fit["width"] == pytest.approx(0.0008, rel=0.35)
+    # no transition in the data: no midpoint
+    assert math.isnan(survival.fit_share([0.01, 0.02], [True, True])["theta_50"])

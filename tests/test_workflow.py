@@ -162,13 +162,6 @@ def test_tiny_sweep_killed_resumed_and_extended(tmp_path):
         fig = next((tmp_path / "results" / "figures").glob(f"fig{n}_*.png"))
         assert fig.stat().st_size > 10_000 and fig.with_suffix(".pdf").exists()
     assert (tmp_path / "results" / "study.json").exists()
-    # the lifetime run (config/tiny.yaml) and the survival table built from the study
-    from saltation.analysis import survival
-
-    rows = survival.run_rows(tmp_path, "normal")
-    assert [(r["start"], r["theta"], r["cap"]) for r in rows if r["start"] == "saltating"] \
-        == [("saltating", 0.05, 0.03)]
-    assert sum(r["start"] == "rest" for r in rows) == 2
     snakemake("--configfile", cfg, "--directory", tmp_path, "--report",
               tmp_path / "report.html", cwd=tmp_path)
     report = (tmp_path / "report.html").read_text(errors="replace")
@@ -185,3 +178,41 @@ def test_tiny_sweep_killed_resumed_and_extended(tmp_path):
     assert more.get("run") == 1 and more.get("profile") == 1
     assert "bed" not in more and "continuation" not in more and "strong_wind" not in more
     assert finished in ("0.005", "0.1")
+
+
+@pytest.mark.slow
+def test_records_are_never_redone_and_a_missing_one_redoes_only_its_run(tmp_path):
+    """The statistics studies' contract (issue 12, item 5): a study whose per-run records
+    are committed goes on, on another machine, without redoing the runs that have one."""
+    from saltation.analysis import statistics_report, survival
+
+    cfg = ROOT / "config" / "tiny.yaml"
+    args = ("records", "--configfile", cfg, "--directory", tmp_path, "--cores", "1")
+    snakemake(*args, cwd=tmp_path)
+    records = sorted((tmp_path / "records").rglob("*.json"))
+    assert [p.relative_to(tmp_path).as_posix() for p in records] == [
+        "records/rest/plain/theta0.005/seed1.json", "records/rest/plain/theta0.1/seed1.json",
+        "records/saltating/plain/theta0.05/seed1.json"]
+    rows = survival.read_records([tmp_path / "records"])
+    salt = next(r for r in rows if r["start"] == "saltating")
+    assert (salt["theta"], salt["cap"], salt["outcome"]) == (0.05, 0.03, "alive")
+    assert all(r["wall_time"] > 0 and r["law"] == "normal" for r in rows)
+    # a fresh clone: the records only (no HDF5, no beds, no Snakemake metadata)
+    for folder in ("results", ".snakemake"):
+        subprocess.run(["rm", "-rf", str(tmp_path / folder)], check=True)
+    assert planned_jobs(*args, cwd=tmp_path) == {"records": 1, "total": 1}  # the target, a no-op
+    # one record lost: its run (and its bed) only, not the lifetime run that shares the bed
+    (tmp_path / "records/rest/plain/theta0.005/seed1.json").unlink()
+    assert planned_jobs(*args, cwd=tmp_path) == {"bed": 1, "run": 1, "record_rest": 1,
+                                                  "records": 1, "total": 4}
+    # the tables and figures from whatever records there are
+    docs = tmp_path / "docs"
+    figures = {n: docs / f"{n}.png" for n in statistics_report.FIGURES}
+    num = statistics_report.build([tmp_path / "records"], statistics_report.FIELD_THRESHOLDS,
+                                  docs / "onset_statistics.csv", docs / "README.md",
+                                  docs / "numbers.json", figures)
+    assert (docs / "onset_statistics.csv").read_text().count("\n") == 1 + 2
+    assert set(num["groups"]) == {"normal/rest", "normal/saltating"}
+    assert "2 runs, 1-1 seeds per point" in (docs / "README.md").read_text()
+    for f in figures.values():
+        assert f.stat().st_size > 10_000 and f.with_suffix(".pdf").exists()

@@ -92,3 +92,41 @@ rule figures:
         "../envs/saltation.yaml"
     script:
         "../scripts/figures.py"
+
+
+# Per-run records (analysis/survival.py): one small JSON per run from rest and per lifetime
+# run, the rows of docs/onset_statistics.csv with the parameters and versions they were
+# made with. They are meant to be committed: a study run again, here or on another machine,
+# makes only the runs without a record. The target `records` asks only for the records
+# that are missing, so the runs that have one are not in the workflow at all (were they,
+# a bed made again for a new run would redo every run of that bed). A record is never
+# redone: delete it (or records/) to redo its run.
+rule record_rest:
+    input:
+        "results/runs/{scene}/theta{theta}/seed{seed}.h5",
+    output:
+        "records/rest/{scene}/theta{theta}/seed{seed}.json",
+    log:
+        "results/logs/record_rest_{scene}_theta{theta}_seed{seed}.log",
+    conda:
+        "../envs/saltation.yaml"
+    script:
+        "../scripts/record.py"
+
+
+rule record_saltating:
+    input:
+        "results/lifetime/{scene}/theta{theta}/seed{seed}.h5",
+    output:
+        "records/saltating/{scene}/theta{theta}/seed{seed}.json",
+    log:
+        "results/logs/record_saltating_{scene}_theta{theta}_seed{seed}.log",
+    conda:
+        "../envs/saltation.yaml"
+    script:
+        "../scripts/record.py"
+
+
+rule records:
+    input:
+        [p for p in record_files() if not os.path.exists(p)],

@@ -90,6 +90,17 @@ def lifetime_start(wildcards):
     return f"results/runs/{wildcards.scene}/theta{theta}/seed{wildcards.seed}.final.data"
 
 
+def record_files():
+    """The per-run records of the study (config `records`): of its runs from rest and of
+    its lifetime runs."""
+    out = []
+    if "rest" in config["records"]:
+        out += [p.replace("results/runs/", "records/rest/") for p in all_runs()]
+    if "saltating" in config["records"]:
+        out += [p.replace("results/lifetime/", "records/saltating/") for p in lifetime_runs()]
+    return [p.removesuffix(".h5") + ".json" for p in out]
+
+
 def profile_files(scenes=None, seeds=None):
     """Per-run analyses of the from-rest runs (grain profiles only where there is a dump),
     of the given scenes and seeds (default: all of the config)."""

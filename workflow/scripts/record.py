@@ -1,0 +1,9 @@
+"""The per-run record of one run (analysis/survival.py): rule record_rest (a run from
+rest) or record_saltating (a lifetime run)."""
+import sys
+
+sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (set by Snakemake)
+from saltation.analysis.survival import write_record
+
+start = snakemake.rule.removeprefix("record_")  # noqa: F821
+write_record(snakemake.input[0], start, snakemake.output[0])  # noqa: F821

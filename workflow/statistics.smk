@@ -1,0 +1,33 @@
+# The onset statistics (issue 12) from whatever per-run records the statistics studies
+# have so far (studies/statistics/*/records/, committed): docs/onset_statistics.csv (one
+# line per run), docs/statistics/README.md (the table per theta, the fits, the band's
+# edges and the field thresholds, each point with its number of runs) and the figures.
+#   snakemake -s workflow/statistics.smk --cores 1        (or: make statistics-report)
+# The studies themselves: make statistics (config/statistics/*.yaml).
+from pathlib import Path
+
+from saltation.analysis.statistics_report import FIGURES
+
+RECORDS = sorted(str(p) for p in Path("studies/statistics").glob("*/records/**/*.json"))
+
+
+rule all:
+    input:
+        "docs/onset_statistics.csv",
+
+
+rule statistics:
+    input:
+        records=RECORDS,
+        field="data/field_thresholds.csv",
+    output:
+        csv="docs/onset_statistics.csv",
+        readme="docs/statistics/README.md",
+        numbers="docs/statistics/numbers.json",
+        **{name: f"docs/statistics/{name}.png" for name in FIGURES},
+    log:
+        "results/logs/statistics.log",
+    conda:
+        "envs/saltation.yaml"
+    script:
+        "scripts/statistics.py"
