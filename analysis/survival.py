@@ -70,15 +70,25 @@ def median_lifetime(lifetimes, died, confidence: float = 0.95) -> tuple[float, f
     return crossing(sf), crossing(band.low), crossing(band.high)
 
 
-def record(h5_path, start: str) -> dict:
+def record(h5_path, start: str, start_h5=None) -> dict:
     """The per-run record of a run's HDF5 file (a row of docs/onset_statistics.csv and
     what it was made with): ``start`` is "rest" (a run from rest) or "saltating" (a
-    lifetime run). A run died (lifetime = its settle time, the last time transport was
-    active) or was alive at the cap (lifetime = the cap, the requested duration)."""
+    lifetime run, whose saturated start state is the final state of the run ``start_h5``:
+    that run must have been alive at its end). A run died (lifetime = its settle time, the
+    last time transport was active) or was alive at the cap (lifetime = the cap, the
+    requested duration)."""
     import h5py
 
     from saltation.analysis.results import summarise
 
+    if start_h5 is not None:
+        first = summarise(start_h5)
+        if first["settled"]:
+            raise ValueError(
+                f"{h5_path} continues no saltating state: transport in its start run "
+                f"{start_h5} (theta {first['theta']:g}, seed {first['seed']}) died at "
+                f"{first['settle_time']:.2f} s. Raise the config's lifetime/from_theta or "
+                "its duration, or drop that seed")
     row = summarise(h5_path)
     with h5py.File(h5_path, "r") as h5:
         a = h5.attrs
@@ -95,9 +105,10 @@ def record(h5_path, start: str) -> dict:
             "parameters": config, "versions": versions}
 
 
-def write_record(h5_path, start: str, out) -> None:
+def write_record(h5_path, start: str, out, start_h5=None) -> None:
     """``record`` as JSON at ``out`` (atomically)."""
-    write_text(out, json.dumps(record(h5_path, start), indent=1, sort_keys=True) + "\n")
+    write_text(out, json.dumps(record(h5_path, start, start_h5), indent=1, sort_keys=True)
+               + "\n")
 
 
 def read_records(paths) -> list[dict]:

@@ -90,8 +90,13 @@ def main(argv=None) -> int:
             from saltation.study_config import load_and_validate
 
             config = load_and_validate(args.config)
-            runs = len(config["thetas"]) * len(config["scenes"]) * len(config["seeds"])
-            print(f"{args.config}: a valid study config ({runs} runs from rest)")
+            seeds = len(config["seeds"])
+            runs = [f"{len(config['thetas']) * len(config['scenes']) * seeds} runs from rest"]
+            for key, what in (("continuation", "stepped-down runs"),
+                              ("lifetime", "lifetime runs")):
+                if config.get(key):
+                    runs.append(f"{len(config[key]['thetas']) * seeds} {what}")
+            print(f"{args.config}: a valid study config ({', '.join(runs)})")
             return 0
         if args.command == "movie":
             from saltation.analysis.movie import render_movie

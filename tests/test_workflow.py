@@ -3,6 +3,7 @@ sweep that is killed midway and resumed, and an added theta that runs only what
 depends on it."""
 import os
 import re
+import shutil
 import signal
 import subprocess
 import sys
@@ -197,6 +198,14 @@ def test_records_are_never_redone_and_a_missing_one_redoes_only_its_run(tmp_path
     salt = next(r for r in rows if r["start"] == "saltating")
     assert (salt["theta"], salt["cap"], salt["outcome"]) == (0.05, 0.03, "alive")
     assert all(r["wall_time"] > 0 and r["law"] == "normal" for r in rows)
+    # a lifetime run must continue a saltating state: not one whose start run died
+    dead = tmp_path / "dead_start.h5"
+    shutil.copy(tmp_path / "results/runs/plain/theta0.1/seed1.h5", dead)
+    with h5py.File(dead, "a") as h5:
+        h5.attrs["settled"], h5.attrs["settle_time"] = True, 0.04
+    with pytest.raises(ValueError, match="continues no saltating state.*died at 0.04 s"):
+        survival.record(tmp_path / "results/lifetime/plain/theta0.05/seed1.h5", "saltating",
+                        start_h5=dead)
     # a fresh clone: the records only (no HDF5, no beds, no Snakemake metadata)
     for folder in ("results", ".snakemake"):
         subprocess.run(["rm", "-rf", str(tmp_path / folder)], check=True)

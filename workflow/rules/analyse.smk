@@ -117,6 +117,8 @@ rule record_rest:
 rule record_saltating:
     input:
         "results/lifetime/{scene}/theta{theta}/seed{seed}.h5",
+        # the run whose final state it continues: it must have been saltating at its end
+        start=lambda wc: lifetime_start(wc).removesuffix(".final.data") + ".h5",
     output:
         "records/saltating/{scene}/theta{theta}/seed{seed}.json",
     log:
