@@ -35,10 +35,27 @@ def survivors_jump(table, law):
     return jump_test(points) if points else None
 
 
+def restarts(rows) -> dict:
+    """The perturb scene: per (law, theta) the share of perturbations onto a bed at rest
+    that restarted transport, and per law theta_t, where half of them do (fit_share on
+    the perturbations)."""
+    table = survival.restart_table(rows)
+    fits = {}
+    for law in sorted({t["law"] for t in table}):
+        kicks = [(r["theta"], o["restarted"]) for r in rows if r["law"] == law
+                 and r["scene"] == "perturb" for o in (r["perturbations"] or [])]
+        fits[law] = survival.fit_share([k[0] for k in kicks], [k[1] for k in kicks])
+    return {"table": table, "theta_t": fits}
+
+
 def numbers(rows, field_path=FIELD_THRESHOLDS) -> dict:
-    """Everything the claims are built from, per (law, start)."""
+    """Everything the claims are built from, per (law, start), from the runs of the plain
+    scene; the perturb scene's restarts apart."""
+    kicked = restarts(rows)
+    rows = [r for r in rows if r["scene"] == "plain"]
     table = survival.per_theta(rows)
-    out = {"groups": {}, "field": field_thresholds(field_path), "table": table}
+    out = {"groups": {}, "field": field_thresholds(field_path), "table": table,
+           "restarts": kicked}
     for law, start in _groups(rows):
         sel = [r for r in rows if r["law"] == law and r["start"] == start]
         theta = [r["theta"] for r in sel]
@@ -115,6 +132,21 @@ def page(rows, num) -> str:
         lines += ["", "A continuous onset that grows no faster than linearly from the theta "
                   "below (where no run survived) with the steepest chord of the points above "
                   "gives at most the third column; 'jump' when q~ exceeds it by 2 errors.", ""]
+    if num["restarts"]["table"]:
+        lines += ["## Perturbations that restart transport (perturb scene)", "",
+                  "| law | theta | runs | perturbations onto a bed at rest | restarted (95 % "
+                  "Wilson) |", "|---|---|---|---|---|"]
+        for t in num["restarts"]["table"]:
+            lines.append(f"| {t['law']} | {t['theta']:g} | {t['runs']} | {t['kicks']} | "
+                         f"{t['restarted']}/{t['kicks']} ({t['share_low']:.2f} - "
+                         f"{t['share_high']:.2f}) |")
+        for law, f in num["restarts"]["theta_t"].items():
+            lines.append(f"\ntheta_t ({law} law), where half the perturbations restart "
+                         f"transport: {_interval(f, 'theta_50', '.4f')}.")
+        lines += ["", "A perturbation (perturb_probability of the surface grains lifted by "
+                  "perturb_height) onto a bed at rest restarted transport when the bed is "
+                  "not at rest one perturb_period later (analysis/survival.py, "
+                  "perturbation_outcomes).", ""]
     lines += ["## Field thresholds (data/field_thresholds.csv)", "",
               "| site | d50 (mm) | theta_it (impact, cessation) | theta_ft (fluid, initiation) "
               "| theta_it / theta_ft |", "|---|---|---|---|---|"]
@@ -129,18 +161,20 @@ def page(rows, num) -> str:
 
 
 def build(records, field_csv, csv_out, readme_out, numbers_out, figures: dict) -> dict:
-    rows = survival.read_records(records)
-    if not rows:
+    every = survival.read_records(records)
+    if not every:
         raise SystemExit("no per-run records found: run a statistics study first "
                          "(make statistics)")
+    rows = [r for r in every if r["scene"] == "plain"]
     write_text(csv_out, survival.csv_text(rows))
-    num = numbers(rows, field_csv)
+    num = numbers(every, field_csv)
     write_text(numbers_out, json.dumps(num, indent=1, default=float, allow_nan=True) + "\n")
     write_text(readme_out, page(rows, num))
     shares = {tuple(k.split("/")): g["share_fit"] for k, g in num["groups"].items()}
     fits = {tuple(k.split("/")): g["lifetime_fit"] for k, g in num["groups"].items()
             if "error" not in g["lifetime_fit"]}
-    survival_figures.share_vs_theta(rows, figures["share_vs_theta"], num["field"], shares)
+    survival_figures.share_vs_theta(rows, figures["share_vs_theta"], num["field"], shares,
+                                    num["restarts"]["table"])
     survival_figures.survival_curves(rows, figures["survival_curves"])
     survival_figures.lifetimes_vs_theta(rows, figures["lifetimes_vs_theta"], fits)
     survival_figures.flux_of_survivors(rows, figures["flux_of_survivors"])

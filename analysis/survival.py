@@ -96,13 +96,53 @@ def record(h5_path, start: str, start_h5=None) -> dict:
         versions = json.loads(a["versions"])
         cap = float(a["duration_requested"])
         wall = float(a["wall_time"])
+        kicks = None
+        if row["scene"] == "perturb":
+            kicks = perturbation_outcomes(
+                h5["flux/time"][:], h5["flux/q"][:], h5["perturbations/time"][:],
+                config["perturb_period"], config["settle_flux_threshold"], row["duration"])
     died = bool(row["settled"])
+    if not died and row["duration"] < cap * (1 - 1e-6):
+        raise ValueError(f"{h5_path} stopped at {row['duration']:.3f} s with transport alive, "
+                         f"before its cap of {cap:g} s: it is no sample of a lifetime (run the "
+                         "statistics studies with flux_precision = 0, the default)")
     return {"law": config["contact_model"], "start": start, "theta": row["theta"],
             "seed": row["seed"], "outcome": "died" if died else "alive",
             "lifetime": row["settle_time"] if died else cap, "cap": cap,
             "q_sat": row["q_sat"], "q_sat_err": row["q_sat_err"], "scene": row["scene"],
             "duration_simulated": row["duration"], "wall_time": wall,
-            "parameters": config, "versions": versions}
+            "parameters": config, "versions": versions,
+            **({"perturbations": kicks} if kicks is not None else {})}
+
+
+def perturbation_outcomes(t, q, kicks, period: float, threshold: float, t_end: float,
+                          window: float = 0.1) -> list[dict]:
+    """What each bed perturbation of the perturb scene did (pure; arrays of a run's flux
+    record). The bed was at rest at a time T when q~ stayed below ``threshold`` over the
+    ``window`` (s) before T. A perturbation at t_k onto a bed at rest restarted transport
+    when the bed is not at rest one ``period`` later, at the next perturbation: transport
+    lived a full period on its own. Perturbations onto a moving bed, and those whose next
+    period outlasts the run's record (``t_end``, s) while the run was still going, are
+    left out. Returns [{time, restarted}]."""
+    t, q = np.asarray(t, dtype=float), np.asarray(q, dtype=float)
+
+    def at_rest(when):
+        sel = (t >= when - window) & (t < when)
+        return bool(sel.any()) and bool(np.all(q[sel] < threshold))
+
+    out = []
+    for tk in np.asarray(kicks, dtype=float):
+        if not at_rest(tk):
+            continue
+        later = tk + period
+        if later > t_end + 1e-9:
+            # the record ends before the next perturbation: if the bed is at rest at its
+            # end, transport died within the period; if not (a run at its cap), unknown
+            if at_rest(t_end + 1e-9):
+                out.append({"time": float(tk), "restarted": False})
+            continue
+        out.append({"time": float(tk), "restarted": not at_rest(later)})
+    return out
 
 
 def write_record(h5_path, start: str, out, start_h5=None) -> None:
@@ -112,8 +152,9 @@ def write_record(h5_path, start: str, out, start_h5=None) -> None:
 
 
 def read_records(paths) -> list[dict]:
-    """The rows (COLUMNS, wall_time) of the per-run records at ``paths`` (JSON files, or
-    folders searched for them), sorted by law, start, theta, seed. Records of one contact
+    """The rows (COLUMNS, wall_time, scene, perturbations) of the per-run records at
+    ``paths`` (JSON files, or folders searched for them), sorted by law, start, theta,
+    seed. Records of one contact
     law made with different parameters or versions of the model are refused: they are not
     one sample."""
     files = []
@@ -129,7 +170,9 @@ def read_records(paths) -> list[dict]:
             raise ValueError(f"the records {first[1]} and {f} of the contact law {r['law']!r} "
                              "were made with different parameters or versions: keep one "
                              "set (delete the others' records to redo those runs)")
-        rows.append({c: r[c] for c in COLUMNS} | {"wall_time": r["wall_time"]})
+        rows.append({c: r[c] for c in COLUMNS} | {"wall_time": r["wall_time"],
+                                                  "scene": r.get("scene", "plain"),
+                                                  "perturbations": r.get("perturbations")})
     return sorted(rows, key=lambda r: (r["law"], r["start"], r["theta"], r["seed"]))
 
 
@@ -174,6 +217,21 @@ def per_theta(rows: list[dict]) -> list[dict]:
                     "q_alive_err": float(np.std(q, ddof=1) / math.sqrt(len(q))) if len(q) > 1
                     else (alive[0]["q_sat_err"] if alive else math.nan),
                     "cpu_time": float(np.nansum([r["wall_time"] for r in group]))})
+    return out
+
+
+def restart_table(rows: list[dict]) -> list[dict]:
+    """Per (law, theta) of the perturb scene's runs: perturbations onto a bed at rest, how
+    many restarted transport (perturbation_outcomes), the share with its Wilson interval."""
+    out = []
+    kicked = [r for r in rows if r["scene"] == "perturb" and r["perturbations"] is not None]
+    for law, theta in sorted({(r["law"], r["theta"]) for r in kicked}):
+        k = [o["restarted"] for r in kicked if (r["law"], r["theta"]) == (law, theta)
+             for o in r["perturbations"]]
+        share, lo, hi = wilson_interval(sum(k), len(k))
+        out.append({"law": law, "theta": theta, "runs": sum(
+            1 for r in kicked if (r["law"], r["theta"]) == (law, theta)), "kicks": len(k),
+            "restarted": int(sum(k)), "share": share, "share_low": lo, "share_high": hi})
     return out
 
 

@@ -43,15 +43,17 @@ def _caption(fig, rows):
     fig.text(0.01, -0.02, footer(rows), fontsize=7, ha="left", va="top", color="0.3")
 
 
-def share_vs_theta(rows, out, field=None, shares=None):
+def share_vs_theta(rows, out, field=None, shares=None, restarts=None):
     """Share of runs alive at the cap (95 % Wilson intervals) against theta, per law and
-    start; the logistic midpoints of ``shares`` ({(law, start): fit_share}) as vertical
-    ticks; the field sites' impact and fluid thresholds (``field``) as a band."""
+    start; the logistic midpoints of ``shares`` ({(law, start): fit_share}) as horizontal
+    bars at 1/2; the share of perturbations that restart transport (``restarts``:
+    survival.restart_table) as triangles; the field sites' impact and fluid thresholds
+    (``field``) as a band."""
     table = survival.per_theta(rows)
     fig, ax = plt.subplots(figsize=(6.4, 4.0))
     if field:
         for i, f in enumerate(field):
-            ax.axvspan(f["theta_it"], f["theta_ft"], color="0.85", alpha=0.5, lw=0,
+            ax.axvspan(f["theta_it"], f["theta_ft"], color="0.8", alpha=0.25, lw=0,
                        label="field: impact to fluid threshold (3 sites)" if i == 0 else None)
     for law in COLOURS:
         for start, (marker, name) in MARKERS.items():
@@ -70,11 +72,19 @@ def share_vs_theta(rows, out, field=None, shares=None):
                 ax.errorbar([fit["theta_50"]], [0.5], xerr=[[fit["theta_50"] - fit["theta_50_low"]],
                             [fit["theta_50_high"] - fit["theta_50"]]], color=COLOURS[law],
                             marker="|", ms=12, capsize=3, lw=2, alpha=0.6)
+    for law in COLOURS:
+        s = [t for t in (restarts or []) if t["law"] == law]
+        if s:
+            ax.errorbar([t["theta"] for t in s], [t["share"] for t in s],
+                        yerr=[[t["share"] - t["share_low"] for t in s],
+                              [t["share_high"] - t["share"] for t in s]], marker="^",
+                        color=COLOURS[law], ls=":", lw=1, capsize=2,
+                        label=f"{law} law: perturbations that restart transport")
     ax.set_xlabel(r"Shields number $\theta$")
     ax.set_ylabel("share of runs alive at the cap")
     ax.set_ylim(-0.03, 1.03)
-    ax.legend(fontsize=7, loc="center right")
-    ax.set_title("Ignition from rest and survival of the saltating state")
+    ax.legend(fontsize=7, loc="upper left")
+    ax.set_title("Ignition from rest and survival of the saltating state", fontsize=10)
     _caption(fig, rows)
     _save(fig, out)
 

@@ -160,6 +160,13 @@ def test_perturbations_are_applied_and_logged(bed_file, tmp_path):
     # about 250 columns of one D, each surface grain lifted with probability 0.2: ~50;
     # binomial spread ~6, so 25..80 fails only for a broken selection
     assert np.all((25 < n) & (n < 80))
+    # the run's record (analysis/survival.py) judges each kick: the first one hits the
+    # bed at rest (nothing released)
+    from saltation.analysis import survival
+
+    kicks = survival.record(out, "rest")["perturbations"]
+    assert kicks and kicks[0]["time"] == pytest.approx(t[0], abs=1e-12)
+    assert all(k["time"] in t for k in kicks)
 
 
 def test_lifted_grains_never_overlap_a_neighbour():

@@ -117,3 +117,21 @@ def test_share_fit_finds_where_half_the_runs_live():
     assert fit["width"] == pytest.approx(0.0008, rel=0.35)
     # no transition in the data: no midpoint
     assert math.isnan(survival.fit_share([0.01, 0.02], [True, True])["theta_50"])
+
+
+def test_perturbation_outcomes_on_a_synthetic_flux_record():
+    # kicks every 1 s; the flux record (1 ms samples) is at rest before the kicks at 1 and
+    # 3 s; the kick at 1 s is followed by transport that lives past 2 s (restarted), the
+    # kick at 3 s by a burst that dies at 3.3 s (failed); the kick at 2 s hits a moving bed
+    # and is left out; the kick at 4 s is onto a bed at rest, and the record ends at 4.5 s
+    # with the bed at rest again (failed); a kick at 5 s would be after the record
+    t = np.arange(0, 4.5, 0.001)
+    q = np.where((t >= 1.0) & (t < 2.6), 0.003, 0.0) + np.where((t >= 3) & (t < 3.3), 0.002, 0)
+    q = q + np.where((t >= 4) & (t < 4.2), 0.002, 0)
+    out = survival.perturbation_outcomes(t, q, [1, 2, 3, 4, 5], period=1.0, threshold=1e-4,
+                                         t_end=4.5)
+    assert out == [{"time": 1.0, "restarted": True}, {"time": 3.0, "restarted": False},
+                   {"time": 4.0, "restarted": False}]
+    # a run at its cap still moving: the last kick's outcome is unknown, left out
+    q2 = np.where(t >= 4.0, 0.003, 0.0)
+    assert survival.perturbation_outcomes(t, q2, [4], 1.0, 1e-4, t_end=4.5) == []
