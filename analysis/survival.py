@@ -102,7 +102,7 @@ def record(h5_path, start: str, start_h5=None) -> dict:
                 h5["flux/time"][:], h5["flux/q"][:], h5["perturbations/time"][:],
                 config["perturb_period"], config["settle_flux_threshold"], row["duration"])
     died = bool(row["settled"])
-    if not died and row["duration"] < cap * (1 - 1e-6):
+    if not died and row["duration"] < 0.99 * cap:  # (a run ends on a whole callback step)
         raise ValueError(f"{h5_path} stopped at {row['duration']:.3f} s with transport alive, "
                          f"before its cap of {cap:g} s: it is no sample of a lifetime (run the "
                          "statistics studies with flux_precision = 0, the default)")
