@@ -63,10 +63,12 @@ statistics: setup
 		$(BIN)/snakemake records --directory studies/statistics/$$s \
 			--configfile config/statistics/$$s.yaml --workflow-profile workflow/profiles/default \
 			|| status=1; done; \
-	$(MAKE) statistics-report; exit $$status
+	$(MAKE) statistics-report || status=1; exit $$status
 
+# always rebuilt (a minute): its inputs are whatever records exist, and a fresh clone has
+# no Snakemake metadata to notice a removed one
 statistics-report: setup
-	$(BIN)/snakemake -s workflow/statistics.smk --cores 1
+	$(BIN)/snakemake -s workflow/statistics.smk --cores 1 --forcerun statistics
 
 VARIANTS ?= $(basename $(notdir $(wildcard config/variants/*.yaml)))
 variants: setup

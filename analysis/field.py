@@ -80,7 +80,7 @@ def field_thresholds(path=FIELD_THRESHOLDS, gravity: float = 9.81) -> list[dict]
     Kok's field sites (data/field_thresholds.csv, with its sources) as Shields numbers
     theta = tau / ((rho_grain - rho_air) g d50), with errors (1 sigma) from the stress
     fit errors and the spread of the samples' d50 (which dominates), and their ratio
-    theta_it / theta_ft (the d50 cancels in it)."""
+    theta_it / theta_ft (the d50 cancels in it; its error the source's)."""
     out = []
     for r in read_laws(path):
         d, sd = float(r["d50_mm"]) * 1e-3, float(r["d50_spread_mm"]) * 1e-3
@@ -91,9 +91,11 @@ def field_thresholds(path=FIELD_THRESHOLDS, gravity: float = 9.81) -> list[dict]
             theta = tau / scale
             row[f"theta_{kind}"] = theta
             row[f"theta_{kind}_err"] = theta * math.hypot(err / tau, sd / d)
-        ratio = row["theta_it"] / row["theta_ft"]
-        row["ratio"] = ratio
-        row["ratio_err"] = ratio * math.hypot(float(r["tau_it_err_Pa"]) / float(r["tau_it_Pa"]),
-                                              float(r["tau_ft_err_Pa"]) / float(r["tau_ft_Pa"]))
+        # the ratio of Shields numbers is that of the stresses, the square of the source's
+        # u*_it / u*_ft; its error from the source's (the two thresholds come from one line
+        # fit, their errors are correlated: not from tau_it_err and tau_ft_err)
+        ratio_u, err_u = float(r["ratio_ust_it_ft"]), float(r["ratio_err"])
+        row["ratio"] = row["theta_it"] / row["theta_ft"]
+        row["ratio_err"] = 2 * ratio_u * err_u
         out.append(row)
     return out

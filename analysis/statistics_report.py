@@ -28,11 +28,23 @@ def _groups(rows):
 def survivors_jump(table, law):
     """Claim 1 on the runs from rest: the mean flux of the runs alive at the lowest theta
     where any survive, against the most a continuous onset could give there
-    (analysis.aggregate.jump_test, with "sustained" meaning any run alive)."""
+    (analysis.aggregate.jump_test, with "sustained" meaning any run alive). The margin is
+    the Student t quantile (95 %, two-sided) of the live runs there times their error;
+    with fewer than two live runs there the verdict stays "undecided"."""
+    from scipy import stats
+
+    rest = [t for t in table if t["law"] == law and t["start"] == "rest"]
     points = [{"theta": t["theta"], "sustained": 1.0 if t["alive"] else 0.0,
-               "q": t["q_alive"], "q_err": t["q_alive_err"]}
-              for t in table if t["law"] == law and t["start"] == "rest"]
-    return jump_test(points) if points else None
+               "q": t["q_alive"], "q_err": t["q_alive_err"]} for t in rest]
+    first = next((t for t in rest if t["alive"]), None)
+    if first is None:
+        return None
+    z = float(stats.t.ppf(0.975, first["alive"] - 1)) if first["alive"] > 1 else math.inf
+    out = jump_test(points, z=z if math.isfinite(z) else 1e9)
+    out["live_runs"], out["z"] = first["alive"], z
+    if not math.isfinite(z):
+        out["verdict"] = "undecided (one live run)"
+    return out
 
 
 def restarts(rows) -> dict:
@@ -41,10 +53,13 @@ def restarts(rows) -> dict:
     the perturbations)."""
     table = survival.restart_table(rows)
     fits = {}
-    for law in sorted({t["law"] for t in table}):
-        kicks = [(r["theta"], o["restarted"]) for r in rows if r["law"] == law
-                 and r["scene"] == "perturb" for o in (r["perturbations"] or [])]
-        fits[law] = survival.fit_share([k[0] for k in kicks], [k[1] for k in kicks])
+    for law in sorted({t["law"] for t in table if t["kicks"]}):
+        # each outcome with its run (the kicks of one run share its bed: resampled whole)
+        kicks = [(r["theta"], o["restarted"], i) for i, r in enumerate(rows)
+                 if r["law"] == law and r["scene"] == "perturb"
+                 for o in (r["perturbations"] or [])]
+        fits[law] = survival.fit_share([k[0] for k in kicks], [k[1] for k in kicks],
+                                       clusters=[k[2] for k in kicks])
     return {"table": table, "theta_t": fits}
 
 
@@ -75,9 +90,16 @@ def numbers(rows, field_path=FIELD_THRESHOLDS) -> dict:
         timed = [r["wall_time"] for r in sel if math.isfinite(r["wall_time"])]
         g["cpu_hours"] = sum(timed) / 3600
         g["runs_timed"] = len(timed)
-        # the full version: FULL_SEEDS runs at each theta, at the mean CPU time per run
-        g["cpu_hours_full"] = (sum(timed) / len(timed) * FULL_SEEDS * g["thetas"] / 3600
-                               if timed else math.nan)
+        # the full version: FULL_SEEDS runs at each theta with records, each at the mean
+        # CPU time of the timed runs at that theta (the saltating starts' own runs, 2 s
+        # each, not included)
+        per_theta_cost = []
+        for v in sorted(set(theta)):
+            w = [r["wall_time"] for r in sel if r["theta"] == v and math.isfinite(r["wall_time"])]
+            if w:
+                per_theta_cost.append(sum(w) / len(w) * FULL_SEEDS)
+        g["cpu_hours_full"] = sum(per_theta_cost) / 3600 if per_theta_cost else math.nan
+        g["thetas_timed"] = len(per_theta_cost)
         if start == "rest":
             g["jump"] = survivors_jump(table, law)
         out["groups"][f"{law}/{start}"] = g
@@ -88,7 +110,12 @@ def _interval(fit, name, fmt):
     v, lo, hi = fit[name], fit[name + "_low"], fit[name + "_high"]
     if not math.isfinite(v):
         return "-"
-    return f"{v:{fmt}} ({lo:{fmt}} - {hi:{fmt}})"
+    if fit.get("separated") and name == "theta_50":
+        return f"between {lo:{fmt}} and {hi:{fmt}} (outcomes separate: all die below)"
+
+    def f(x):
+        return format(x, fmt) if math.isfinite(x) else "-"
+    return f"{v:{fmt}} ({f(lo)} - {f(hi)})"
 
 
 def page(rows, num) -> str:
@@ -100,23 +127,51 @@ def page(rows, num) -> str:
              "## Per theta", "", survival.markdown(num["table"]),
              "Alive at the cap: 95 % Wilson interval. Median lifetime: Kaplan-Meier "
              "(scipy.stats.ecdf, right-censored at the cap), 95 % interval from the "
-             "pointwise band; '> cap' where more than half the runs outlive the cap.", "",
+             "pointwise band; '> cap' where more than half the runs outlive the cap, 'open' "
+             "where the band's upper edge never falls to 1/2 (the median may lie beyond the "
+             "longest time seen). Where every run died, the mean death time is the mean "
+             "lifetime.", "",
              "## Per contact law and start", "",
              "| law / start | runs | theta | theta_50: half alive at the cap (95 %) | "
              "logistic width | lifetime fit: theta_c (95 %) | p (95 %) | t0 (s, 95 %) | "
-             "CPU (h) | the same at 60 seeds (h) |", "|---|---|---|---|---|---|---|---|---|---|"]
+             "Weibull shape k (95 %) | CPU (h) | the same at 60 seeds (h) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for key, g in num["groups"].items():
         s, f = g["share_fit"], g["lifetime_fit"]
-        fit = ("(" + f["error"] + ")", "-", "-") if "error" in f else (
-            _interval(f, "theta_c", ".4f"), _interval(f, "p", ".2f"), _interval(f, "t0", ".3f"))
+        fit = ("(" + f["error"] + ")", "-", "-", "-") if "error" in f else (
+            _interval(f, "theta_c", ".4f"), _interval(f, "p", ".2f"), _interval(f, "t0", ".3f"),
+            _interval(f, "k", ".2f"))
         lines.append(f"| {key} | {g['runs']} | {g['thetas']} | {_interval(s, 'theta_50', '.4f')}"
                      f" | {_interval(s, 'width', '.4f')} | {fit[0]} | {fit[1]} | {fit[2]} | "
+                     f"{fit[3]} | "
                      f"{g['cpu_hours']:.2f} ({g['runs_timed']} runs timed) | "
-                     f"{g['cpu_hours_full']:.1f} |")
+                     + (f"{g['cpu_hours_full']:.1f} ({g['thetas_timed']} theta)"
+                        if math.isfinite(g["cpu_hours_full"]) else "-") + " |")
     lines += ["", "theta_50: a logistic curve fitted to the outcomes (alive at the cap or not) "
-              "by maximum likelihood. Lifetime fit: t_s = t0 [theta/(theta_c - theta)]^p, "
-              "exponential lifetimes of mean t_s at each theta, censored at the cap, maximum "
-              "likelihood; intervals from 200 bootstrap resamples of the runs per theta.", ""]
+              "by maximum likelihood, 95 % interval from 200 bootstrap resamples of the runs "
+              "per theta. Lifetime fit: t_s = t0 [theta/(theta_c - theta)]^p is the mean "
+              "lifetime; the lifetimes at each theta are Weibull of one shape k (k = 1: "
+              "exponential, memoryless), censored at the cap; maximum likelihood, intervals "
+              "from 200 bootstrap resamples of the runs per theta. The cost at 60 seeds: 60 "
+              "runs at each theta that has timed runs, at their mean CPU time (the 2-s start "
+              "runs of the saltating states not counted).", ""]
+    for key, g in num["groups"].items():
+        f = g["lifetime_fit"]
+        if "error" in f:
+            continue
+        lines += [f"How the fit ({key}) meets the data: the Kaplan-Meier median against the "
+                  "fitted law's median per theta.", "",
+                  "| theta | runs | median lifetime (s, Kaplan-Meier) | fitted law's median (s) |",
+                  "|---|---|---|---|"]
+        law, start = key.split("/")
+        for t in num["table"]:
+            if (t["law"], t["start"]) == (law, start):
+                model = float(survival.weibull_median(t["theta"], f))
+                km = t["median_lifetime"]
+                lines.append(f"| {t['theta']:g} | {t['runs']} | "
+                             + ("> cap" if km == math.inf else f"{km:.2f}") + " | "
+                             + ("inf" if not math.isfinite(model) else f"{model:.2f}") + " |")
+        lines.append("")
     jumps = [(k, g["jump"]) for k, g in num["groups"].items() if g.get("jump")]
     if jumps:
         lines += ["## Claim 1: the flux of the first surviving runs", "",
@@ -127,11 +182,14 @@ def page(rows, num) -> str:
                 lines.append(f"| {k.split('/')[0]} | - | - | - | not yet: runs alive at two "
                              "theta at least above one where none lived are needed |")
                 continue
-            lines.append(f"| {k.split('/')[0]} | {j['theta_1']:g} | {j['q_1']:.4f} +- "
-                         f"{j['q_1_err']:.4f} | {j['q_allowed']:.4f} | {j['verdict']} |")
+            lines.append(f"| {k.split('/')[0]} | {j['theta_1']:g} ({j['live_runs']} live) | "
+                         f"{j['q_1']:.4f} +- {j['q_1_err']:.4f} | {j['q_allowed']:.4f} | "
+                         f"{j['verdict']} |")
         lines += ["", "A continuous onset that grows no faster than linearly from the theta "
                   "below (where no run survived) with the steepest chord of the points above "
-                  "gives at most the third column; 'jump' when q~ exceeds it by 2 errors.", ""]
+                  "gives at most the fourth column; 'jump' when q~ exceeds it by the Student t "
+                  "quantile (95 %) of its live runs times its error (the larger of their "
+                  "scatter and their mean error within a run).", ""]
     if num["restarts"]["table"]:
         lines += ["## Perturbations that restart transport (perturb scene)", "",
                   "| law | theta | runs | perturbations onto a bed at rest | restarted (95 % "
@@ -160,6 +218,23 @@ def page(rows, num) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _plain(x):
+    """``x`` as strict JSON: numpy numbers as floats, NaN as null, infinities as the
+    strings "inf" and "-inf"."""
+    if isinstance(x, dict):
+        return {k: _plain(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_plain(v) for v in x]
+    if isinstance(x, (bool, str, type(None))):
+        return x
+    if isinstance(x, (int, float)) or hasattr(x, "dtype"):
+        v = float(x) if not isinstance(x, (bool, int)) else x
+        if isinstance(v, float) and not math.isfinite(v):
+            return None if math.isnan(v) else ("inf" if v > 0 else "-inf")
+        return v
+    return x
+
+
 def build(records, field_csv, csv_out, readme_out, numbers_out, figures: dict) -> dict:
     every = survival.read_records(records)
     if not every:
@@ -168,7 +243,7 @@ def build(records, field_csv, csv_out, readme_out, numbers_out, figures: dict) -
     rows = [r for r in every if r["scene"] == "plain"]
     write_text(csv_out, survival.csv_text(rows))
     num = numbers(every, field_csv)
-    write_text(numbers_out, json.dumps(num, indent=1, default=float, allow_nan=True) + "\n")
+    write_text(numbers_out, json.dumps(_plain(num), indent=1) + "\n")
     write_text(readme_out, page(rows, num))
     shares = {tuple(k.split("/")): g["share_fit"] for k, g in num["groups"].items()}
     fits = {tuple(k.split("/")): g["lifetime_fit"] for k, g in num["groups"].items()

@@ -48,8 +48,10 @@ def survival_curve(lifetimes, died):
 
 def median_lifetime(lifetimes, died, confidence: float = 0.95) -> tuple[float, float, float]:
     """(median, low, high) of the lifetime (s): where S(t) and its pointwise confidence
-    band fall to 1/2; inf where they stay above it up to the last time (more than half
-    of the runs outlive it)."""
+    band fall to 1/2; inf where they stay above it up to the last time (for the median:
+    more than half of the runs outlive it). Where the band is undefined (after the last
+    death, S = 0: Greenwood's variance vanishes) it does not cross: the upper limit is
+    then open (inf), beyond the longest time observed."""
     if not np.any(died):
         return math.inf, math.inf, math.inf
     sf = survival_curve(lifetimes, died)
@@ -58,13 +60,10 @@ def median_lifetime(lifetimes, died, confidence: float = 0.95) -> tuple[float, f
         warnings.simplefilter("ignore", RuntimeWarning)
         band = sf.confidence_interval(confidence_level=confidence)
     times = sf.quantiles
-    estimate = sf.evaluate(times)
 
     def crossing(curve):
-        # where the band is undefined (S = 0 after the last death) it is S itself
         values = curve.evaluate(times)
-        values = np.where(np.isnan(values), estimate, values)
-        below = np.flatnonzero(values <= 0.5)
+        below = np.flatnonzero(values <= 0.5)  # (NaN, where undefined, is never below)
         return float(times[below[0]]) if below.size else math.inf
 
     return crossing(sf), crossing(band.low), crossing(band.high)
@@ -83,11 +82,11 @@ def record(h5_path, start: str, start_h5=None) -> dict:
 
     if start_h5 is not None:
         first = summarise(start_h5)
-        if first["settled"]:
+        if not first["sustained"]:
             raise ValueError(
                 f"{h5_path} continues no saltating state: transport in its start run "
-                f"{start_h5} (theta {first['theta']:g}, seed {first['seed']}) died at "
-                f"{first['settle_time']:.2f} s. Raise the config's lifetime/from_theta or "
+                f"{start_h5} (theta {first['theta']:g}, seed {first['seed']}) died (last "
+                f"active at {first['settle_time']:.2f} s). Raise the config's lifetime/from_theta or "
                 "its duration, or drop that seed")
     row = summarise(h5_path)
     with h5py.File(h5_path, "r") as h5:
@@ -100,7 +99,8 @@ def record(h5_path, start: str, start_h5=None) -> dict:
         if row["scene"] == "perturb":
             kicks = perturbation_outcomes(
                 h5["flux/time"][:], h5["flux/q"][:], h5["perturbations/time"][:],
-                config["perturb_period"], config["settle_flux_threshold"], row["duration"])
+                config["perturb_period"], config["settle_flux_threshold"], row["duration"],
+                bool(row["settled"]))
     died = bool(row["settled"])
     if not died and row["duration"] < 0.99 * cap:  # (a run ends on a whole callback step)
         raise ValueError(f"{h5_path} stopped at {row['duration']:.3f} s with transport alive, "
@@ -116,14 +116,15 @@ def record(h5_path, start: str, start_h5=None) -> dict:
 
 
 def perturbation_outcomes(t, q, kicks, period: float, threshold: float, t_end: float,
-                          window: float = 0.1) -> list[dict]:
+                          settled: bool, window: float = 0.1) -> list[dict]:
     """What each bed perturbation of the perturb scene did (pure; arrays of a run's flux
     record). The bed was at rest at a time T when q~ stayed below ``threshold`` over the
     ``window`` (s) before T. A perturbation at t_k onto a bed at rest restarted transport
     when the bed is not at rest one ``period`` later, at the next perturbation: transport
-    lived a full period on its own. Perturbations onto a moving bed, and those whose next
-    period outlasts the run's record (``t_end``, s) while the run was still going, are
-    left out. Returns [{time, restarted}]."""
+    lived a full period on its own. Perturbations onto a moving bed are left out, and so
+    are those whose next period outlasts the run's record (``t_end``, s) unless the run
+    stopped because transport died (``settled``: it stops once transport has stayed dead
+    for settle_hold plus one period, so such a kick failed). Returns [{time, restarted}]."""
     t, q = np.asarray(t, dtype=float), np.asarray(q, dtype=float)
 
     def at_rest(when):
@@ -136,9 +137,9 @@ def perturbation_outcomes(t, q, kicks, period: float, threshold: float, t_end: f
             continue
         later = tk + period
         if later > t_end + 1e-9:
-            # the record ends before the next perturbation: if the bed is at rest at its
-            # end, transport died within the period; if not (a run at its cap), unknown
-            if at_rest(t_end + 1e-9):
+            # the record ends before the next perturbation: the kick failed if the run
+            # stopped because transport died; at the cap its outcome is unknown
+            if settled:
                 out.append({"time": float(tk), "restarted": False})
             continue
         out.append({"time": float(tk), "restarted": not at_rest(later)})
@@ -213,9 +214,11 @@ def per_theta(rows: list[dict]) -> list[dict]:
                     if deaths.size > 1 else math.nan,
                     "cap": max(r["cap"] for r in group),
                     "q_alive": float(np.mean(q)) if q else math.nan,
-                    # over the live runs; of one live run, its own (block) error
-                    "q_alive_err": float(np.std(q, ddof=1) / math.sqrt(len(q))) if len(q) > 1
-                    else (alive[0]["q_sat_err"] if alive else math.nan),
+                    # the larger of the scatter over the live runs (standard error) and
+                    # their mean error within a run; of one live run, its own error
+                    "q_alive_err": max(float(np.std(q, ddof=1) / math.sqrt(len(q))),
+                                       float(np.mean([r["q_sat_err"] for r in alive])))
+                    if len(q) > 1 else (alive[0]["q_sat_err"] if alive else math.nan),
                     "cpu_time": float(np.nansum([r["wall_time"] for r in group]))})
     return out
 
@@ -245,27 +248,45 @@ def divergence_model(theta, t0, theta_c, p):
 
 
 def _neg_log_likelihood(x, theta, t, died, theta_floor):
-    """-log L of exponential lifetimes with mean divergence_model(theta), right-censored
-    at t where not died. x = (ln t0, ln(theta_c - theta_floor), ln p)."""
+    """-log L of Weibull lifetimes of shape k whose mean is divergence_model(theta),
+    right-censored at t where not died. x = (ln t0, ln(theta_c - theta_floor), ln p,
+    ln k)."""
+    from scipy.special import gamma
+
     if np.any(np.abs(x) > 30):  # far outside any lifetime of a run (e^30 s)
         return math.inf
-    t0, theta_c, p = math.exp(x[0]), theta_floor + math.exp(x[1]), math.exp(x[2])
-    tau = divergence_model(theta, t0, theta_c, p)
-    with np.errstate(divide="ignore"):
-        rate = np.where(np.isfinite(tau), 1.0 / tau, 0.0)
-    if np.any(died & (rate == 0)):
-        return math.inf
-    return float(-np.sum(np.log(rate[died])) + np.sum(rate * t))
+    t0, theta_c, p, k = (math.exp(x[0]), theta_floor + math.exp(x[1]), math.exp(x[2]),
+                         math.exp(x[3]))
+    mean = divergence_model(theta, t0, theta_c, p)
+    if np.any(died & ~np.isfinite(mean)):
+        return math.inf  # a death at or above theta_c, where no run dies
+    scale = mean / gamma(1 + 1 / k)
+    with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
+        z = np.where(np.isfinite(scale), t / scale, 0.0)
+        log_s = -(z**k)
+        log_f = math.log(k) - np.log(scale[died]) + (k - 1) * np.log(z[died]) + log_s[died]
+    value = -float(np.sum(log_f) + np.sum(log_s[~died]))
+    return value if math.isfinite(value) else math.inf
+
+
+def weibull_median(theta, fit):
+    """The median lifetime (s) of the fitted law (fit_divergence) at theta."""
+    from scipy.special import gamma
+
+    mean = divergence_model(theta, fit["t0"], fit["theta_c"], fit["p"])
+    return mean / gamma(1 + 1 / fit["k"]) * math.log(2) ** (1 / fit["k"])
 
 
 def fit_divergence(theta, lifetimes, died, bootstrap: int = 200, seed: int = 0):
-    """Fit t_s = t0 [theta/(theta_c - theta)]^p to lifetimes by maximum likelihood: at
-    each theta the lifetimes are taken as exponential (memoryless decay of a metastable
-    state) with mean t_s(theta), runs alive at the cap right-censored there, so runs that
-    outlive the cap count, and theta_c lies above every theta at which a run died. The
-    95 % intervals come from ``bootstrap`` resamples of the runs at each theta.
+    """Fit the letter's t_s = t0 [theta/(theta_c - theta)]^p, the mean lifetime, to
+    lifetimes by maximum likelihood: at each theta the lifetimes are Weibull of one shape
+    k for all theta (k = 1: memoryless decay, exponential; k > 1: lifetimes that scatter
+    less than that about a typical time) with mean t_s(theta); runs alive at the cap are
+    right-censored there, so runs that outlive the cap count, and theta_c lies above every
+    theta at which a run died. The 95 % intervals come from ``bootstrap`` resamples of
+    the runs at each theta (``n_boot``: those with deaths at 3 theta, which are fitted).
 
-    Returns {t0, theta_c, p (best fit), *_low, *_high, n_runs, n_thetas, n_boot}."""
+    Returns {t0 (s), theta_c, p, k, *_low, *_high, n_runs, n_thetas, n_boot}."""
     from scipy import optimize
 
     theta, t, died = (np.asarray(a) for a in (theta, lifetimes, died))
@@ -273,22 +294,25 @@ def fit_divergence(theta, lifetimes, died, bootstrap: int = 200, seed: int = 0):
     if np.unique(theta[died]).size < 3:
         raise ValueError("the lifetime fit needs runs that died at 3 theta at least, got "
                          f"{np.unique(theta[died]).size}")
+    names = ("t0", "theta_c", "p", "k")
 
-    def fit(th, tt, dd, starts=((0.0, math.log(0.002), 0.0), (-1.0, math.log(0.0005), 1.0),
-                                (1.0, math.log(0.005), -1.0))):
+    def fit(th, tt, dd, starts):
         floor = float(th[dd].max())
         best = None
         for guess in starts:
             r = optimize.minimize(_neg_log_likelihood, guess, args=(th, tt, dd, floor),
                                   method="Nelder-Mead",
-                                  options={"xatol": 1e-6, "fatol": 1e-8, "maxiter": 4000})
+                                  options={"xatol": 1e-6, "fatol": 1e-8, "maxiter": 6000})
             if best is None or r.fun < best.fun:
                 best = r
         x = best.x
-        return math.exp(x[0]), floor + math.exp(x[1]), math.exp(x[2])
+        return math.exp(x[0]), floor + math.exp(x[1]), math.exp(x[2]), math.exp(x[3])
 
-    est = fit(theta, t, died)
-    x_est = (math.log(est[0]), math.log(est[1] - float(theta[died].max())), math.log(est[2]))
+    starts = [(a, math.log(b), c, d) for a, b, c in ((0.0, 0.002, 0.0), (-1.0, 0.0005, 0.5),
+                                                     (1.0, 0.005, -1.0)) for d in (0.0, 0.7)]
+    est = fit(theta, t, died, starts)
+    x_est = (math.log(est[0]), math.log(est[1] - float(theta[died].max())),
+             math.log(est[2]), math.log(est[3]))
     rng = np.random.default_rng(seed)
     groups = [np.flatnonzero(theta == v) for v in np.unique(theta)]
     boots = []
@@ -297,32 +321,48 @@ def fit_divergence(theta, lifetimes, died, bootstrap: int = 200, seed: int = 0):
         if np.unique(theta[idx][died[idx]]).size >= 3:
             # a resample starts from the estimate (its theta_c offset kept above the
             # resample's own highest death)
-            boots.append(fit(theta[idx], t[idx], died[idx], starts=(x_est,)))
+            boots.append(fit(theta[idx], t[idx], died[idx], (x_est,)))
     boots = np.array(boots)
-    out = {"t0": est[0], "theta_c": est[1], "p": est[2], "n_runs": int(theta.size),
-           "n_thetas": len(groups), "n_boot": len(boots)}
-    for i, name in enumerate(("t0", "theta_c", "p")):
+    out = dict(zip(names, est)) | {"n_runs": int(theta.size), "n_thetas": len(groups),
+                                   "n_boot": len(boots)}
+    for i, name in enumerate(names):
         lo, hi = np.percentile(boots[:, i], [2.5, 97.5]) if len(boots) else (math.nan,) * 2
         out[name + "_low"], out[name + "_high"] = float(lo), float(hi)
     return out
 
 
-def fit_share(theta, alive, bootstrap: int = 200, seed: int = 0):
+def _separated(theta, alive):
+    """Whether the outcomes separate completely in theta (every run below some theta died,
+    every run above it lived): then no logistic curve fits best (its width goes to 0)."""
+    dead, live = theta[~alive], theta[alive]
+    return bool(dead.size and live.size and dead.max() < live.min())
+
+
+def fit_share(theta, alive, clusters=None, bootstrap: int = 200, seed: int = 0):
     """Where the share of runs alive at the cap crosses 1/2: a logistic curve
-    P(alive) = 1 / (1 + exp(-(theta - theta_50) / width)) fitted to the runs' outcomes by
-    maximum likelihood, with 95 % intervals from ``bootstrap`` resamples of the runs at
-    each theta. Returns {theta_50, width, *_low, *_high, n_runs}; NaN unless some theta
-    has fewer and some more than half of its runs alive (the data bracket the midpoint)."""
+    P(alive) = 1 / (1 + exp(-(theta - theta_50) / width)) fitted to the outcomes by
+    maximum likelihood, with 95 % intervals from ``bootstrap`` resamples, at each theta,
+    of the runs (or of the ``clusters`` the outcomes belong to: the runs whose several
+    perturbations are outcomes). NaN unless some theta has fewer and some more than half
+    of its outcomes alive. Where the outcomes separate completely, the midpoint lies
+    anywhere in the gap: theta_50 is its middle, the interval the gap itself, width 0
+    (``separated``). Returns {theta_50, width, *_low, *_high, n_outcomes, separated,
+    n_boot (resamples that gave a midpoint)}."""
     from scipy import optimize
 
     theta = np.asarray(theta, dtype=float)
     alive = np.asarray(alive, dtype=bool)
+    clusters = np.arange(theta.size) if clusters is None else np.asarray(clusters)
     scale = 0.001  # the grid spacing: width in units of it keeps the fit well scaled
 
     def fit(th, al):
+        if not th.size:
+            return math.nan, math.nan
         shares = [al[th == v].mean() for v in np.unique(th)]
         if not (min(shares) < 0.5 < max(shares)):
-            return math.nan, math.nan  # the runs do not bracket a share of 1/2
+            return math.nan, math.nan  # the outcomes do not bracket a share of 1/2
+        if _separated(th, al):
+            return 0.5 * (th[~al].max() + th[al].min()), 0.0
 
         def nll(x):
             z = (th - x[0] * scale) / (math.exp(x[1]) * scale)
@@ -335,16 +375,33 @@ def fit_share(theta, alive, bootstrap: int = 200, seed: int = 0):
         return r.x[0] * scale, math.exp(r.x[1]) * scale
 
     est = fit(theta, alive)
+    out = {"theta_50": est[0], "width": est[1], "n_outcomes": int(theta.size),
+           "separated": bool(math.isfinite(est[0]) and _separated(theta, alive)),
+           "n_boot": 0}
+    for name in ("theta_50", "width"):
+        out[name + "_low"] = out[name + "_high"] = math.nan
+    if not math.isfinite(est[0]):
+        return out
+    if out["separated"]:
+        out.update(theta_50_low=float(theta[~alive].max()),
+                   theta_50_high=float(theta[alive].min()), width_low=0.0, width_high=0.0)
+        return out
     rng = np.random.default_rng(seed)
-    groups = [np.flatnonzero(theta == v) for v in np.unique(theta)]
-    boots = np.array([fit(theta[i], alive[i]) for i in
-                      (np.concatenate([rng.choice(g, g.size) for g in groups])
-                       for _ in range(bootstrap))]) if math.isfinite(est[0]) else np.empty((0, 2))
-    out = {"theta_50": est[0], "width": est[1], "n_runs": int(theta.size)}
+    # the clusters at each theta, each resampled whole
+    groups = [[np.flatnonzero((theta == v) & (clusters == c))
+               for c in np.unique(clusters[theta == v])] for v in np.unique(theta)]
+    boots = []
+    for _ in range(bootstrap):
+        idx = np.concatenate([g[k] for gs in groups for g in [gs]
+                              for k in rng.integers(0, len(gs), len(gs))])
+        boots.append(fit(theta[idx], alive[idx]))
+    boots = np.array(boots)
+    ok = np.isfinite(boots[:, 0])
+    out["n_boot"] = int(ok.sum())
     for i, name in enumerate(("theta_50", "width")):
-        b = boots[:, i][np.isfinite(boots[:, i])] if len(boots) else np.empty(0)
-        lo, hi = np.percentile(b, [2.5, 97.5]) if b.size else (math.nan, math.nan)
-        out[name + "_low"], out[name + "_high"] = float(lo), float(hi)
+        if ok.any():
+            lo, hi = np.percentile(boots[ok, i], [2.5, 97.5])
+            out[name + "_low"], out[name + "_high"] = float(lo), float(hi)
     return out
 
 
@@ -358,8 +415,10 @@ def csv_text(rows: list[dict]) -> str:
 
 def markdown(table: list[dict]) -> str:
     """The per-theta table with units."""
-    def s(x, fmt):
-        return "> cap" if x == math.inf else ("-" if math.isnan(x) else format(x, fmt))
+    def s(x, fmt, upper=False):
+        if x == math.inf:
+            return "open" if upper else "> cap"
+        return "-" if math.isnan(x) else format(x, fmt)
 
     lines = ["| law | start | theta | runs | alive at the cap (95 % Wilson) | median lifetime "
              "(s, 95 %) | mean death time of the runs that died (s) | cap (s) | "
@@ -371,7 +430,7 @@ def markdown(table: list[dict]) -> str:
         lines.append(f"| {t['law']} | {t['start']} | {t['theta']:g} | {t['runs']} | "
                      f"{t['alive']}/{t['runs']} ({t['share_low']:.2f} - {t['share_high']:.2f}) | "
                      f"{s(t['median_lifetime'], '.2f')} ({s(t['median_low'], '.2f')} - "
-                     f"{s(t['median_high'], '.2f')}) | {death} | {t['cap']:g} | "
+                     f"{s(t['median_high'], '.2f', upper=True)}) | {death} | {t['cap']:g} | "
                      f"{s(t['q_alive'], '.4f')}"
                      + ("" if math.isnan(t["q_alive_err"]) else f" +- {t['q_alive_err']:.4f}")
                      + f" | {t['cpu_time'] / 60:.1f} |")
@@ -386,7 +445,7 @@ def main(argv=None) -> int:
     ap.add_argument("--out", required=True, help="CSV of every run (docs/onset_statistics.csv)")
     ap.add_argument("--table", help="also write the per-theta table (markdown) here")
     args = ap.parse_args(argv)
-    rows = read_records(args.records)
+    rows = [r for r in read_records(args.records) if r["scene"] == "plain"]
     write_text(args.out, csv_text(rows))
     table = markdown(per_theta(rows))
     if args.table:

@@ -123,7 +123,7 @@ def lifetimes_vs_theta(rows, out, fits=None):
     """The median lifetime (95 % interval) of each (law, start) against theta, the mean
     death time of the runs from rest that died, and the fits of t_s = t0 [theta /
     (theta_c - theta)]^p (``fits``: {(law, start): fit_divergence}) drawn as the median
-    of its exponential lifetimes, t_s ln 2."""
+    of its Weibull lifetimes."""
     table = survival.per_theta(rows)
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     cap = max((r["cap"] for r in rows), default=10.0)
@@ -156,8 +156,7 @@ def lifetimes_vs_theta(rows, out, fits=None):
             fit = (fits or {}).get((law, start))
             if fit:
                 th = np.linspace(min(t["theta"] for t in s), fit["theta_c"] * 0.9995, 200)
-                ax.plot(th, math.log(2) * survival.divergence_model(
-                    th, fit["t0"], fit["theta_c"], fit["p"]), color=c, lw=1,
+                ax.plot(th, survival.weibull_median(th, fit), color=c, lw=1,
                     ls="-" if start == "saltating" else ":",
                     label=rf"fit, {name}: $\theta_c$ = {fit['theta_c']:.4f}, p = {fit['p']:.2f}")
                 ax.axvline(fit["theta_c"], color=c, lw=0.6, ls="--")

@@ -33,8 +33,10 @@ def test_median_lifetime_without_censoring_and_when_most_runs_survive():
     # no censoring: S falls to 1/2 at the second of four deaths
     med, lo, hi = survival.median_lifetime([1.0, 2.0, 3.0, 4.0], [True] * 4)
     assert med == 2.0 and lo <= med <= hi
-    # every run died: the interval ends at the last death at the latest, where S = 0
-    assert hi <= 4.0
+    # four runs, all dead: the band is undefined past the last death (S = 0) and never
+    # reaches 1/2 before it, so the upper limit is open: the true median may lie beyond
+    # the last of four deaths (all four fall below it with probability 1/16)
+    assert hi == math.inf
     # three of four alive at the cap: more than half outlive it, the median is beyond
     med, _, _ = survival.median_lifetime([0.3, 10, 10, 10], [True, False, False, False])
     assert med == math.inf
@@ -88,21 +90,30 @@ def test_restricted_mean_is_the_mean_when_every_run_died():
     assert survival.restricted_mean([1.0, 2.0, 6.0], [True] * 3) == pytest.approx(3.0, rel=1e-12)
 
 
-def test_divergence_fit_recovers_the_law_it_was_drawn_from():
-    # exponential lifetimes with mean t0 [theta/(theta_c - theta)]^p, censored at a cap of
-    # 10 s, 200 runs per theta: the fit recovers theta_c to about the grid spacing over
-    # sqrt(runs) and t0, p to ~20 %; the tolerances are about three times the bootstrap
-    # spread seen for this sample, and the intervals must hold the true values
+@pytest.mark.parametrize("k", [1.0, 2.5])
+def test_divergence_fit_recovers_the_law_it_was_drawn_from(k):
+    # Weibull lifetimes of shape k (1: exponential) with mean t0 [theta/(theta_c - theta)]^p,
+    # censored at a cap of 10 s, 200 runs per theta: the fit recovers theta_c to a few
+    # 1e-4 and t0, p, k to ~30 % (theta_c and p trade off: only the last two theta feel
+    # the divergence); the tolerances are about three times the bootstrap spread seen for
+    # these samples, and the 95 % intervals must hold the true values
+    from scipy.special import gamma
+
     rng = np.random.default_rng(3)
     t0, theta_c, p, cap = 0.2, 0.014, 1.0, 10.0
     thetas = np.repeat(np.arange(0.006, 0.0135, 0.001), 200)
-    life = rng.exponential(survival.divergence_model(thetas, t0, theta_c, p))
+    mean = survival.divergence_model(thetas, t0, theta_c, p)
+    life = mean / gamma(1 + 1 / k) * rng.weibull(k, thetas.size)
     died = life < cap
-    fit = survival.fit_divergence(thetas, np.minimum(life, cap), died, bootstrap=40)
-    assert fit["theta_c"] == pytest.approx(theta_c, abs=3e-4)
-    assert fit["t0"] == pytest.approx(t0, rel=0.3) and fit["p"] == pytest.approx(p, rel=0.3)
-    for name, true in (("theta_c", theta_c), ("p", p), ("t0", t0)):
+    fit = survival.fit_divergence(thetas, np.minimum(life, cap), died, bootstrap=30)
+    assert fit["theta_c"] == pytest.approx(theta_c, abs=4e-4)
+    for name, true in (("t0", t0), ("p", p), ("k", k)):
+        assert fit[name] == pytest.approx(true, rel=0.3), name
+    for name, true in (("theta_c", theta_c), ("p", p), ("t0", t0), ("k", k)):
         assert fit[name + "_low"] <= true <= fit[name + "_high"], name
+    # the fitted law's median at theta is the sample's, within sampling error (~10 %)
+    at = thetas == 0.008
+    assert survival.weibull_median(0.008, fit) == pytest.approx(np.median(life[at]), rel=0.2)
 
 
 def test_share_fit_finds_where_half_the_runs_live():
@@ -124,14 +135,58 @@ def test_perturbation_outcomes_on_a_synthetic_flux_record():
     # 3 s; the kick at 1 s is followed by transport that lives past 2 s (restarted), the
     # kick at 3 s by a burst that dies at 3.3 s (failed); the kick at 2 s hits a moving bed
     # and is left out; the kick at 4 s is onto a bed at rest, and the record ends at 4.5 s
-    # with the bed at rest again (failed); a kick at 5 s would be after the record
+    # before the next one; a kick at 5 s would be after the record
     t = np.arange(0, 4.5, 0.001)
     q = np.where((t >= 1.0) & (t < 2.6), 0.003, 0.0) + np.where((t >= 3) & (t < 3.3), 0.002, 0)
     q = q + np.where((t >= 4) & (t < 4.2), 0.002, 0)
+    # with the bed at rest again (the run stopped: transport died, a failed kick)
     out = survival.perturbation_outcomes(t, q, [1, 2, 3, 4, 5], period=1.0, threshold=1e-4,
-                                         t_end=4.5)
+                                         t_end=4.5, settled=True)
     assert out == [{"time": 1.0, "restarted": True}, {"time": 3.0, "restarted": False},
                    {"time": 4.0, "restarted": False}]
-    # a run at its cap still moving: the last kick's outcome is unknown, left out
-    q2 = np.where(t >= 4.0, 0.003, 0.0)
-    assert survival.perturbation_outcomes(t, q2, [4], 1.0, 1e-4, t_end=4.5) == []
+    # the same record ending at the cap (not settled): the last kick's outcome is unknown,
+    # left out, whatever the flux just after it
+    out = survival.perturbation_outcomes(t, q, [1, 2, 3, 4], 1.0, 1e-4, t_end=4.5,
+                                         settled=False)
+    assert [o["time"] for o in out] == [1.0, 3.0]
+
+
+def test_share_fit_of_separated_outcomes_is_the_gap():
+    # every run dies up to 0.011 and lives from 0.012: any midpoint in the gap fits
+    # perfectly (the width goes to 0); the answer is the gap, not a fake-precise number
+    fit = survival.fit_share([0.01] * 5 + [0.011] * 5 + [0.012] * 5, [0] * 10 + [1] * 5)
+    assert fit["separated"] and (fit["theta_50_low"], fit["theta_50_high"]) == (0.011, 0.012)
+    assert fit["theta_50"] == pytest.approx(0.0115, abs=1e-12)
+
+
+def test_restart_shares_resample_runs_not_perturbations():
+    # two runs per theta, each with 10 perturbations all restarting or all failing: the
+    # outcomes of one run are one sample, so the interval of theta_t is wide (resampling
+    # perturbations would make it look ten times better informed)
+    from saltation.analysis import statistics_report
+
+    def run(theta, seed, restarted):
+        return {"law": "normal", "scene": "perturb", "theta": theta, "seed": seed,
+                "perturbations": [{"time": float(i), "restarted": restarted}
+                                  for i in range(1, 11)]}
+    rows = [run(0.010, 1, False), run(0.010, 2, False), run(0.011, 1, True),
+            run(0.011, 2, False), run(0.012, 1, True), run(0.012, 2, True)]
+    out = statistics_report.restarts(rows)
+    assert [(t["theta"], t["kicks"], t["restarted"]) for t in out["table"]] == [
+        (0.01, 20, 0), (0.011, 20, 10), (0.012, 20, 20)]
+    fit = out["theta_t"]["normal"]
+    assert fit["theta_50"] == pytest.approx(0.011, abs=2e-4)
+    # resampling the runs at 0.011 gives 0, 1 or 2 of 2 restarting: the midpoint moves
+    # across the whole grid step on either side
+    assert fit["theta_50_low"] <= 0.0105 and fit["theta_50_high"] >= 0.0115
+    # no perturbation onto a bed at rest yet: no theta_t, and no error
+    empty = statistics_report.restarts([run(0.01, 1, False) | {"perturbations": []}])
+    assert empty["theta_t"] == {} and [t["kicks"] for t in empty["table"]] == [0]
+
+
+def test_numbers_are_written_as_strict_json():
+    from saltation.analysis.statistics_report import _plain
+
+    text = json.dumps(_plain({"a": math.nan, "b": [math.inf, np.float64(2.5)], "c": True}),
+                      allow_nan=False)
+    assert json.loads(text) == {"a": None, "b": ["inf", 2.5], "c": True}

@@ -203,9 +203,16 @@ def test_records_are_never_redone_and_a_missing_one_redoes_only_its_run(tmp_path
     shutil.copy(tmp_path / "results/runs/plain/theta0.1/seed1.h5", dead)
     with h5py.File(dead, "a") as h5:
         h5.attrs["settled"], h5.attrs["settle_time"] = True, 0.04
-    with pytest.raises(ValueError, match="continues no saltating state.*died at 0.04 s"):
+    with pytest.raises(ValueError, match="continues no saltating state.*active at 0.04 s"):
         survival.record(tmp_path / "results/lifetime/plain/theta0.05/seed1.h5", "saltating",
                         start_h5=dead)
+    # nor a run that stopped alive well before its cap (an early stop on the flux)
+    early = tmp_path / "early_stop.h5"
+    shutil.copy(tmp_path / "results/runs/plain/theta0.1/seed1.h5", early)
+    with h5py.File(early, "a") as h5:
+        h5.attrs["duration_simulated"] = 0.05
+    with pytest.raises(ValueError, match="stopped at 0.050 s with transport alive"):
+        survival.record(early, "rest")
     # a fresh clone: the records only (no HDF5, no beds, no Snakemake metadata)
     for folder in ("results", ".snakemake"):
         subprocess.run(["rm", "-rf", str(tmp_path / folder)], check=True)

@@ -4,7 +4,7 @@
 # (0.014-0.016) and below it, each run until transport dies or the cap of 10 s.
 # Each finished run leaves records/rest/plain/theta*/seed*.json (committed): run again, or
 # on another machine, only the runs without a record are made.
-#   make statistics        (all four studies of config/statistics/, then the tables and figures)
+#   make statistics        (every study of config/statistics/, then the tables and figures)
 name: normal_rest
 thetas: [0.011, 0.012, 0.013, 0.014, 0.015, 0.016, 0.017, 0.018]
 scenes: [plain]
