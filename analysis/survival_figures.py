@@ -138,10 +138,17 @@ def lifetimes_vs_theta(rows, out, fits=None):
                 th = np.array([t["theta"] for t in fin])
                 med = np.array([t["median_lifetime"] for t in fin])
                 lo = np.array([t["median_low"] for t in fin])
-                hi = np.array([min(t["median_high"], 2 * cap) for t in fin])
+                # an open upper limit (beyond the longest time seen) is drawn up to that
+                # time, with an arrow
+                longest = np.array([max(r["lifetime"] for r in rows if (r["law"], r["start"],
+                                    r["theta"]) == (law, start, t["theta"])) for t in fin])
+                open_ = np.array([not math.isfinite(t["median_high"]) for t in fin])
+                hi = np.where(open_, longest, [t["median_high"] for t in fin])
                 ax.errorbar(th, med, yerr=[med - lo, hi - med], marker=marker, color=c,
                             mfc=c if start == "rest" else "white", capsize=2, lw=0,
                             elinewidth=1, label=f"{law}, {name}: median lifetime")
+                if open_.any():
+                    ax.scatter(th[open_], hi[open_], marker=2, color=c, s=30)
             beyond = [t["theta"] for t in s if not math.isfinite(t["median_lifetime"])]
             if beyond:
                 ax.scatter(beyond, [cap * 1.25] * len(beyond), marker="^", color=c,
@@ -161,13 +168,14 @@ def lifetimes_vs_theta(rows, out, fits=None):
                     label=rf"fit, {name}: $\theta_c$ = {fit['theta_c']:.4f}, p = {fit['p']:.2f}")
                 ax.axvline(fit["theta_c"], color=c, lw=0.6, ls="--")
     ax.axhline(cap, color="0.5", lw=0.8, ls="--")
-    ax.text(ax.get_xlim()[0], cap * 1.05, f"cap {cap:g} s (triangles: median beyond it)",
-            fontsize=7, color="0.4")
+    ax.text(ax.get_xlim()[0], cap * 1.08, f"cap {cap:g} s (triangles: median beyond it; "
+            "ticks: an upper limit open beyond the longest lifetime seen)", fontsize=6,
+            color="0.4")
     ax.set_yscale("log")
-    ax.set_ylim(0.03, cap * 2)
+    ax.set_ylim(0.03, cap * 2.5)
     ax.set_xlabel(r"Shields number $\theta$")
     ax.set_ylabel("lifetime of transport (s)")
-    ax.legend(fontsize=6, loc="lower right")
+    ax.legend(fontsize=6, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     _caption(fig, rows)
     _save(fig, out)
 
