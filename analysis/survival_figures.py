@@ -175,7 +175,8 @@ def lifetimes_vs_theta(rows, out, fits=None):
     ax.set_ylim(0.03, cap * 2.5)
     ax.set_xlabel(r"Shields number $\theta$")
     ax.set_ylabel("lifetime of transport (s)")
-    ax.legend(fontsize=6, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=6, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     _caption(fig, rows)
     _save(fig, out)
 
