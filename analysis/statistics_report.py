@@ -25,25 +25,27 @@ def _groups(rows):
     return sorted({(r["law"], r["start"]) for r in rows})
 
 
-def survivors_jump(table, law):
-    """Claim 1 on the runs from rest: the mean flux of the runs alive at the lowest theta
-    where any survive, against the most a continuous onset could give there
-    (analysis.aggregate.jump_test, with "sustained" meaning any run alive). The margin is
-    the Student t quantile (95 %, two-sided) of the live runs there times their error;
-    with fewer than two live runs there the verdict stays "undecided"."""
+def survivors_jump(table, law, start="rest"):
+    """Claim 1: the mean flux of the live runs at the lowest theta where two runs or more
+    live to the cap (theta_1), against the most a continuous onset could give there if it
+    began at the highest theta below where none lived (analysis.aggregate.jump_test on
+    that bracket; a theta between the two, with a single live run, is left out: one run
+    gives no error over runs). The margin is the Student t quantile (95 %, two-sided) of
+    the live runs at theta_1 times their error."""
     from scipy import stats
 
-    rest = [t for t in table if t["law"] == law and t["start"] == "rest"]
-    points = [{"theta": t["theta"], "sustained": 1.0 if t["alive"] else 0.0,
-               "q": t["q_alive"], "q_err": t["q_alive_err"]} for t in rest]
-    first = next((t for t in rest if t["alive"]), None)
+    series = [t for t in table if t["law"] == law and t["start"] == start]
+    first = next((t for t in series if t["alive"] >= 2), None)
     if first is None:
         return None
-    z = float(stats.t.ppf(0.975, first["alive"] - 1)) if first["alive"] > 1 else math.inf
-    out = jump_test(points, z=z if math.isfinite(z) else 1e9)
+    below = [t for t in series if t["theta"] < first["theta"] and t["alive"] == 0]
+    points = [{"theta": t["theta"], "sustained": 0.0, "q": 0.0, "q_err": 0.0} for t in below]
+    points += [{"theta": t["theta"], "sustained": 1.0, "q": t["q_alive"],
+                "q_err": t["q_alive_err"]} for t in series if t["theta"] >= first["theta"]
+               and t["alive"] >= 1]
+    z = float(stats.t.ppf(0.975, first["alive"] - 1))
+    out = jump_test(points, z=z)
     out["live_runs"], out["z"] = first["alive"], z
-    if not math.isfinite(z):
-        out["verdict"] = "undecided (one live run)"
     return out
 
 
@@ -100,8 +102,7 @@ def numbers(rows, field_path=FIELD_THRESHOLDS) -> dict:
                 per_theta_cost.append(sum(w) / len(w) * FULL_SEEDS)
         g["cpu_hours_full"] = sum(per_theta_cost) / 3600 if per_theta_cost else math.nan
         g["thetas_timed"] = len(per_theta_cost)
-        if start == "rest":
-            g["jump"] = survivors_jump(table, law)
+        g["jump"] = survivors_jump(table, law, start)
         out["groups"][f"{law}/{start}"] = g
     return out
 
@@ -175,18 +176,18 @@ def page(rows, num) -> str:
     jumps = [(k, g["jump"]) for k, g in num["groups"].items() if g.get("jump")]
     if jumps:
         lines += ["## Claim 1: the flux of the first surviving runs", "",
-                  "| law | lowest theta with a run alive | q~ of its live runs | "
+                  "| law / start | lowest theta with two runs alive or more | q~ of its live runs | "
                   "the most a continuous onset gives there | verdict |", "|---|---|---|---|---|"]
         for k, j in jumps:
             if not math.isfinite(j["theta_1"]):
-                lines.append(f"| {k.split('/')[0]} | - | - | - | not yet: runs alive at two "
-                             "theta at least above one where none lived are needed |")
+                lines.append(f"| {k} | - | - | - | not yet: runs alive at two theta at least "
+                             "above one where none lived are needed |")
                 continue
-            lines.append(f"| {k.split('/')[0]} | {j['theta_1']:g} ({j['live_runs']} live) | "
+            lines.append(f"| {k} | {j['theta_1']:g} ({j['live_runs']} live) | "
                          f"{j['q_1']:.4f} +- {j['q_1_err']:.4f} | {j['q_allowed']:.4f} | "
                          f"{j['verdict']} |")
-        lines += ["", "A continuous onset that grows no faster than linearly from the theta "
-                  "below (where no run survived) with the steepest chord of the points above "
+        lines += ["", "A continuous onset that grows no faster than linearly from the highest "
+                  "theta below where no run survived, with the steepest chord of the points above "
                   "gives at most the fourth column; 'jump' when q~ exceeds it by the Student t "
                   "quantile (95 %) of its live runs times its error (the larger of their "
                   "scatter and their mean error within a run).", ""]

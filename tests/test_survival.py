@@ -190,3 +190,23 @@ def test_numbers_are_written_as_strict_json():
     text = json.dumps(_plain({"a": math.nan, "b": [math.inf, np.float64(2.5)], "c": True}),
                       allow_nan=False)
     assert json.loads(text) == {"a": None, "b": ["inf", 2.5], "c": True}
+
+
+def test_survivors_jump_brackets_from_the_last_theta_where_none_lived():
+    # none alive at 0.012, one at 0.013 (left out: no error over runs), three at 0.014:
+    # a linear onset from 0.012 with the chord to 0.016 (slope 0.25) allows
+    # 0.25 * 0.002 = 0.0005 at 0.014, against 0.0024 - t(2 dof) 0.0002 = 0.00154: a jump
+    from saltation.analysis.statistics_report import survivors_jump
+
+    def point(theta, alive, q=math.nan, err=math.nan):
+        return {"law": "normal", "start": "rest", "theta": theta, "alive": alive,
+                "q_alive": q, "q_alive_err": err}
+    table = [point(0.012, 0), point(0.013, 1, 0.002, 0.0002), point(0.014, 3, 0.0024, 0.0002),
+             point(0.016, 8, 0.0029, 0.0001)]
+    j = survivors_jump(table, "normal")
+    assert (j["theta_1"], j["live_runs"]) == (0.014, 3)
+    assert j["q_allowed"] == pytest.approx(0.0005, rel=1e-9)
+    assert j["z"] == pytest.approx(4.3027, abs=1e-4) and j["verdict"] == "jump"
+    # a flux that a linear onset from 0.012 reaches: undecided
+    table[2]["q_alive"] = 0.0012
+    assert survivors_jump(table, "normal")["verdict"] == "undecided"
