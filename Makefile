@@ -4,7 +4,7 @@ VENV    := .venv
 BIN     := $(VENV)/bin
 CORES   ?= 2
 
-.PHONY: setup test test-fast test-slurm study onset variants seeds variants-table claim7 statistics statistics-report report bench clean help
+.PHONY: setup test test-fast test-slurm study onset variants seeds variants-table claim7 statistics statistics-report statistics-status report bench clean help
 
 help:
 	@echo "make study   set up, run the default sweep (about 4 min on 2 cores), draw the figures"
@@ -17,6 +17,7 @@ help:
 	@echo "make claim7  claim 7: the reference and the scaled-grain studies and docs/claim7.md (about 25 min on 2 cores)"
 	@echo "make statistics  the onset statistics of config/statistics/ (CPU hours; resumable, records committed), then docs/statistics/"
 	@echo "make statistics-report  docs/onset_statistics.csv and docs/statistics/ from the records so far (a minute)"
+	@echo "make statistics-status  how many records each statistics study has of its plan"
 	@echo "make report  the browsable Snakemake report of the last study: results/report.html"
 	@echo "make bench   the benchmarks of docs/benchmarks/ (about 2 h on 2 cores; the flux accuracy one is most of it)"
 	@echo "make setup   only create .venv and install the project"
@@ -64,6 +65,9 @@ statistics: setup
 			--configfile config/statistics/$$s.yaml --workflow-profile workflow/profiles/default \
 			|| status=1; done; \
 	$(MAKE) statistics-report || status=1; exit $$status
+
+statistics-status: setup
+	@$(BIN)/python -m saltation.analysis.statistics_report --status config/statistics/*.yaml
 
 # always rebuilt (a minute): its inputs are whatever records exist, and a fresh clone has
 # no Snakemake metadata to notice a removed one

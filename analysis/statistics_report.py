@@ -4,6 +4,7 @@ jump test on the surviving runs, the field thresholds, the compute budget) as JS
 generated page with them and the figures (analysis/survival_figures.py).
 
     python -m saltation.analysis.statistics_report studies/statistics/*/records
+    python -m saltation.analysis.statistics_report --status config/statistics/*.yaml
 """
 from __future__ import annotations
 
@@ -257,11 +258,41 @@ def build(records, field_csv, csv_out, readme_out, numbers_out, figures: dict) -
     return num
 
 
+def status(configs, studies=Path("studies/statistics")) -> str:
+    """How far each statistics study is: records present against the runs its config
+    plans (the `records` target's files), per start and theta."""
+    from saltation.study_config import load_and_validate, theta_label
+
+    lines = ["| study | start | theta | records | planned |", "|---|---|---|---|---|"]
+    for path in map(Path, configs):
+        cfg = load_and_validate(path)
+        folder = studies / path.stem / "records"
+        plans = []
+        if "rest" in cfg["records"]:
+            plans += [("rest", sc, t) for sc in cfg["scenes"] for t in cfg["thetas"]]
+        if "saltating" in cfg["records"] and cfg.get("lifetime"):
+            plans += [("saltating", cfg["lifetime"]["scene"], t)
+                      for t in cfg["lifetime"]["thetas"]]
+        for start, scene, t in plans:
+            done = sum((folder / start / scene / f"theta{theta_label(t)}" / f"seed{s}.json")
+                       .exists() for s in cfg["seeds"])
+            lines.append(f"| {path.stem} | {start}{'' if scene == 'plain' else ', ' + scene} | "
+                         f"{t:g} | {done} | {len(cfg['seeds'])} |")
+    return "\n".join(lines) + "\n"
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("records", nargs="+", help="record files or folders holding them")
+    ap.add_argument("records", nargs="*", help="record files or folders holding them")
     ap.add_argument("--docs", default="docs", help="where the CSV and statistics/ go")
+    ap.add_argument("--status", nargs="+", metavar="CONFIG",
+                    help="only print how many records each study config has of its plan")
     args = ap.parse_args(argv)
+    if args.status:
+        print(status(args.status), end="")
+        return 0
+    if not args.records:
+        ap.error("give the records (files or folders), or --status CONFIG...")
     docs = Path(args.docs)
     build(args.records, FIELD_THRESHOLDS, docs / "onset_statistics.csv",
           docs / "statistics" / "README.md", docs / "statistics" / "numbers.json",

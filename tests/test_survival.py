@@ -210,3 +210,20 @@ def test_survivors_jump_brackets_from_the_last_theta_where_none_lived():
     # a flux that a linear onset from 0.012 reaches: undecided
     table[2]["q_alive"] = 0.0012
     assert survivors_jump(table, "normal")["verdict"] == "undecided"
+
+
+def test_status_counts_records_against_the_plan(tmp_path):
+    from pathlib import Path
+
+    from saltation.analysis.statistics_report import status
+
+    cfg = Path(__file__).resolve().parents[1] / "config" / "statistics" / "normal_rest.yaml"
+    for seed in (1, 7):
+        _record(tmp_path / "normal_rest" / "records", theta=0.013, seed=seed)
+    # _record writes records/<start>/theta*/..., the studies write records/<start>/<scene>/
+    (tmp_path / "normal_rest/records/rest/plain").mkdir()
+    (tmp_path / "normal_rest/records/rest/theta0.013").rename(
+        tmp_path / "normal_rest/records/rest/plain/theta0.013")
+    table = status([cfg], studies=tmp_path)
+    assert "| normal_rest | rest | 0.013 | 2 | 20 |" in table
+    assert "| normal_rest | rest | 0.018 | 0 | 20 |" in table
