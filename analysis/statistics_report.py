@@ -105,6 +105,17 @@ def numbers(rows, field_path=FIELD_THRESHOLDS) -> dict:
         g["thetas_timed"] = len(per_theta_cost)
         g["jump"] = survivors_jump(table, law, start)
         out["groups"][f"{law}/{start}"] = g
+    # the hysteresis: how much lower the saltating state lives to the cap than a start
+    # from rest ignites, per law with both
+    out["hysteresis"] = {}
+    for law in sorted({r["law"] for r in rows}):
+        samples = [([r["theta"] for r in rows if (r["law"], r["start"]) == (law, s)],
+                    [r["outcome"] == "alive" for r in rows if (r["law"], r["start"]) == (law, s)])
+                   for s in ("rest", "saltating")]
+        if all(samples[i][0] for i in (0, 1)) and all(
+                math.isfinite(out["groups"][f"{law}/{s}"]["share_fit"]["theta_50"])
+                for s in ("rest", "saltating")):
+            out["hysteresis"][law] = survival.share_gap(*samples)
     return out
 
 
@@ -174,6 +185,11 @@ def page(rows, num) -> str:
                              + ("> cap" if km == math.inf else f"{km:.2f}") + " | "
                              + ("inf" if not math.isfinite(model) else f"{model:.2f}") + " |")
         lines.append("")
+    for law, h in num["hysteresis"].items():
+        lines += [f"Hysteresis ({law} law): theta_50 from rest minus theta_50 of the saltating "
+                  f"state = {h['gap']:.4f} (95 %: {h['low']:.4f} - {h['high']:.4f}; runs of "
+                  "both resampled at each theta): the band where the saltating state lives "
+                  "to the cap more often than a resting bed ignites.", ""]
     jumps = [(k, g["jump"]) for k, g in num["groups"].items() if g.get("jump")]
     if jumps:
         lines += ["## Claim 1: the flux of the first surviving runs", "",

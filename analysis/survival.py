@@ -395,7 +395,7 @@ def fit_share(theta, alive, clusters=None, bootstrap: int = 200, seed: int = 0):
         idx = np.concatenate([g[k] for gs in groups for g in [gs]
                               for k in rng.integers(0, len(gs), len(gs))])
         boots.append(fit(theta[idx], alive[idx]))
-    boots = np.array(boots)
+    boots = np.array(boots).reshape(-1, 2)
     ok = np.isfinite(boots[:, 0])
     out["n_boot"] = int(ok.sum())
     for i, name in enumerate(("theta_50", "width")):
@@ -403,6 +403,27 @@ def fit_share(theta, alive, clusters=None, bootstrap: int = 200, seed: int = 0):
             lo, hi = np.percentile(boots[ok, i], [2.5, 97.5])
             out[name + "_low"], out[name + "_high"] = float(lo), float(hi)
     return out
+
+
+def share_gap(a, b, bootstrap: int = 200, seed: int = 0):
+    """theta_50 of sample ``a`` minus that of sample ``b`` (each (theta, alive), as for
+    fit_share), with a 95 % interval from resampling the runs of both at each theta
+    independently (they are independent samples). For the hysteresis: the starts from
+    rest against the saltating states. Returns {gap, low, high, n_boot}."""
+    rng = np.random.default_rng(seed)
+
+    def resample(theta, alive):
+        theta, alive = np.asarray(theta, float), np.asarray(alive, bool)
+        idx = np.concatenate([rng.choice(g, g.size) for g in
+                              (np.flatnonzero(theta == v) for v in np.unique(theta))])
+        return theta[idx], alive[idx]
+
+    gap = fit_share(*a, bootstrap=0)["theta_50"] - fit_share(*b, bootstrap=0)["theta_50"]
+    boots = [fit_share(*resample(*a), bootstrap=0)["theta_50"]
+             - fit_share(*resample(*b), bootstrap=0)["theta_50"] for _ in range(bootstrap)]
+    boots = np.array([x for x in boots if math.isfinite(x)])
+    lo, hi = np.percentile(boots, [2.5, 97.5]) if boots.size else (math.nan, math.nan)
+    return {"gap": float(gap), "low": float(lo), "high": float(hi), "n_boot": int(boots.size)}
 
 
 def csv_text(rows: list[dict]) -> str:

@@ -227,3 +227,16 @@ def test_status_counts_records_against_the_plan(tmp_path):
     table = status([cfg], studies=tmp_path)
     assert "| normal_rest | rest | 0.013 | 2 | 20 |" in table
     assert "| normal_rest | rest | 0.018 | 0 | 20 |" in table
+
+
+def test_share_gap_between_two_logistic_samples():
+    # two samples of 100 runs per theta whose midpoints differ by 0.001: the gap is found
+    # within about two grid-spacing-over-sqrt(runs) and its interval holds the truth
+    rng = np.random.default_rng(8)
+    thetas = np.repeat(np.arange(0.010, 0.0185, 0.001), 100)
+
+    def sample(mid):
+        return thetas, rng.random(thetas.size) < 1 / (1 + np.exp(-(thetas - mid) / 0.0007))
+    gap = survival.share_gap(sample(0.0145), sample(0.0135), bootstrap=40)
+    assert gap["gap"] == pytest.approx(0.001, abs=3e-4)
+    assert gap["low"] <= 0.001 <= gap["high"] and gap["low"] > 0
