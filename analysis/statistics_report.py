@@ -217,8 +217,12 @@ def page(rows, num) -> str:
                          f"{t['restarted']}/{t['kicks']} ({t['share_low']:.2f} - "
                          f"{t['share_high']:.2f}) |")
         for law, f in num["restarts"]["theta_t"].items():
+            top = max(t["theta"] for t in num["restarts"]["table"] if t["law"] == law)
+            none = not any(t["restarted"] for t in num["restarts"]["table"] if t["law"] == law)
+            where = (f"above {top:g}, the grid's top (no perturbation restarted transport)"
+                     if none else _interval(f, "theta_50", ".4f"))
             lines.append(f"\ntheta_t ({law} law), where half the perturbations restart "
-                         f"transport: {_interval(f, 'theta_50', '.4f')}.")
+                         f"transport: {where}.")
         lines += ["", "A perturbation (perturb_probability of the surface grains lifted by "
                   "perturb_height) onto a bed at rest restarted transport when the bed is "
                   "not at rest one perturb_period later (analysis/survival.py, "
