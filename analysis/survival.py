@@ -238,6 +238,23 @@ def restart_table(rows: list[dict]) -> list[dict]:
     return out
 
 
+def _theta_groups(theta, clusters=None) -> list[list[np.ndarray]]:
+    """The indices of the outcomes at each theta, split by cluster (default: each outcome
+    its own), for the bootstraps: a resample draws whole clusters within each theta."""
+    theta = np.asarray(theta, dtype=float)
+    if clusters is None:
+        return [[np.array([i]) for i in np.flatnonzero(theta == v)] for v in np.unique(theta)]
+    clusters = np.asarray(clusters)
+    return [[np.flatnonzero((theta == v) & (clusters == c))
+             for c in np.unique(clusters[theta == v])] for v in np.unique(theta)]
+
+
+def _resample(groups, rng) -> np.ndarray:
+    """One bootstrap resample of ``_theta_groups``: at each theta as many clusters as it
+    has, drawn with replacement; the indices of their outcomes."""
+    return np.concatenate([gs[k] for gs in groups for k in rng.integers(0, len(gs), len(gs))])
+
+
 def divergence_model(theta, t0, theta_c, p):
     """The letter's settle time t_s = t0 [theta/(theta_c - theta)]^p (s); inf at and
     above theta_c."""
@@ -314,10 +331,10 @@ def fit_divergence(theta, lifetimes, died, bootstrap: int = 200, seed: int = 0):
     x_est = (math.log(est[0]), math.log(est[1] - float(theta[died].max())),
              math.log(est[2]), math.log(est[3]))
     rng = np.random.default_rng(seed)
-    groups = [np.flatnonzero(theta == v) for v in np.unique(theta)]
+    groups = _theta_groups(theta)
     boots = []
     for _ in range(bootstrap):
-        idx = np.concatenate([rng.choice(g, g.size) for g in groups])
+        idx = _resample(groups, rng)
         if np.unique(theta[idx][died[idx]]).size >= 3:
             # a resample starts from the estimate (its theta_c offset kept above the
             # resample's own highest death)
@@ -352,7 +369,6 @@ def fit_share(theta, alive, clusters=None, bootstrap: int = 200, seed: int = 0):
 
     theta = np.asarray(theta, dtype=float)
     alive = np.asarray(alive, dtype=bool)
-    clusters = np.arange(theta.size) if clusters is None else np.asarray(clusters)
     scale = 0.001  # the grid spacing: width in units of it keeps the fit well scaled
 
     def fit(th, al):
@@ -387,13 +403,10 @@ def fit_share(theta, alive, clusters=None, bootstrap: int = 200, seed: int = 0):
                    theta_50_high=float(theta[alive].min()), width_low=0.0, width_high=0.0)
         return out
     rng = np.random.default_rng(seed)
-    # the clusters at each theta, each resampled whole
-    groups = [[np.flatnonzero((theta == v) & (clusters == c))
-               for c in np.unique(clusters[theta == v])] for v in np.unique(theta)]
+    groups = _theta_groups(theta, clusters)  # each cluster resampled whole
     boots = []
     for _ in range(bootstrap):
-        idx = np.concatenate([g[k] for gs in groups for g in [gs]
-                              for k in rng.integers(0, len(gs), len(gs))])
+        idx = _resample(groups, rng)
         boots.append(fit(theta[idx], alive[idx]))
     boots = np.array(boots).reshape(-1, 2)
     ok = np.isfinite(boots[:, 0])
@@ -414,8 +427,7 @@ def share_gap(a, b, bootstrap: int = 200, seed: int = 0):
 
     def resample(theta, alive):
         theta, alive = np.asarray(theta, float), np.asarray(alive, bool)
-        idx = np.concatenate([rng.choice(g, g.size) for g in
-                              (np.flatnonzero(theta == v) for v in np.unique(theta))])
+        idx = _resample(_theta_groups(theta), rng)
         return theta[idx], alive[idx]
 
     gap = fit_share(*a, bootstrap=0)["theta_50"] - fit_share(*b, bootstrap=0)["theta_50"]
