@@ -280,24 +280,22 @@ def build(records, field_csv, csv_out, readme_out, numbers_out, figures: dict) -
 
 def status(configs, studies=Path("studies/statistics")) -> str:
     """How far each statistics study is: records present against the runs its config
-    plans (the `records` target's files), per start and theta."""
-    from saltation.study_config import load_and_validate, theta_label
+    plans (the `records` target's files, study_config.record_files), per start, scene
+    and theta."""
+    from saltation.study_config import load_and_validate, record_files
 
     lines = ["| study | start | theta | records | planned |", "|---|---|---|---|---|"]
     for path in map(Path, configs):
-        cfg = load_and_validate(path)
-        folder = studies / path.stem / "records"
-        plans = []
-        if "rest" in cfg["records"]:
-            plans += [("rest", sc, t) for sc in cfg["scenes"] for t in cfg["thetas"]]
-        if "saltating" in cfg["records"] and cfg.get("lifetime"):
-            plans += [("saltating", cfg["lifetime"]["scene"], t)
-                      for t in cfg["lifetime"]["thetas"]]
-        for start, scene, t in plans:
-            done = sum((folder / start / scene / f"theta{theta_label(t)}" / f"seed{s}.json")
-                       .exists() for s in cfg["seeds"])
+        folder = studies / path.stem
+        by_point = {}  # records/START/SCENE/thetaT -> [present, planned]
+        for f in record_files(load_and_validate(path)):
+            count = by_point.setdefault(str(Path(f).parent), [0, 0])
+            count[0] += (folder / f).exists()
+            count[1] += 1
+        for point, (done, planned) in by_point.items():
+            _, start, scene, theta = point.split("/")
             lines.append(f"| {path.stem} | {start}{'' if scene == 'plain' else ', ' + scene} | "
-                         f"{t:g} | {done} | {len(cfg['seeds'])} |")
+                         f"{theta.removeprefix('theta')} | {done} | {planned} |")
     return "\n".join(lines) + "\n"
 
 

@@ -155,6 +155,24 @@ def theta_label(theta: float) -> str:
     return f"{float(theta):.6g}"
 
 
+# where a run's per-run record goes in its study folder (analysis/survival.py writes it;
+# the workflow's record rules and `records` target, and `make statistics-status`, use this)
+RECORD_PATH = "records/{start}/{scene}/theta{theta}/seed{seed}.json"
+
+
+def record_files(config: dict) -> list[str]:
+    """The per-run records a validated study config plans (its `records`): of its runs
+    from rest and of its lifetime runs, as paths in its study folder."""
+    plans = []
+    if "rest" in config["records"]:
+        plans += [("rest", sc, t) for sc in config["scenes"] for t in config["thetas"]]
+    if "saltating" in config["records"] and config.get("lifetime"):
+        plans += [("saltating", config["lifetime"]["scene"], t)
+                  for t in config["lifetime"]["thetas"]]
+    return [RECORD_PATH.format(start=start, scene=sc, theta=theta_label(t), seed=int(seed))
+            for start, sc, t in plans for seed in config["seeds"]]
+
+
 def fingerprint(parameters: dict, names=None) -> str:
     """What a study's job depends on besides its input files: every parameter value it
     uses (the config's and the defaults', resolved) and the project's version, as a short

@@ -105,7 +105,7 @@ rule record_rest:
     input:
         "results/runs/{scene}/theta{theta}/seed{seed}.h5",
     output:
-        "records/rest/{scene}/theta{theta}/seed{seed}.json",
+        RECORD_PATH.format(start="rest", scene="{scene}", theta="{theta}", seed="{seed}"),
     log:
         "results/logs/record_rest_{scene}_theta{theta}_seed{seed}.log",
     conda:
@@ -120,7 +120,7 @@ rule record_saltating:
         # the run whose final state it continues: it must have been saltating at its end
         start=lambda wc: lifetime_start(wc).removesuffix(".final.data") + ".h5",
     output:
-        "records/saltating/{scene}/theta{theta}/seed{seed}.json",
+        RECORD_PATH.format(start="saltating", scene="{scene}", theta="{theta}", seed="{seed}"),
     log:
         "results/logs/record_saltating_{scene}_theta{theta}_seed{seed}.log",
     conda:
@@ -131,4 +131,4 @@ rule record_saltating:
 
 rule records:
     input:
-        [p for p in record_files() if not os.path.exists(p)],
+        [p for p in record_files(config) if not os.path.exists(p)],

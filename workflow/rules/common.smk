@@ -6,7 +6,7 @@ from pathlib import Path
 from saltation.parameters import BED_PARAMETERS
 from saltation.parameters import resolve as resolve_parameters
 from saltation.study_config import fingerprint as run_fingerprint
-from saltation.study_config import theta_label, validate
+from saltation.study_config import RECORD_PATH, record_files, theta_label, validate
 
 validate(config)
 
@@ -88,17 +88,6 @@ def lifetime_start(wildcards):
     lifetime/from_theta."""
     theta = theta_label(LIFE["from_theta"])
     return f"results/runs/{wildcards.scene}/theta{theta}/seed{wildcards.seed}.final.data"
-
-
-def record_files():
-    """The per-run records of the study (config `records`): of its runs from rest and of
-    its lifetime runs."""
-    out = []
-    if "rest" in config["records"]:
-        out += [p.replace("results/runs/", "records/rest/") for p in all_runs()]
-    if "saltating" in config["records"]:
-        out += [p.replace("results/lifetime/", "records/saltating/") for p in lifetime_runs()]
-    return [p.removesuffix(".h5") + ".json" for p in out]
 
 
 def profile_files(scenes=None, seeds=None):
