@@ -55,22 +55,28 @@ def release_positions(n, rng, width, surface, hmin, hmax, spacing):
 
 
 def lift_clear(x, y, radius, chosen, height, width, step=None, max_height=None):
-    """New heights of the ``chosen`` grains lifted by ``height`` (m); a grain whose lifted
-    position would overlap another grain (say a neighbour in the next column) goes up
-    further in steps of ``step`` (default height/4) until it overlaps nothing, at most
-    to ``max_height`` above its start (default 4 x height). Returns the new y array."""
+    """New heights of the ``chosen`` grains lifted by ``height`` (m), and the indices of
+    the grains actually lifted. A grain whose lifted position would overlap another grain
+    (a neighbour in the next column, a grain in flight) goes up further in steps of
+    ``step`` (default height/4), at most to ``max_height`` above its start (default
+    4 x height); a grain with no free place up to there stays where it is (placing it
+    into an overlap would fire it off the overlapping grain). The grains are lifted one
+    after the other, each seeing where the earlier ones went."""
     y = np.array(y, dtype=float)
     step = height / 4 if step is None else step
     max_height = 4 * height if max_height is None else max_height
+    lifted = []
     for i in chosen:
+        dx = np.abs(x - x[i])
+        dx = np.minimum(dx, width - dx)
+        reach2 = (radius + radius[i]) ** 2
         lift = height
-        while True:
-            dx = np.abs(x - x[i])
-            dx = np.minimum(dx, width - dx)
+        while lift <= max_height * (1 + 1e-12):
             dist2 = dx**2 + (y - (y[i] + lift)) ** 2
             dist2[i] = np.inf
-            if np.all(dist2 >= (radius + radius[i]) ** 2) or lift >= max_height:
+            if np.all(dist2 >= reach2):
+                y[i] += lift
+                lifted.append(int(i))
                 break
             lift += step
-        y[i] += lift
-    return y
+    return y, np.array(lifted, dtype=int)

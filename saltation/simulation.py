@@ -444,16 +444,17 @@ def _missing_grains(lmp, natoms) -> str:
 
 
 def _perturb(lmp, fix, p, rng, width):
-    """Lift each surface grain by perturb_height with probability perturb_probability."""
+    """Lift each surface grain by perturb_height with probability perturb_probability;
+    returns how many were lifted (a grain with no free place above stays)."""
     D = p["diameter"]
     a = mobile_views(lmp)
     mob = np.flatnonzero(a["type"] == datafile.MOBILE)
     top = mob[surface_grains(a["x"][mob, 0], a["x"][mob, 1], a["radius"][mob], width,
                              p["perturb_column_width"] * D, fix.origin, D)]
     chosen = choose_perturbed(top, p["perturb_probability"], rng)
-    a["x"][:, 1] = lift_clear(a["x"][:, 0], a["x"][:, 1], a["radius"], chosen,
-                              p["perturb_height"] * D, width)
-    return int(chosen.size)
+    a["x"][:, 1], lifted = lift_clear(a["x"][:, 0], a["x"][:, 1], a["radius"], chosen,
+                                      p["perturb_height"] * D, width)
+    return int(lifted.size)
 
 
 def _health(fix: WindFix, dt: float) -> dict:

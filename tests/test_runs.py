@@ -176,11 +176,51 @@ def test_lifted_grains_never_overlap_a_neighbour():
     x = np.array([1.0, 2.0, 1.9]) * D
     y = np.array([1.0, 1.0, 2.0]) * D
     r = np.full(3, D / 2)
-    y2 = lift_clear(x, y, r, [0], D, 20 * D)
+    y2, lifted = lift_clear(x, y, r, [0], D, 20 * D)
     # lifting grain 0 by D would put it 0.9 D from grain 2: it goes up further
     assert y2[0] > 2.0 * D and y2[1] == y[1] and y2[2] == y[2]
+    assert list(lifted) == [0]
     d = np.hypot(x[0] - x[2], y2[0] - y2[2])
     assert d >= D
+
+
+def test_a_grain_with_no_free_place_above_stays():
+    from saltation.scenes import lift_clear
+
+    # a column of grains in flight right above grain 0, one D apart up to 6 D: every
+    # lift from 1 D to the cap of 4 D lands inside one of them (the perturb run at
+    # theta = 0.013, seed 3, placed a grain 0.56 D into a grain in flight this way and
+    # stopped on a runaway overlap)
+    x = np.full(7, 1.0 * D)
+    y = np.arange(1.0, 8.0) * D + 0.5 * D * np.r_[0, np.ones(6)]
+    r = np.full(7, D / 2)
+    y2, lifted = lift_clear(x, y, r, [0], D, 20 * D)
+    assert lifted.size == 0 and np.array_equal(y2, y)
+
+
+def test_lifting_many_grains_makes_no_overlap():
+    from saltation.scenes import lift_clear
+
+    # a random loose packing of 300 grains in a periodic box of 20 D, with grains in
+    # flight above; lift every grain of the lowest layer: no lifted grain may end closer
+    # than touching to any other (including the ones lifted before it), and a grain that
+    # could not be lifted is left exactly where it was
+    rng = np.random.default_rng(7)
+    width = 20 * D
+    x = rng.uniform(0, width, 300)
+    y = rng.uniform(0, 15 * D, 300)
+    r = rng.uniform(0.35, 0.65, 300) * D
+    chosen = np.flatnonzero(y < 3 * D)
+    y2, lifted = lift_clear(x, y, r, chosen, D, width)
+    assert 0 < lifted.size <= chosen.size
+    stayed = np.setdiff1d(np.arange(300), lifted)
+    assert np.array_equal(y2[stayed], y[stayed])
+    for i in lifted:
+        dx = np.abs(x - x[i])
+        dx = np.minimum(dx, width - dx)
+        d = np.hypot(dx, y2 - y2[i])
+        d[i] = np.inf
+        assert np.all(d >= (r + r[i]) * (1 - 1e-12))
 
 
 def test_a_continuation_run_keeps_the_grains_in_flight(bed_file, tmp_path):
