@@ -66,14 +66,27 @@ def restarts(rows) -> dict:
     return {"table": table, "theta_t": fits}
 
 
+def lift_branch(rows) -> dict:
+    """The lift scene (aerodynamic lift on, started from rest like the plain runs): per
+    (law, theta) the share of runs alive at the cap (survival.per_theta), and per law
+    theta_50, where half of them live (fit_share)."""
+    lift = [r for r in rows if r["scene"] == "lift"]
+    fits = {}
+    for law in sorted({r["law"] for r in lift}):
+        sel = [r for r in lift if r["law"] == law]
+        fits[law] = survival.fit_share([r["theta"] for r in sel],
+                                       [r["outcome"] == "alive" for r in sel])
+    return {"table": survival.per_theta(lift), "theta_50": fits}
+
+
 def numbers(rows, field_path=FIELD_THRESHOLDS) -> dict:
     """Everything the claims are built from, per (law, start), from the runs of the plain
-    scene; the perturb scene's restarts apart."""
-    kicked = restarts(rows)
+    scene; the perturb scene's restarts and the lift scene's branch apart."""
+    kicked, lifted = restarts(rows), lift_branch(rows)
     rows = [r for r in rows if r["scene"] == "plain"]
     table = survival.per_theta(rows)
     out = {"groups": {}, "field": field_thresholds(field_path), "table": table,
-           "restarts": kicked}
+           "restarts": kicked, "lift": lifted}
     for law, start in _groups(rows):
         sel = [r for r in rows if r["law"] == law and r["start"] == start]
         theta = [r["theta"] for r in sel]
@@ -227,6 +240,20 @@ def page(rows, num) -> str:
                   "perturb_height) onto a bed at rest restarted transport when the bed is "
                   "not at rest one perturb_period later (analysis/survival.py, "
                   "perturbation_outcomes).", ""]
+    if num["lift"]["table"]:
+        lines += ["## Ignition with aerodynamic lift (lift scene)", "",
+                  "| law | theta | runs | alive at the cap (95 % Wilson) | median lifetime (s) |",
+                  "|---|---|---|---|---|"]
+        for t in num["lift"]["table"]:
+            med = t["median_lifetime"]
+            lines.append(f"| {t['law']} | {t['theta']:g} | {t['runs']} | {t['alive']}/"
+                         f"{t['runs']} ({t['share_low']:.2f} - {t['share_high']:.2f}) | "
+                         + ("> cap" if med == math.inf else f"{med:.2f}") + " |")
+        for law, f in num["lift"]["theta_50"].items():
+            lines.append(f"\ntheta_50 with lift ({law} law), where half the starts from rest "
+                         f"live to the cap: {_interval(f, 'theta_50', '.4f')}.")
+        lines += ["", "Started from rest as the plain runs (same beds and released grains), "
+                  "with the lift force on (lift_ratio C_d; docs/model.md).", ""]
     lines += ["## Field thresholds (data/field_thresholds.csv)", "",
               "| site | d50 (mm) | theta_it (impact, cessation) | theta_ft (fluid, initiation) "
               "| theta_it / theta_ft |", "|---|---|---|---|---|"]
@@ -271,7 +298,7 @@ def build(records, field_csv, csv_out, readme_out, numbers_out, figures: dict) -
     fits = {tuple(k.split("/")): g["lifetime_fit"] for k, g in num["groups"].items()
             if "error" not in g["lifetime_fit"]}
     survival_figures.share_vs_theta(rows, figures["share_vs_theta"], num["field"], shares,
-                                    num["restarts"]["table"])
+                                    num["restarts"]["table"], num["lift"]["table"])
     survival_figures.survival_curves(rows, figures["survival_curves"])
     survival_figures.lifetimes_vs_theta(rows, figures["lifetimes_vs_theta"], fits)
     survival_figures.flux_of_survivors(rows, figures["flux_of_survivors"])

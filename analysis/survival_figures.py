@@ -43,12 +43,13 @@ def _caption(fig, rows):
     fig.text(0.01, -0.02, footer(rows), fontsize=7, ha="left", va="top", color="0.3")
 
 
-def share_vs_theta(rows, out, field=None, shares=None, restarts=None):
+def share_vs_theta(rows, out, field=None, shares=None, restarts=None, lift=None):
     """Share of runs alive at the cap (95 % Wilson intervals) against theta, per law and
     start; the logistic midpoints of ``shares`` ({(law, start): fit_share}) as horizontal
     bars at 1/2; the share of perturbations that restart transport (``restarts``:
-    survival.restart_table) as triangles; the field sites' impact and fluid thresholds
-    (``field``) as a band."""
+    survival.restart_table) as triangles; the share of starts from rest with lift alive
+    at the cap (``lift``: survival.per_theta of the lift scene) as diamonds; the field
+    sites' impact and fluid thresholds (``field``) as a band."""
     table = survival.per_theta(rows)
     fig, ax = plt.subplots(figsize=(6.4, 4.0))
     if field:
@@ -80,6 +81,13 @@ def share_vs_theta(rows, out, field=None, shares=None, restarts=None):
                               [t["share_high"] - t["share"] for t in s]], marker="^",
                         color=COLOURS[law], ls=":", lw=1, capsize=2,
                         label=f"{law} law: perturbations that restart transport")
+        s = [t for t in (lift or []) if t["law"] == law]
+        if s:
+            ax.errorbar([t["theta"] for t in s], [t["share"] for t in s],
+                        yerr=[[t["share"] - t["share_low"] for t in s],
+                              [t["share_high"] - t["share"] for t in s]], marker="D", ms=4,
+                        color=COLOURS[law], ls="--", lw=1, capsize=2,
+                        label=f"{law} law, from rest with lift")
     ax.set_xlabel(r"Shields number $\theta$")
     ax.set_ylabel("share of runs alive at the cap")
     ax.set_ylim(-0.03, 1.03)

@@ -184,6 +184,32 @@ def test_restart_shares_resample_runs_not_perturbations():
     assert empty["theta_t"] == {} and [t["kicks"] for t in empty["table"]] == [0]
 
 
+def test_lift_runs_are_their_own_branch_not_the_plain_starts():
+    # plain starts from rest die below 0.014 and live above; with lift the same beds live
+    # from 0.011: the lift branch's theta_50 must come from the lift runs only, and the
+    # plain groups must not see them
+    from saltation.analysis import statistics_report
+
+    def run(scene, theta, seed, alive):
+        return {"law": "normal", "start": "rest", "scene": scene, "theta": theta,
+                "seed": seed, "outcome": "alive" if alive else "died",
+                "lifetime": 10.0 if alive else 0.5, "cap": 10.0, "q_sat": 0.002 * alive,
+                "q_sat_err": 0.0001 * alive, "wall_time": 1.0, "perturbations": None}
+    rows = [run("plain", t, s, t >= 0.014) for t in (0.012, 0.013, 0.014, 0.015)
+            for s in range(1, 5)]
+    rows += [run("lift", t, s, t >= 0.011) for t in (0.01, 0.011, 0.012) for s in range(1, 5)]
+    num = statistics_report.numbers(rows)
+    plain = num["groups"]["normal/rest"]
+    assert plain["runs"] == 16
+    assert plain["share_fit"]["theta_50"] == pytest.approx(0.0135, abs=1e-12)
+    lift = num["lift"]
+    assert [(t["theta"], t["runs"], t["alive"]) for t in lift["table"]] == [
+        (0.01, 4, 0), (0.011, 4, 4), (0.012, 4, 4)]
+    assert lift["theta_50"]["normal"]["theta_50"] == pytest.approx(0.0105, abs=1e-12)
+    assert "with lift" in statistics_report.page([r for r in rows if r["scene"] == "plain"],
+                                                 num)
+
+
 def test_numbers_are_written_as_strict_json():
     from saltation.analysis.statistics_report import _plain
 
