@@ -26,7 +26,9 @@ def _save(fig, out):
     out.parent.mkdir(parents=True, exist_ok=True)
     for path in (out, out.with_suffix(".pdf")):
         with atomic_path(path, keep_suffix=True) as tmp:
-            fig.savefig(tmp, dpi=150, bbox_inches="tight")
+            # no creation date in the PDF: a rebuild from the same data is the same file
+            fig.savefig(tmp, dpi=150, bbox_inches="tight",
+                        metadata={"CreationDate": None} if path.suffix == ".pdf" else None)
     plt.close(fig)
 
 
