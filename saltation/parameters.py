@@ -176,7 +176,8 @@ PARAMETERS: tuple[Parameter, ...] = (
     _P("perturb_probability", 0.2, "1", "probability that a surface grain is lifted",
        "letter: c = 0.2", minimum=0.0, maximum=1.0),
     _P("perturb_height", 1.0, "D", "how far a perturbed grain is lifted (further, in quarter "
-       "steps, where that would overlap a neighbour)", "letter", positive=True),
+       "steps up to 4 times this, where that would overlap a grain; a grain with no free "
+       "place stays)", "letter", positive=True),
     _P("perturb_column_width", 1.0, "D", "width of the columns whose topmost grain is a surface "
        "grain", "choice", positive=True),
     # --- output, checks and stopping -----------------------------------------
