@@ -151,3 +151,20 @@ def test_exit_codes_of_the_installed_command(bed_file, tmp_path):
     err = proc.stderr.strip()
     assert "run stopped" in err and "step " in err and "grains " in err and "contact_time" in err
     assert not (tmp_path / "soft.h5").exists()
+
+
+def test_results_name_the_commit_of_the_code_that_made_them(tmp_path):
+    import shutil
+    from pathlib import Path
+
+    from saltation.provenance import source_commit, versions
+
+    here = Path(__file__).resolve().parent
+    head = subprocess.run(["git", "-C", str(here), "rev-parse", "HEAD"], capture_output=True,
+                          text=True) if shutil.which("git") else None
+    if head is None or head.returncode != 0:
+        assert source_commit() == "unknown"
+        return
+    # the commit of this checkout, marked when tracked files were edited since
+    assert source_commit().removesuffix("+modified") == head.stdout.strip()
+    assert versions()["source"] == source_commit()
