@@ -20,6 +20,7 @@ from saltation.atomic import write_text
 
 FIGURES = ["share_vs_theta", "survival_curves", "lifetimes_vs_theta", "flux_of_survivors"]
 FULL_SEEDS = 60  # the letter's runs per point, for the cost of the full version
+DIVERGENCE_SIMS = 50  # null samples of the divergence test (p-values to 1/51; ~30 s a law)
 
 
 def _groups(rows):
@@ -97,6 +98,9 @@ def numbers(rows, field_path=FIELD_THRESHOLDS) -> dict:
             try:
                 g["lifetime_fit"] = survival.fit_divergence(
                     theta, [r["lifetime"] for r in sel], [not a for a in alive])
+                g["divergence_test"] = survival.divergence_test(
+                    theta, [r["lifetime"] for r in sel], [not a for a in alive],
+                    [r["cap"] for r in sel], sims=DIVERGENCE_SIMS)
             except ValueError as e:
                 g["lifetime_fit"] = {"error": str(e)}
         else:
@@ -198,6 +202,15 @@ def page(rows, num) -> str:
                              + ("> cap" if km == math.inf else f"{km:.2f}") + " | "
                              + ("inf" if not math.isfinite(model) else f"{model:.2f}") + " |")
         lines.append("")
+        d, e = g["divergence_test"], f["exponential"]
+        lines += [f"Does it diverge ({key})? The same lifetimes under a mean that grows "
+                  f"without diverging, a exp(theta / b): a = {e['a']:.3g} s, b = {e['b']:.5f}, "
+                  f"k = {e['k']:.2f}. Akaike's criterion, exponential minus power law: "
+                  f"{d['delta_aic']:.1f} (> 0 favours the divergence); in {d['sims']} samples "
+                  "drawn from the exponential law and fitted again it exceeds "
+                  f"{d['null_delta_aic_95']:.1f} in 5 %: p = {d['p_value']:.2f} "
+                  + ("(the data favour a divergence)." if d["p_value"] < 0.05 else
+                     "(no evidence of a divergence over growth without one)."), ""]
     for law, h in num["hysteresis"].items():
         lines += [f"Hysteresis ({law} law): theta_50 from rest minus theta_50 of the saltating "
                   f"state = {h['gap']:.4f} (95 %: {h['low']:.4f} - {h['high']:.4f}; runs of "

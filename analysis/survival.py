@@ -264,19 +264,13 @@ def divergence_model(theta, t0, theta_c, p):
     return np.where(theta < theta_c, t, np.inf)
 
 
-def _neg_log_likelihood(x, theta, t, died, theta_floor):
-    """-log L of Weibull lifetimes of shape k whose mean is divergence_model(theta),
-    right-censored at t where not died. x = (ln t0, ln(theta_c - theta_floor), ln p,
-    ln k)."""
+def _weibull_nll(mean, t, died, k) -> float:
+    """-log L of Weibull lifetimes t of shape k and the given means (s), right-censored at
+    t where not died."""
     from scipy.special import gamma
 
-    if np.any(np.abs(x) > 30):  # far outside any lifetime of a run (e^30 s)
-        return math.inf
-    t0, theta_c, p, k = (math.exp(x[0]), theta_floor + math.exp(x[1]), math.exp(x[2]),
-                         math.exp(x[3]))
-    mean = divergence_model(theta, t0, theta_c, p)
     if np.any(died & ~np.isfinite(mean)):
-        return math.inf  # a death at or above theta_c, where no run dies
+        return math.inf  # a death where the law says no run dies
     scale = mean / gamma(1 + 1 / k)
     with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
         z = np.where(np.isfinite(scale), t / scale, 0.0)
@@ -284,6 +278,28 @@ def _neg_log_likelihood(x, theta, t, died, theta_floor):
         log_f = math.log(k) - np.log(scale[died]) + (k - 1) * np.log(z[died]) + log_s[died]
     value = -float(np.sum(log_f) + np.sum(log_s[~died]))
     return value if math.isfinite(value) else math.inf
+
+
+def _neg_log_likelihood(x, theta, t, died, theta_floor):
+    """-log L of Weibull lifetimes of shape k whose mean is divergence_model(theta),
+    right-censored at t where not died. x = (ln t0, ln(theta_c - theta_floor), ln p,
+    ln k)."""
+    if np.any(np.abs(x) > 30):  # far outside any lifetime of a run (e^30 s)
+        return math.inf
+    t0, theta_c, p, k = (math.exp(x[0]), theta_floor + math.exp(x[1]), math.exp(x[2]),
+                         math.exp(x[3]))
+    return _weibull_nll(divergence_model(theta, t0, theta_c, p), t, died, k)
+
+
+def _exponential_nll(x, theta, t, died):
+    """-log L as _neg_log_likelihood, with the mean a exp(theta / b): a growth that never
+    diverges. x = (ln a, ln(b / 0.001), ln k)."""
+    if np.any(np.abs(x) > 30):
+        return math.inf
+    a, b, k = math.exp(x[0]), 0.001 * math.exp(x[1]), math.exp(x[2])
+    with np.errstate(over="ignore"):
+        mean = a * np.exp(theta / b)
+    return _weibull_nll(mean, t, died, k)
 
 
 def weibull_median(theta, fit):
@@ -328,6 +344,7 @@ def fit_divergence(theta, lifetimes, died, bootstrap: int = 200, seed: int = 0):
     starts = [(a, math.log(b), c, d) for a, b, c in ((0.0, 0.002, 0.0), (-1.0, 0.0005, 0.5),
                                                      (1.0, 0.005, -1.0)) for d in (0.0, 0.7)]
     est = fit(theta, t, died, starts)
+    floor = float(theta[died].max())
     x_est = (math.log(est[0]), math.log(est[1] - float(theta[died].max())),
              math.log(est[2]), math.log(est[3]))
     rng = np.random.default_rng(seed)
@@ -342,10 +359,67 @@ def fit_divergence(theta, lifetimes, died, bootstrap: int = 200, seed: int = 0):
     boots = np.array(boots)
     out = dict(zip(names, est)) | {"n_runs": int(theta.size), "n_thetas": len(groups),
                                    "n_boot": len(boots)}
+    out["neg_log_likelihood"] = _neg_log_likelihood(x_est, theta, t, died, floor)
+    # does it diverge? the same lifetimes under a law that grows without diverging
+    out["exponential"] = fit_exponential(theta, t, died)
+    # Akaike's criterion, exponential minus power law (3 against 4 parameters): > 0 favours
+    # the divergence; within about 2 of 0 the data do not tell them apart
+    out["delta_aic"] = 2 * (out["exponential"]["neg_log_likelihood"]
+                            - out["neg_log_likelihood"]) - 2
     for i, name in enumerate(names):
         lo, hi = np.percentile(boots[:, i], [2.5, 97.5]) if len(boots) else (math.nan,) * 2
         out[name + "_low"], out[name + "_high"] = float(lo), float(hi)
     return out
+
+
+def fit_exponential(theta, lifetimes, died) -> dict:
+    """The lifetimes of fit_divergence under a mean lifetime that grows without diverging,
+    a exp(theta / b) (Weibull of one shape k, censored at the cap; maximum likelihood).
+    Returns {a (s), b, k, neg_log_likelihood}."""
+    from scipy import optimize
+
+    theta, t, died = (np.asarray(v) for v in (theta, lifetimes, died))
+    theta, t, died = theta.astype(float), t.astype(float), died.astype(bool)
+    best = None
+    for guess in ((-3.0, 0.0, 0.0), (-6.0, -1.0, 0.3), (0.0, 1.0, 0.0)):
+        r = optimize.minimize(_exponential_nll, guess, args=(theta, t, died),
+                              method="Nelder-Mead",
+                              options={"xatol": 1e-7, "fatol": 1e-9, "maxiter": 6000})
+        if best is None or r.fun < best.fun:
+            best = r
+    x = best.x
+    return {"a": math.exp(x[0]), "b": 0.001 * math.exp(x[1]), "k": math.exp(x[2]),
+            "neg_log_likelihood": float(best.fun)}
+
+
+def divergence_test(theta, lifetimes, died, caps, sims: int = 50, seed: int = 0) -> dict:
+    """Does the mean lifetime diverge? The observed delta_aic of fit_divergence (power law
+    against exponential growth) against its distribution in ``sims`` samples drawn from
+    the fitted exponential law (a parametric bootstrap: same theta, same caps ``caps``,
+    Weibull lifetimes censored at them) and fitted again. A power law with theta_c just
+    above the grid's top fits a steep rise there by chance now and then, so the criterion
+    alone overstates the evidence; the share of null samples at least as extreme is the
+    p-value. Returns {delta_aic, p_value, sims, null_delta_aic_95 (the null's 95th
+    percentile)}."""
+    from scipy.special import gamma
+
+    theta, t, died, caps = (np.asarray(v, dtype=float) for v in (theta, lifetimes, died, caps))
+    died = died.astype(bool)
+    observed = fit_divergence(theta, t, died, bootstrap=0)
+    null = observed["exponential"]
+    mean = null["a"] * np.exp(theta / null["b"])
+    rng = np.random.default_rng(seed)
+    deltas = []
+    for _ in range(sims):
+        life = mean / gamma(1 + 1 / null["k"]) * rng.weibull(null["k"], theta.size)
+        d = life < caps
+        if np.unique(theta[d]).size < 3:
+            continue
+        deltas.append(fit_divergence(theta, np.minimum(life, caps), d, bootstrap=0)["delta_aic"])
+    deltas = np.array(deltas)
+    p = (1 + np.sum(deltas >= observed["delta_aic"])) / (deltas.size + 1)
+    return {"delta_aic": observed["delta_aic"], "p_value": float(p), "sims": int(deltas.size),
+            "null_delta_aic_95": float(np.percentile(deltas, 95)) if deltas.size else math.nan}
 
 
 def _separated(theta, alive):

@@ -11,6 +11,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from scipy.special import gamma  # noqa: E402
 
 from saltation.analysis import survival  # noqa: E402
 from saltation.analysis.figures import _save  # noqa: E402
@@ -174,8 +175,17 @@ def lifetimes_vs_theta(rows, out, fits=None):
                 th = np.linspace(min(t["theta"] for t in s), fit["theta_c"] * 0.9995, 200)
                 ax.plot(th, survival.weibull_median(th, fit), color=c, lw=1,
                     ls="-" if start == "saltating" else ":",
-                    label=rf"fit, {name}: $\theta_c$ = {fit['theta_c']:.4f}, p = {fit['p']:.2f}")
+                    label=rf"fit, {law}, {name}: $\theta_c$ = {fit['theta_c']:.4f}, p = {fit['p']:.2f}")
                 ax.axvline(fit["theta_c"], color=c, lw=0.6, ls="--")
+                e = fit.get("exponential")
+                if e:  # the growth without divergence it is tested against, as a median
+                    th = np.linspace(min(t["theta"] for t in s), max(t["theta"] for t in s),
+                                     100)
+                    mean = e["a"] * np.exp(th / e["b"])
+                    ax.plot(th, mean / gamma(1 + 1 / e["k"]) * math.log(2) ** (1 / e["k"]),
+                            color=c, lw=1, ls="-.", alpha=0.7,
+                            label=rf"no divergence, {law}, {name}: a exp($\theta$/b), "
+                                  f"b = {e['b']:.5f}")
     ax.axhline(cap, color="0.5", lw=0.8, ls="--")
     ax.text(ax.get_xlim()[0], cap * 1.08, f"cap {cap:g} s (triangles: median beyond it; "
             "ticks: an upper limit open beyond the longest lifetime seen)", fontsize=6,
