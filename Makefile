@@ -16,7 +16,7 @@ help:
 	@echo "make seeds   seeds 2 and 3 across the onset of three variants (config/seeds/), then the variants table"
 	@echo "make claim7  claim 7: the reference and the scaled-grain studies and docs/claim7.md (about 25 min on 2 cores)"
 	@echo "make statistics  the onset statistics of config/statistics/ (CPU hours; resumable, records committed), then docs/statistics/"
-	@echo "make statistics-report  docs/onset_statistics.csv and docs/statistics/ from the records so far (a minute)"
+	@echo "make statistics-report  docs/onset_statistics.csv and docs/statistics/ from the records so far (one to two minutes)"
 	@echo "make statistics-status  how many records each statistics study has of its plan"
 	@echo "make report  the browsable Snakemake report of the last study: results/report.html"
 	@echo "make bench   the benchmarks of docs/benchmarks/ (about 2 h on 2 cores; the flux accuracy one is most of it)"
