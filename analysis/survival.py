@@ -345,7 +345,7 @@ def fit_divergence(theta, lifetimes, died, bootstrap: int = 200, seed: int = 0):
                                                      (1.0, 0.005, -1.0)) for d in (0.0, 0.7)]
     est = fit(theta, t, died, starts)
     floor = float(theta[died].max())
-    x_est = (math.log(est[0]), math.log(est[1] - float(theta[died].max())),
+    x_est = (math.log(est[0]), math.log(est[1] - floor),
              math.log(est[2]), math.log(est[3]))
     rng = np.random.default_rng(seed)
     groups = _theta_groups(theta)
