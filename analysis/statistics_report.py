@@ -169,7 +169,7 @@ def page(rows, num) -> str:
     for key, g in num["groups"].items():
         s, f = g["share_fit"], g["lifetime_fit"]
         fit = ("(" + f["error"] + ")", "-", "-", "-") if "error" in f else (
-            _interval(f, "theta_c", ".4f"), _interval(f, "p", ".2f"), _interval(f, "t0", ".3f"),
+            _interval(f, "theta_c", ".4g"), _interval(f, "p", ".3g"), _interval(f, "t0", ".3g"),
             _interval(f, "k", ".2f"))
         lines.append(f"| {key} | {g['runs']} | {g['thetas']} | {_interval(s, 'theta_50', '.4f')}"
                      f" | {_interval(s, 'width', '.4f')} | {fit[0]} | {fit[1]} | {fit[2]} | "
