@@ -161,9 +161,14 @@ def read_records(paths) -> list[dict]:
     files = []
     for p in map(Path, paths):
         files += sorted(p.rglob("*.json")) if p.is_dir() else [p]
-    rows, made_with = [], {}
+    rows, made_with, seen = [], {}, {}
     for f in files:
         r = json.loads(f.read_text())
+        run = (r["law"], r["start"], r.get("scene", "plain"), r["theta"], r["seed"])
+        if run in seen:
+            raise ValueError(f"{seen[run]} and {f} are records of the same run (law, start, "
+                             f"scene, theta, seed = {run}): give each study's records once")
+        seen[run] = f
         key = json.dumps({"parameters": r["parameters"],
                           "saltation": r["versions"]["saltation"]}, sort_keys=True)
         first = made_with.setdefault(r["law"], (key, f))

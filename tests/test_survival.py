@@ -86,6 +86,19 @@ def test_records_of_different_parameters_are_refused(tmp_path):
         survival.read_records([tmp_path])
 
 
+def test_a_run_recorded_twice_is_refused(tmp_path):
+    # the same study's records given twice (say a copy in another checkout): counting
+    # them twice would halve every interval
+    first = _record(tmp_path / "a")
+    _record(tmp_path / "b")
+    with pytest.raises(ValueError, match="same run"):
+        survival.read_records([tmp_path / "a", tmp_path / "b"])
+    # another seed, or the same seed in another scene, is another run
+    _record(tmp_path / "a", seed=2)
+    _record(tmp_path / "c", scene="lift")
+    assert len(survival.read_records([first.parent.parent.parent, tmp_path / "c"])) == 3
+
+
 def test_restricted_mean_is_the_mean_when_every_run_died():
     assert survival.restricted_mean([1.0, 2.0, 6.0], [True] * 3) == pytest.approx(3.0, rel=1e-12)
 
