@@ -172,11 +172,16 @@ def lifetimes_vs_theta(rows, out, fits=None):
                                 label=f"{law}, from rest: mean death time of the runs that died")
             fit = (fits or {}).get((law, start))
             if fit:
-                th = np.linspace(min(t["theta"] for t in s), fit["theta_c"] * 0.9995, 200)
+                # up to theta_c, or a little beyond the data where theta_c lies far off
+                # (an unconstrained fit must not stretch the axis)
+                top = max(r["theta"] for r in rows) + 0.002
+                th = np.linspace(min(t["theta"] for t in s), min(fit["theta_c"] * 0.9995, top),
+                                 200)
                 ax.plot(th, survival.weibull_median(th, fit), color=c, lw=1,
                     ls="-" if start == "saltating" else ":",
                     label=rf"fit, {law}, {name}: $\theta_c$ = {fit['theta_c']:.4f}, p = {fit['p']:.2f}")
-                ax.axvline(fit["theta_c"], color=c, lw=0.6, ls="--")
+                if fit["theta_c"] <= top:
+                    ax.axvline(fit["theta_c"], color=c, lw=0.6, ls="--")
                 e = fit.get("exponential")
                 if e:  # the growth without divergence it is tested against, as a median
                     th = np.linspace(min(t["theta"] for t in s), max(t["theta"] for t in s),
