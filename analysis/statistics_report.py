@@ -100,7 +100,8 @@ def numbers(rows, field_path=FIELD_THRESHOLDS) -> dict:
                     theta, [r["lifetime"] for r in sel], [not a for a in alive])
                 g["divergence_test"] = survival.divergence_test(
                     theta, [r["lifetime"] for r in sel], [not a for a in alive],
-                    [r["cap"] for r in sel], sims=DIVERGENCE_SIMS)
+                    [r["cap"] for r in sel], sims=DIVERGENCE_SIMS,
+                    observed=g["lifetime_fit"])
             except ValueError as e:
                 g["lifetime_fit"] = {"error": str(e)}
         else:

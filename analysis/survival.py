@@ -269,6 +269,19 @@ def divergence_model(theta, t0, theta_c, p):
     return np.where(theta < theta_c, t, np.inf)
 
 
+def exponential_model(theta, a, b):
+    """A mean lifetime that grows without diverging, a exp(theta / b) (s)."""
+    with np.errstate(over="ignore"):
+        return a * np.exp(np.asarray(theta, dtype=float) / b)
+
+
+def median_of_weibull(mean, k):
+    """The median of Weibull lifetimes of shape k with the given mean (s)."""
+    from scipy.special import gamma
+
+    return mean / gamma(1 + 1 / k) * math.log(2) ** (1 / k)
+
+
 def _weibull_nll(mean, t, died, k) -> float:
     """-log L of Weibull lifetimes t of shape k and the given means (s), right-censored at
     t where not died."""
@@ -302,17 +315,13 @@ def _exponential_nll(x, theta, t, died):
     if np.any(np.abs(x) > 30):
         return math.inf
     a, b, k = math.exp(x[0]), 0.001 * math.exp(x[1]), math.exp(x[2])
-    with np.errstate(over="ignore"):
-        mean = a * np.exp(theta / b)
-    return _weibull_nll(mean, t, died, k)
+    return _weibull_nll(exponential_model(theta, a, b), t, died, k)
 
 
 def weibull_median(theta, fit):
     """The median lifetime (s) of the fitted law (fit_divergence) at theta."""
-    from scipy.special import gamma
-
-    mean = divergence_model(theta, fit["t0"], fit["theta_c"], fit["p"])
-    return mean / gamma(1 + 1 / fit["k"]) * math.log(2) ** (1 / fit["k"])
+    return median_of_weibull(divergence_model(theta, fit["t0"], fit["theta_c"], fit["p"]),
+                             fit["k"])
 
 
 def fit_divergence(theta, lifetimes, died, bootstrap: int = 200, seed: int = 0):
@@ -397,22 +406,24 @@ def fit_exponential(theta, lifetimes, died) -> dict:
             "neg_log_likelihood": float(best.fun)}
 
 
-def divergence_test(theta, lifetimes, died, caps, sims: int = 50, seed: int = 0) -> dict:
+def divergence_test(theta, lifetimes, died, caps, sims: int = 50, seed: int = 0,
+                    observed=None) -> dict:
     """Does the mean lifetime diverge? The observed delta_aic of fit_divergence (power law
     against exponential growth) against its distribution in ``sims`` samples drawn from
     the fitted exponential law (a parametric bootstrap: same theta, same caps ``caps``,
     Weibull lifetimes censored at them) and fitted again. A power law with theta_c just
     above the grid's top fits a steep rise there by chance now and then, so the criterion
     alone overstates the evidence; the share of null samples at least as extreme is the
-    p-value. Returns {delta_aic, p_value, sims, null_delta_aic_95 (the null's 95th
-    percentile)}."""
+    p-value. ``observed``: fit_divergence of these lifetimes, if already made. Returns
+    {delta_aic, p_value, sims, null_delta_aic_95 (the null's 95th percentile)}."""
     from scipy.special import gamma
 
     theta, t, died, caps = (np.asarray(v, dtype=float) for v in (theta, lifetimes, died, caps))
     died = died.astype(bool)
-    observed = fit_divergence(theta, t, died, bootstrap=0)
+    if observed is None:
+        observed = fit_divergence(theta, t, died, bootstrap=0)
     null = observed["exponential"]
-    mean = null["a"] * np.exp(theta / null["b"])
+    mean = exponential_model(theta, null["a"], null["b"])
     rng = np.random.default_rng(seed)
     deltas = []
     for _ in range(sims):

@@ -11,7 +11,6 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from scipy.special import gamma  # noqa: E402
 
 from saltation.analysis import survival  # noqa: E402
 from saltation.analysis.figures import _save  # noqa: E402
@@ -186,8 +185,8 @@ def lifetimes_vs_theta(rows, out, fits=None):
                 if e:  # the growth without divergence it is tested against, as a median
                     th = np.linspace(min(t["theta"] for t in s), max(t["theta"] for t in s),
                                      100)
-                    mean = e["a"] * np.exp(th / e["b"])
-                    ax.plot(th, mean / gamma(1 + 1 / e["k"]) * math.log(2) ** (1 / e["k"]),
+                    ax.plot(th, survival.median_of_weibull(
+                                survival.exponential_model(th, e["a"], e["b"]), e["k"]),
                             color=c, lw=1, ls="-.", alpha=0.7,
                             label=rf"no divergence, {law}, {name}: a exp($\theta$/b), "
                                   f"b = {e['b']:.5f}")
