@@ -26,11 +26,13 @@ import random
 import re
 import time
 
+import gc
+
+from saltation import parameters, physics  # first: it keeps numpy's BLAS to one thread
+from saltation.simulation import check_run, open_system
+
 import numpy as np
 from common import DOCS, Timer, median, saltating_state, table, write_doc
-
-from saltation import physics
-from saltation.simulation import check_run, open_system
 
 OLD = {"pair_backend": "granular", "dt_fraction": 0.05, "neighbor_skin": 0.5,
        "restitution_correction": False}
@@ -72,8 +74,8 @@ def instance(state, theta, name, overrides, with_fix, scene):
     dt = physics.contact_coefficients(spec.p).dt
     lmp, fix = open_system(spec, flux_every=10**9)
     timer = None
-    if not with_fix:
-        lmp.command("unfix wind")
+    if not with_fix:  # the wind off: fix saltation/step's (plugin) or fix external "wind"
+        lmp.command("fix_modify step wind 0" if parameters.uses_plugin(spec.p) else "unfix wind")
     else:
         timer = fix.callback = TimedCallback(fix)
     lmp.command("run 200 pre yes post no")  # set-up and neighbour lists, not timed
@@ -135,6 +137,7 @@ def main():
         state = saltating_state(theta=theta, duration=dur)
         for name, (ov, with_fix, scene) in VARIANTS.items():
             runs[(theta, name)] = instance(state, theta, name, ov, with_fix, scene)
+    gc.freeze()  # as a run does (saltation/simulation.py)
     per_step = {k: [] for k in runs}
     order = list(runs)
     rng = random.Random(args.seed)

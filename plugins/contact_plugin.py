@@ -123,6 +123,20 @@ def overlap_record(lmp):
     return np.ctypeslib.as_array(ctypes.cast(ptr, ctypes.POINTER(ctypes.c_double)), shape=(4,))
 
 
+def set_wind_callback(lmp, fix_id: str, cfunc) -> None:
+    """Register the ctypes callback ``cfunc`` (fix external's pf/callback signature) on
+    the project's fix saltation/step ``fix_id`` in ``lmp`` (run.lmp turns its wind on)."""
+    setter = ctypes.CDLL(str(LIBRARY))["saltation_set_wind_callback"]
+    # the caller argument is a Python object (None, not NULL: ctypes refuses a NULL one)
+    setter.argtypes = [ctypes.c_void_p, ctypes.c_char_p, type(cfunc), ctypes.py_object]
+    setter.restype = ctypes.c_int
+    rc = setter(lmp.lmp, fix_id.encode(), cfunc, None)
+    if rc != 0:
+        raise PluginError(f"no fix saltation/step {fix_id!r} to take the wind callback "
+                          f"({'no such fix' if rc == 1 else 'another fix style'}): the run "
+                          "template and plugins/wind_fix.py disagree")
+
+
 if __name__ == "__main__":
     try:
         print(f"built {build(quiet=True)}")

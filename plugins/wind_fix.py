@@ -35,8 +35,8 @@ import numpy as np
 
 from saltation import fluid_forces, wind_profile
 from saltation.grain_surface import surface_of_grains
-from saltation.plugins import wind_kernels
-from saltation.plugins.contact_plugin import overlap_record
+from saltation.parameters import uses_plugin
+from saltation.plugins import contact_plugin, wind_kernels
 
 
 def _view(address, shape, ctype):
@@ -90,7 +90,7 @@ class Records:
 
 
 class WindFix:
-    """State and callback of the wind fix. Construct, then ``register(lmp, "wind")``."""
+    """State and callback of the wind fix. Construct, then ``register(lmp)``."""
 
     def __init__(self, p: dict, *, u_star: float, dt: float, lift: bool, lid_y: float,
                  record_flux_every: int, flux_scale: float, overlap_check: bool = True):
@@ -172,8 +172,10 @@ class WindFix:
             setattr(self, k, v)
 
     # -- LAMMPS side ---------------------------------------------------------------------
-    def register(self, lmp, fix_id: str = "wind") -> None:
-        """Register the callback on LAMMPS's fix external ``fix_id``.
+    def register(self, lmp) -> None:
+        """Register the callback on the fix that calls it: with the plugin its fix
+        saltation/step "step" (which adds the force in its kicks), with pair granular
+        LAMMPS's fix external "wind" (run.lmp makes the one or the other).
 
         The LAMMPS module's own wrapper builds three new ctypes array types and numpy
         arrays at every call (about 60 us, half the cost of a callback, measured in
@@ -207,17 +209,20 @@ class WindFix:
         # LAMMPS holds only the bare function pointer: the fix (and with it _cfunc) must
         # live as long as this LAMMPS instance, or a later callback jumps into freed memory
         lmp._saltation_wind_fix = self
-        # a fresh handle of the C function, so that its argument types can be ours
-        setter = lmp.lib["lammps_set_fix_external_callback"]
-        setter.argtypes = [addr, ctypes.c_char_p, func_type, ctypes.py_object]
-        setter.restype = None
-        from lammps.core import ExceptionCheck
+        if uses_plugin(self.p):
+            contact_plugin.set_wind_callback(lmp, "step", self._cfunc)
+        else:
+            # a fresh handle of the C function, so that its argument types can be ours
+            setter = lmp.lib["lammps_set_fix_external_callback"]
+            setter.argtypes = [addr, ctypes.c_char_p, func_type, ctypes.py_object]
+            setter.restype = None
+            from lammps.core import ExceptionCheck
 
-        with ExceptionCheck(lmp):  # a wrong fix id is an error here, not later
-            setter(lmp.lmp, fix_id.encode(), self._cfunc, None)
+            with ExceptionCheck(lmp):  # a wrong fix id is an error here, not later
+                setter(lmp.lmp, b"wind", self._cfunc, None)
         # the project's pair style records the deepest contact of every step itself: read
         # that record instead of searching all pairs here (pair granular has none)
-        self._overlap_record = overlap_record(lmp)
+        self._overlap_record = contact_plugin.overlap_record(lmp)
 
     def callback(self, caller, step, nlocal, tag, x, f):
         if self.error is not None:

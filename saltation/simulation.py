@@ -287,7 +287,7 @@ def open_system(spec: RunSpec, flux_every: int, dump_every: int = 0, dump_file=N
         fix = WindFix(p, u_star=spec.u_star, dt=dt, lift=spec.scene == "lift",
                       lid_y=p["box_height"] * p["diameter"], record_flux_every=flux_every,
                       flux_scale=physics.flux_scale(p))
-        fix.register(lmp, "wind")
+        fix.register(lmp)
     except Exception:
         lmp.close()
         raise

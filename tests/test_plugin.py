@@ -19,7 +19,8 @@ import pytest
 
 from saltation import checks, datafile, parameters, physics
 from saltation.lammps_driver import new_lammps, run_template
-from saltation.simulation import check_run, run
+from saltation.checks import write_grain_box
+from saltation.simulation import check_run, open_system, run
 from saltation.system import mobile_views, system_variables
 
 D = 2.0e-4
@@ -75,6 +76,32 @@ def test_forces_equal_pair_granular(bed_file, saltating_state, state, moving):
     if moving:  # the dashpots carry a good share of the force: damping is compared too
         fs, _ = pair_forces(path, "plugin", velocities=False)
         assert np.abs(fp - fs).max() > 0.1 * scale
+
+
+def test_a_set_up_that_re_sorts_the_atoms_gets_the_new_list_coefficients(saltating_state):
+    """The pair keeps per-pair coefficients in the order of the neighbour list. A run
+    set-up rebuilds the list and LAMMPS re-sorts the atoms in memory there; the forces
+    after a re-sort must be those before it (the same positions: equal to rounding,
+    1e-12 relative). Keyed on the build counter that set-ups reset, the coefficients of
+    the old order stayed and the forces were off by orders of magnitude."""
+    p = parameters.resolve({"restitution_correction": False})
+    lmp = new_lammps()
+    try:
+        run_template(lmp, "bed.lmp", system_variables(p, str(saltating_state)))
+        forces = []
+        for binsize in (0.0, 2 * D, 0.5 * D):  # LAMMPS's default, then two other orders
+            lmp.command(f"atom_modify sort 1000 {binsize}")
+            lmp.command("run 0")
+            a = mobile_views(lmp)
+            order = np.argsort(a["id"])
+            forces.append(lmp.numpy.extract_atom("f")[: len(a["id"])][order, :2].copy())
+            if binsize > 0:
+                assert not np.array_equal(a["id"], np.sort(a["id"]))  # atoms out of id order
+    finally:
+        lmp.close()
+    scale = np.abs(forces[0]).max()
+    for f in forces[1:]:
+        np.testing.assert_allclose(f, forces[0], rtol=0, atol=1e-12 * scale)
 
 
 @pytest.mark.parametrize("kind, d1, d2", [("pair", *s) for s in SIZE_PAIRS]
@@ -282,6 +309,45 @@ def test_fused_step_equals_the_fixes_it_replaces(saltating_state):
     np.testing.assert_allclose(vf, vl, rtol=0, atol=1e-7)
     k = int(np.flatnonzero(ids == 7)[0])
     assert vf[k, 1] < 0  # the kicked grain came back down from the lid
+
+
+def _flight_of_grains(tmp_path, sort_every):
+    """Eight grains of different sizes blown through a uniform wind (no contacts: they
+    fly at one height, apart, and overtake each other across the periodic x boundary),
+    with the neighbour list rebuilt at every step and LAMMPS re-sorting the atoms in
+    memory every ``sort_every`` steps (0: never). Positions and velocities by id."""
+    sizes = [0.7, 1.3, 0.8, 1.2, 0.9, 1.1, 1.0, 0.75]
+    grains = [(s * D, (2.5 * k + 1) * D, 40 * D, 0.0, 0.0) for k, s in enumerate(sizes)]
+    write_grain_box(tmp_path / "g.data", grains, width_D=20.0)
+    spec = check_run(tmp_path / "g.data", "plain", 1.0, 0, tmp_path / "g.h5", u_star=4.0,
+                     overrides={"n_grains": len(sizes), "box_width": 20.0, "n_released": 0,
+                                "wind_mode": "uniform", "gravity": 0.0},
+                     dump=False, release=False)
+    lmp, fix = open_system(spec, flux_every=10**9)
+    try:
+        lmp.command("neigh_modify every 1 delay 0 check no")
+        lmp.command(f"atom_modify sort {sort_every} {2 * D}")
+        lmp.command("run 6000")
+        a = mobile_views(lmp)
+        mob = np.flatnonzero(a["type"] == datafile.MOBILE)
+        order = mob[np.argsort(a["id"][mob])]
+        return a["x"][order, :2].copy(), a["v"][order, :2].copy()
+    finally:
+        lmp.close()
+
+
+def test_the_wind_force_follows_its_grain_when_atoms_are_sorted(tmp_path):
+    """fix saltation/step holds each grain's wind force between callbacks; when LAMMPS
+    re-sorts the atoms in memory the force must move with its grain (copy_arrays). The
+    grains never touch, so each one's motion does not depend on the order of atoms: with
+    sorting at every step and without, the same to rounding (1e-12 relative), where a
+    force left behind at the old index would push a grain of another size (measured:
+    velocities off by 0.8 % with the forces not moved)."""
+    x0, v0 = _flight_of_grains(tmp_path / "a", 0)
+    x1, v1 = _flight_of_grains(tmp_path / "b", 1)
+    assert np.ptp(v0[:, 0]) > 0.05 * np.abs(v0[:, 0]).max()  # sizes fly at different speeds
+    np.testing.assert_allclose(v1, v0, rtol=1e-12, atol=0)
+    np.testing.assert_allclose(x1, x0, rtol=1e-12, atol=1e-12 * D)
 
 
 def test_the_lid_reflects_and_loses_no_grain(saltating_state):

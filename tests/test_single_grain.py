@@ -83,12 +83,15 @@ def test_settling_to_terminal_velocity_in_still_air(tmp_path):
     assert -fr.vy[-1, 0] == pytest.approx(v_t, rel=0.03)  # within 3 % after 5 response times
 
 
-def test_acceleration_by_a_uniform_wind(tmp_path):
+@pytest.mark.parametrize("backend", ["plugin", "granular"])
+def test_acceleration_by_a_uniform_wind(tmp_path, backend):
+    # both ways the wind reaches the grain: held in fix saltation/step and added in its
+    # kicks (plugin), or added to the forces by LAMMPS's fix external (granular)
     u = 4.0
     duration = 0.1
     out, spec = single_grain_run(tmp_path, (D, 10 * D, 40 * D, 0.0, 0.0), duration,
-                                 {"wind_mode": "uniform", "gravity": 0.0, "dump_interval": 0.002},
-                                 u_star=u)
+                                 {"wind_mode": "uniform", "gravity": 0.0, "dump_interval": 0.002,
+                                  "pair_backend": backend}, u_star=u)
     fr = frames(out, spec)
     ref = solve_ivp(lambda t, s: [drag_acc(s[0] - u, 0.0)[0]], (0, duration), [0.0],
                     method="DOP853", rtol=1e-11, atol=1e-14, dense_output=True)

@@ -4,6 +4,9 @@
 #include "domain.h"
 #include "error.h"
 #include "force.h"
+#include "lammps.h"
+#include "memory.h"
+#include "modify.h"
 #include "update.h"
 #include "utils.h"
 
@@ -38,13 +41,87 @@ FixSaltationStep::FixSaltationStep(LAMMPS *lmp, int narg, char **arg) : Fix(lmp,
       error->all(FLERR, "fix saltation/step: unknown or incomplete keyword {}", arg[i]);
     }
   }
+  grow_arrays(atom->nmax);
+  atom->add_callback(Atom::GROW);
+}
+
+FixSaltationStep::~FixSaltationStep()
+{
+  atom->delete_callback(id, Atom::GROW);
+  memory->destroy(fwind);
+  memory->destroy(invmass);
 }
 
 int FixSaltationStep::setmask()
 {
-  int mask = INITIAL_INTEGRATE | FINAL_INTEGRATE;
-  if (wall) mask |= POST_FORCE;
-  return mask;
+  // post_force always: `fix_modify wind` may turn the wind on after the fix is made
+  return INITIAL_INTEGRATE | POST_NEIGHBOR | POST_FORCE | FINAL_INTEGRATE;
+}
+
+int FixSaltationStep::modify_param(int narg, char **arg)
+{
+  if (strcmp(arg[0], "wind") != 0) return 0;
+  if (narg < 2) error->all(FLERR, "fix_modify {} wind: expected N (steps between callbacks)", id);
+  wind_every = utils::inumeric(FLERR, arg[1], false, lmp);
+  if (wind_every < 0) error->all(FLERR, "fix_modify {} wind: N must be >= 0", id);
+  if (wind_every == 0)  // no wind: nothing held from before
+    for (int i = 0; i < atom->nmax; i++) fwind[i][0] = fwind[i][1] = fwind[i][2] = 0.0;
+  return 2;
+}
+
+void FixSaltationStep::grow_arrays(int nmax)
+{
+  const int old = fwind ? nmax_grown : 0;
+  memory->grow(fwind, nmax, 3, "saltation/step:fwind");
+  memory->grow(invmass, nmax, "saltation/step:invmass");
+  for (int i = old; i < nmax; i++) {
+    fwind[i][0] = fwind[i][1] = fwind[i][2] = 0.0;
+    invmass[i] = 0.0;
+  }
+  nmax_grown = nmax;
+}
+
+void FixSaltationStep::copy_arrays(int i, int j, int /*delflag*/)
+{
+  fwind[j][0] = fwind[i][0];
+  fwind[j][1] = fwind[i][1];
+  fwind[j][2] = fwind[i][2];
+  invmass[j] = invmass[i];
+}
+
+int FixSaltationStep::pack_exchange(int i, double *buf)
+{
+  buf[0] = fwind[i][0];
+  buf[1] = fwind[i][1];
+  buf[2] = fwind[i][2];
+  return 3;
+}
+
+int FixSaltationStep::unpack_exchange(int i, double *buf)
+{
+  fwind[i][0] = buf[0];
+  fwind[i][1] = buf[1];
+  fwind[i][2] = buf[2];
+  return 3;
+}
+
+double FixSaltationStep::memory_usage()
+{
+  return 4.0 * sizeof(double) * atom->nmax;
+}
+
+void FixSaltationStep::refresh_invmass()
+{
+  const double *rmass = atom->rmass;
+  const int *mask = atom->mask;
+  for (int i = 0; i < atom->nlocal; i++) {
+    invmass[i] = (mask[i] & groupbit) ? 1.0 / rmass[i] : 0.0;
+  }
+}
+
+void FixSaltationStep::post_neighbor()
+{
+  refresh_invmass();  // after a sort or an exchange
 }
 
 void FixSaltationStep::init()
@@ -79,33 +156,50 @@ void FixSaltationStep::reset_dt()
 
 void FixSaltationStep::setup(int vflag)
 {
-  if (wall) post_force(vflag);
+  refresh_invmass();
+  if (wind_every > 0 && wind_callback == nullptr)
+    error->all(FLERR, "fix saltation/step: the wind is on (fix_modify {} wind {}) but no "
+               "callback is set (saltation_set_wind_callback)", id, wind_every);
+  post_force(vflag);  // the wind callback at the set-up step, as fix external does
 }
+
+namespace {
+struct Vec3 {
+  double x, y, z;
+};
+// flat, non-aliasing views of LAMMPS's per-atom N x 3 arrays (each one contiguous block)
+inline Vec3 *flat(double **a) { return reinterpret_cast<Vec3 *>(a[0]); }
+}  // namespace
 
 void FixSaltationStep::initial_integrate(int /*vflag*/)
 {
-  double **x = atom->x, **v = atom->v, **f = atom->f;
-  const double *rmass = atom->rmass;
-  const int *mask = atom->mask;
+  Vec3 *__restrict x = flat(atom->x), *__restrict v = flat(atom->v);
+  const Vec3 *__restrict f = flat(atom->f), *__restrict fw = flat(fwind);
+  const double *__restrict im = invmass;
+  const int *__restrict mask = atom->mask;
   const int nlocal = atom->nlocal;
   const double dg = dtf * g / force->ftm2v;  // half-step velocity change from gravity
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
-    const double dtfm = dtf / rmass[i];
-    v[i][0] += dtfm * f[i][0];
-    v[i][1] += dtfm * f[i][1] - dg;
-    v[i][2] = 0.0;
-    x[i][0] += dtv * v[i][0];
-    x[i][1] += dtv * v[i][1];
-    if (x[i][1] > lid) {  // the specular lid
-      x[i][1] = 2.0 * lid - x[i][1];
-      v[i][1] = -v[i][1];
+    const double dtfm = dtf * im[i];
+    const double vx = v[i].x + dtfm * (f[i].x + fw[i].x);
+    double vy = v[i].y + dtfm * (f[i].y + fw[i].y) - dg;
+    double y = x[i].y + dtv * vy;
+    if (y > lid) {  // the specular lid
+      y = 2.0 * lid - y;
+      vy = -vy;
     }
+    v[i] = {vx, vy, 0.0};
+    x[i].x += dtv * vx;
+    x[i].y = y;
   }
 }
 
 void FixSaltationStep::post_force(int /*vflag*/)
 {
+  if (wind_every > 0 && update->ntimestep % wind_every == 0)
+    wind_callback(wind_caller, update->ntimestep, atom->nlocal, atom->tag, atom->x, fwind);
+  if (!wall) return;
   // the bottom wall at y = 0: an immobile grain at the contact point
   double **x = atom->x, **v = atom->v, **f = atom->f;
   const double *radius = atom->radius, *rmass = atom->rmass;
@@ -127,15 +221,26 @@ void FixSaltationStep::post_force(int /*vflag*/)
 
 void FixSaltationStep::final_integrate()
 {
-  double **v = atom->v, **f = atom->f;
-  const double *rmass = atom->rmass;
-  const int *mask = atom->mask;
+  Vec3 *__restrict v = flat(atom->v);
+  const Vec3 *__restrict f = flat(atom->f), *__restrict fw = flat(fwind);
+  const double *__restrict im = invmass;
+  const int *__restrict mask = atom->mask;
   const int nlocal = atom->nlocal;
   const double dg = dtf * g / force->ftm2v;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
-    const double dtfm = dtf / rmass[i];
-    v[i][0] += dtfm * f[i][0];
-    v[i][1] += dtfm * f[i][1] - dg;
+    const double dtfm = dtf * im[i];
+    v[i].x += dtfm * (f[i].x + fw[i].x);
+    v[i].y += dtfm * (f[i].y + fw[i].y) - dg;
   }
+}
+
+extern "C" int saltation_set_wind_callback(void *lmp, const char *fix_id,
+                                           FixSaltationStep::WindCallback cb, void *caller)
+{
+  Fix *fix = static_cast<LAMMPS *>(lmp)->modify->get_fix_by_id(fix_id);
+  if (fix == nullptr) return 1;
+  if (strcmp(fix->style, "saltation/step") != 0) return 2;
+  static_cast<FixSaltationStep *>(fix)->set_wind_callback(cb, caller);
+  return 0;
 }

@@ -1,9 +1,15 @@
-/* fix ID GROUP saltation/step gravity G [wall LAW K E [discrete yes|no]]
+/* fix ID GROUP saltation/step gravity G [wall LAW K E] [discrete yes|no]
+   fix_modify ID wind N
 
    One pass per half step over the mobile grains for everything a saltation run does to
-   them besides contacts and wind (five LAMMPS fixes before: nve, gravity, wall/reflect
-   at the lid, enforce2d, and the floor left out by freeze):
+   them besides contacts (six LAMMPS fixes before: nve, gravity, wall/reflect at the lid,
+   enforce2d, external for the wind, and the floor left out by freeze):
    * velocity Verlet in x and y, with gravity G (m/s^2) along -y folded into the kick;
+   * the wind: `fix_modify ID wind N` makes the fix call a callback every N steps (set
+     with saltation_set_wind_callback, below; the same arguments as fix external's
+     pf/callback) that writes the fluid force on every grain into the fix's per-atom
+     array; the force is held in between and added in the two kicks, not to f (so
+     nothing else sees it in f: dumps and computes of f show the contact forces);
    * the specular lid at the top of the box: a grain above it is mirrored back, its
      y velocity reversed (as fix wall/reflect);
    * 2D: z velocity kept at zero, z never integrated.
@@ -25,23 +31,57 @@ namespace LAMMPS_NS {
 
 class FixSaltationStep : public Fix {
  public:
+  // the wind callback: (caller, step, nlocal, tag, x, fwind), as fix external's
+  typedef void (*WindCallback)(void *, bigint, int, tagint *, double **, double **);
+
   FixSaltationStep(class LAMMPS *, int, char **);
+  ~FixSaltationStep() override;
   int setmask() override;
+  int modify_param(int, char **) override;
   void init() override;
   void setup(int) override;
   void initial_integrate(int) override;
+  void post_neighbor() override;
   void post_force(int) override;
   void final_integrate() override;
   void reset_dt() override;
+
+  // per-atom arrays (the wind force follows its grain when LAMMPS sorts or moves atoms)
+  double memory_usage() override;
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+
+  void set_wind_callback(WindCallback cb, void *caller)
+  {
+    wind_callback = cb;
+    wind_caller = caller;
+  }
 
  private:
   double g = 0.0, dtv = 0.0, dtf = 0.0, lid = 0.0;
   int wall = 0, wall_law = 0, wall_discrete = 1;
   double wall_k = 0.0, wall_e = 0.0;
   Saltation::DampingTable wall_table;
+
+  int wind_every = 0;  // 0: no wind
+  WindCallback wind_callback = nullptr;
+  void *wind_caller = nullptr;
+  double **fwind = nullptr;  // N, per atom (z unused; three columns as fix external's)
+  double *invmass = nullptr;  // 1 / m per atom of the group (0 outside), refreshed
+                              // whenever atoms may have moved
+  int nmax_grown = 0;
+  void refresh_invmass();
 };
 
 }  // namespace LAMMPS_NS
+
+// for the Python side (ctypes): register the wind callback of fix FIX_ID; 0 on success,
+// 1 if there is no such fix, 2 if it is not a saltation/step fix
+extern "C" int saltation_set_wind_callback(void *lmp, const char *fix_id,
+                                           LAMMPS_NS::FixSaltationStep::WindCallback cb,
+                                           void *caller);
 
 #endif
 #endif

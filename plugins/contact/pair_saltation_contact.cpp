@@ -197,13 +197,13 @@ void PairSaltationContact::build_coefficients()
       }
     }
   }
-  coef_ncalls = neighbor->ncalls;
+  coef_built = true;
 }
 
 void PairSaltationContact::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
-  if (neighbor->ncalls != coef_ncalls) build_coefficients();
+  if (neighbor->ago == 0 || !coef_built) build_coefficients();  // a list built this step
 
   // flat, non-aliasing views of the per-atom arrays (LAMMPS stores x, v, f contiguously)
   const Vec3 *__restrict x = reinterpret_cast<const Vec3 *>(atom->x[0]);

@@ -58,7 +58,10 @@ class PairSaltationContact : public Pair {
 
   // Coefficients of every pair of the neighbour list, in its order, rebuilt whenever the
   // list is (sizes, masses and types do not change between builds): the force along the
-  // normal is ks delta - kd v_n on i and ks_j delta - kd_j v_n (opposite) on j.
+  // normal is ks delta - kd v_n on i and ks_j delta - kd_j v_n (opposite) on j. A new list
+  // is told by neighbor->ago == 0 (steps since the last build), not by neighbor->ncalls,
+  // which every run set-up resets to 0: keyed on ncalls, a set-up that re-sorted the
+  // atoms after a stretch without a build kept the old list's coefficients.
   struct PairCoef {
     double radsum, cutsq, ks, kd, ks_j, kd_j;
   };
@@ -67,7 +70,7 @@ class PairSaltationContact : public Pair {
   // the deepest contact since the pair style was made: overlap over the pair's mean
   // diameter, the two grains' ids and the step (read by the wind fix, extract "overlap")
   double overlap_record[4] = {0.0, -1.0, -1.0, -1.0};
-  bigint coef_ncalls = -1;
+  bool coef_built = false;
   void build_coefficients();
   Saltation::DampingTable &table(int i, int j) { return tables[i * ntable + j]; }
 };
