@@ -1,8 +1,9 @@
 """Throughput and coupling overhead at the onset and in strong saltation (issue 10, item 6).
 
-Two saltating states of seed 1: theta = 0.01 after 1 s from rest (a resting bed full of
-contacts with a few grains in flight, where the onset study spends its time) and
-theta = 0.1 after 0.4 s (strong saltation). On each, several LAMMPS instances in one
+Three states of seed 1, each the end of a run from rest: theta = 0.01 (transport dies
+within 0.2 s: a resting bed full of contacts under the wind), theta = 0.015 after 1 s
+(transport alive near the onset, where the statistics study spends most of its time)
+and theta = 0.1 after 0.4 s (strong saltation). On each, several LAMMPS instances in one
 process continue the same state at its theta. In each round every instance runs one
 block of steps, in a new random order, so machine noise hits every variant alike.
 
@@ -47,7 +48,7 @@ VARIANTS = {
     "plugin, letter law, wind fix": ({"contact_model": "letter"}, True, "plain"),
     "pair granular, new defaults, wind fix": ({"pair_backend": "granular"}, True, "plain"),
 }
-STATES = {0.01: 1.0, 0.1: 0.4}  # theta: seconds of saltation from rest before the state
+STATES = {0.01: 1.0, 0.015: 1.0, 0.1: 0.4}  # theta: seconds from rest before the state
 REFERENCE = "pair granular, old defaults, wind fix"
 
 
@@ -84,6 +85,17 @@ def instance(state, theta, name, overrides, with_fix, scene):
     return {"lmp": lmp, "timer": timer, "dt": dt, "log": spec.out.with_suffix(".lammps.log")}
 
 
+def describe(state):
+    """What the run that made ``state`` ended in (its result file beside it)."""
+    import h5py
+
+    with h5py.File(state.with_suffix(".h5")) as h5:
+        a = h5.attrs
+        if a["settled"]:
+            return f"transport died at {a['settle_time']:.2f} s: a bed at rest"
+        return f"transport alive after {a['duration_simulated']:.1f} s"
+
+
 def median_ci(xs, z=1.96):
     """Median and its 95 % confidence interval from order statistics (n >= 6)."""
     xs = sorted(xs)
@@ -115,7 +127,7 @@ def plot(rows, out):
     y = np.arange(len(rows))[::-1]
     for k, (label, theta, ci) in enumerate(rows):
         ax.errorbar(ci[0], y[k], xerr=[[ci[0] - ci[1]], [ci[2] - ci[0]]], fmt="o", ms=4,
-                    capsize=3, color="C0" if theta == 0.01 else "C1")
+                    capsize=3, color=f"C{list(STATES).index(theta)}")
     ax.set_yticks(y, [f"theta {t}: {n}" for n, t, _ in rows], fontsize=7)
     ax.axvline(1.0, color="0.5", lw=0.8)
     ax.set_xscale("log")
@@ -132,9 +144,10 @@ def main():
     ap.add_argument("--steps", type=int, default=2000)
     ap.add_argument("--seed", type=int, default=1, help="seed of the order of the instances")
     args = ap.parse_args()
-    runs = {}
+    runs, described = {}, {}
     for theta, dur in STATES.items():
         state = saltating_state(theta=theta, duration=dur)
+        described[theta] = describe(state)
         for name, (ov, with_fix, scene) in VARIANTS.items():
             runs[(theta, name)] = instance(state, theta, name, ov, with_fix, scene)
     gc.freeze()  # as a run does (saltation/simulation.py)
@@ -170,7 +183,8 @@ def main():
             rows.append([name, f"{inst['dt'] * 1e6:.2f}", f"{median(ts) * 1e6:.1f}",
                          f"{median(speed):.4f}", f"{ratio[0]:.2f} ({ratio[1]:.2f} - {ratio[2]:.2f})",
                          over])
-        body += (f"## theta = {theta} (state: {STATES[theta]} s from rest)\n\n" + table(
+        body += (f"## theta = {theta} (state: {STATES[theta]} s from rest, {described[theta]})"
+                 "\n\n" + table(
             ["variant", "dt (us)", "us/step (median)", "physical s per wall s (median)",
              "throughput / pair granular at the old defaults (95 % CI)",
              "wind fix: time per step / without it (95 % CI); share in the callback"], rows)
