@@ -1,9 +1,11 @@
-"""The wind fix: a LAMMPS ``fix external pf/callback`` that applies drag and lift
-from a wind profile recomputed every N steps from the binned grain stress.
+"""The wind fix: the LAMMPS callback that applies drag and lift from a wind profile
+recomputed every N steps from the binned grain stress. The plugin's ``fix
+saltation/step`` calls it (and applies the force in its kicks); on pair granular,
+LAMMPS's ``fix external pf/callback`` does.
 
 Per callback (every ``callback_interval`` steps) the compiled kernel of
-``wind.py`` writes the fluid force of every mobile grain into the fix's force
-buffer (LAMMPS re-applies it each step until the next callback) and adds the
+``wind_kernels.py`` writes the fluid force of every mobile grain into the fix's force
+buffer (re-applied at each step until the next callback) and adds the
 x-forces, weighted by the steps they act, into slabs by height. Every
 ``wind_update_interval`` steps the grain stress of that interval updates the
 profile:

@@ -1,0 +1,43 @@
+"""Time one run of the defaults on a benchmark state; prints 'us_per_step phys_s_per_wall_s'.
+
+Run by benchmarks/compare_builds.py with the Python of each build (so it imports that
+build's package and plugin): it must work with older builds, so it uses only
+check_run and open_system, which every build since the plugin has.
+
+    python benchmarks/time_state.py STATE_DATA_FILE THETA STEPS WORKDIR
+"""
+import gc
+import shutil
+import sys
+import time
+from pathlib import Path
+
+from saltation import physics  # first: it keeps numpy's BLAS to one thread
+from saltation.simulation import check_run, open_system
+
+
+def main():
+    src, theta, steps, work = Path(sys.argv[1]), float(sys.argv[2]), int(sys.argv[3]), Path(sys.argv[4])
+    work.mkdir(parents=True, exist_ok=True)
+    for suffix in ("", ".restart", ".wind.json"):  # a private copy: the builds never share files
+        shutil.copy(str(src) + suffix, work / (src.name + suffix))
+    spec = check_run(work / src.name, "plain", 1.0, 1, work / f"time_{theta}.h5", theta=theta,
+                     dump=False, release=False)
+    dt = physics.contact_coefficients(spec.p).dt
+    lmp, _fix = open_system(spec, flux_every=10**9)
+    try:
+        lmp.command("run 200 pre yes post no")  # set-up, not timed
+        gc.freeze()  # as a run does
+        per_step = []
+        for _ in range(5):
+            t0 = time.perf_counter()
+            lmp.command(f"run {steps} pre no post no")
+            per_step.append((time.perf_counter() - t0) / steps)
+    finally:
+        lmp.close()
+    t = sorted(per_step)[2]
+    print(f"{t * 1e6:.3f} {dt / t:.5f}")
+
+
+if __name__ == "__main__":
+    main()
