@@ -9,15 +9,20 @@ shortest pair). A setting's deviation is the mean over seeds of its relative dif
 to the reference of the same seed, with the standard error of that mean (from the
 seeds' block errors, not from the scatter between seeds, which is chaos, not bias).
 Every run names all its numerical settings, so a later change of a default does not mix
-results; runs are cached in results/benchmarks_work/flux/ (a killed benchmark resumes)
-and run `--jobs` at a time.
+results. A finished run leaves a small record (q_sat, its error, cost, settings,
+versions) in studies/flux_accuracy/records/, committed: the benchmark never reruns a
+run that has one, on any machine, so a long plan (1 % at theta = 0.02 takes about 8
+core-hours) grows across sessions; runs go `--jobs` at a time, and `--max-runs N` stops
+after N new runs, writing the tables from what exists. The tables use, per theta, the
+seeds every setting of that theta has (and say how many).
 
     python benchmarks/flux_accuracy.py [--thetas 0.1 0.02] [--seeds 1 2 3 4]
-                                       [--duration 4.5] [--jobs 2]
+                                       [--duration 4.5] [--cut 0.5] [--jobs 2] [--max-runs N]
 """
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import math
 from concurrent.futures import ThreadPoolExecutor
@@ -25,9 +30,13 @@ from concurrent.futures import ThreadPoolExecutor
 import h5py
 import numpy as np
 
-from common import DOCS, WORK, saltating_state, sh, table, write_doc
+from common import DOCS, ROOT, WORK, saltating_state, sh, table, write_doc
 
+from saltation.atomic import atomic_path
+from saltation.provenance import versions
 from saltation.statistics import saturated_flux
+
+RECORDS = ROOT / "studies" / "flux_accuracy" / "records"
 
 BASE = {"contact_time": 3e-5, "dt_fraction": 0.15, "callback_interval": 20,
         "wind_update_interval": 500, "slab_height": 0.5, "restitution_correction": True,
@@ -57,7 +66,17 @@ def key_of(overrides):
     return "_".join(f"{k}{v}" for k, v in sorted(overrides.items()))
 
 
-def run_setting(overrides, theta, seed, duration):
+def record_path(overrides, theta, seed, duration, cut):
+    """The committed record of one run: by theta, a hash of the settings, seed, length."""
+    h = hashlib.sha1(json.dumps(overrides, sort_keys=True).encode()).hexdigest()[:10]
+    return RECORDS / f"theta{theta}" / h / f"seed{seed}_{duration}s_cut{cut}s.json"
+
+
+def run_setting(label, overrides, theta, seed, duration, cut):
+    """The record of one run, running it first if it has none."""
+    rec = record_path(overrides, theta, seed, duration, cut)
+    if rec.exists():
+        return json.loads(rec.read_text())
     out = WORK / "flux" / f"theta{theta}_{key_of(overrides)}_seed{seed}_{duration}s.h5"
     if not out.exists():
         state = saltating_state(seed=seed)
@@ -65,7 +84,14 @@ def run_setting(overrides, theta, seed, duration):
         sh(["run", "--bed", state, "--continue", "--theta", theta, "--duration", duration,
             "--seed", seed, "--out", out, "--no-dump", "--quiet",
             "--set", "stop_when_settled=false", *sets])
-    return out
+    r = measure(out, cut)
+    r.update(setting=label, overrides=overrides, theta=theta, seed=seed, duration=duration,
+             cut=cut, versions=versions())
+    rec.parent.mkdir(parents=True, exist_ok=True)
+    with atomic_path(rec) as tmp:
+        tmp.write_text(json.dumps(r, indent=1) + "\n")
+    print(f"recorded {rec.relative_to(ROOT)}", flush=True)
+    return r
 
 
 def measure(path, cut):
@@ -74,8 +100,9 @@ def measure(path, cut):
         a = dict(h5.attrs)
     keep = 1.0 - cut / float(t[-1])
     qs, err, _ = saturated_flux(t, q, steady_fraction=keep)
-    return {"q": qs, "err": err, "wall_per_s": a["wall_time"] / a["duration_simulated"],
-            "overlap": a["health.max_overlap"]}
+    return {"q": float(qs), "err": float(err),
+            "wall_per_s": float(a["wall_time"] / a["duration_simulated"]),
+            "overlap": float(a["health.max_overlap"])}
 
 
 def main():
@@ -85,22 +112,38 @@ def main():
     ap.add_argument("--duration", type=float, default=4.5)
     ap.add_argument("--cut", type=float, default=0.5, help="transient cut (s)")
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--doc", default="flux_accuracy",
+                    help="name of the page in docs/benchmarks/ (and of its figure)")
+    ap.add_argument("--max-runs", type=int, default=None,
+                    help="stop after this many new runs (the tables use what exists)")
     args = ap.parse_args()
-    for s in args.seeds:  # the states first (one run each, shared by every setting)
+    # seed by seed, so that a partial plan has whole seeds: every setting of a theta
+    jobs = [(label, theta, seed) for theta in args.thetas for seed in args.seeds
+            for label in AT.get(theta, SETTINGS)]
+    have = {j for j in jobs if record_path(SETTINGS[j[0]], j[1], j[2], args.duration,
+                                           args.cut).exists()}
+    todo = [j for j in jobs if j not in have][:args.max_runs]
+    print(f"{len(have)} of {len(jobs)} runs recorded; running {len(todo)}", flush=True)
+    for s in sorted({j[2] for j in todo}):  # the states first (one run each, shared)
         saltating_state(seed=s)
-    jobs = [(label, theta, seed) for theta in args.thetas for label in AT.get(theta, SETTINGS)
-            for seed in args.seeds]
     with ThreadPoolExecutor(args.jobs) as pool:
-        paths = dict(zip(jobs, pool.map(
-            lambda j: run_setting(SETTINGS[j[0]], j[1], j[2], args.duration), jobs)))
-    res = {j: measure(p, args.cut) for j, p in paths.items()}
+        list(pool.map(lambda j: run_setting(j[0], SETTINGS[j[0]], j[1], j[2], args.duration,
+                                            args.cut), todo))
+    res = {j: run_setting(j[0], SETTINGS[j[0]], j[1], j[2], args.duration, args.cut)
+           for j in jobs if record_path(SETTINGS[j[0]], j[1], j[2], args.duration,
+                                        args.cut).exists()}
     body, points = "", []
     for theta in args.thetas:
         ref = "reference (t_c 2e-5 s, dt_fraction 0.05)"
+        labels = AT.get(theta, SETTINGS)
+        seeds = [s for s in args.seeds if all((lb, theta, s) in res for lb in labels)]
+        if not seeds:
+            body += f"## theta = {theta}\n\nNo seed has all its runs yet.\n\n"
+            continue
         rows = []
-        for label in AT.get(theta, SETTINGS):
-            rs = [res[(label, theta, s)] for s in args.seeds]
-            refs = [res[(ref, theta, s)] for s in args.seeds]
+        for label in labels:
+            rs = [res[(label, theta, s)] for s in seeds]
+            refs = [res[(ref, theta, s)] for s in seeds]
             dev = np.array([(r["q"] - f["q"]) / f["q"] for r, f in zip(rs, refs)])
             dev_err = math.sqrt(sum((r["err"] ** 2 + f["err"] ** 2) / f["q"] ** 2
                                     for r, f in zip(rs, refs))) / len(rs)
@@ -114,8 +157,8 @@ def main():
                          f"{100 * dev.mean():+.2f} +- {100 * dev_err:.2f}",
                          f"{wall:.1f}", f"{max(r['overlap'] for r in rs):.3f}"])
             points.append((theta, label, wall, dev.mean(), dev_err))
-        body += (f"## theta = {theta}\n\n" + table(
-            ["setting", f"q_sat (mean of {len(args.seeds)} seeds)",
+        body += (f"## theta = {theta} ({len(seeds)} of {len(args.seeds)} seeds)\n\n" + table(
+            ["setting", f"q_sat (mean of {len(seeds)} seeds)",
              "deviation from the reference (%, mean over seeds +- standard error)",
              "wall s per physical s (median, runs 2 at a time)", "max overlap (d)"], rows)
             + "\n\n")
@@ -123,14 +166,15 @@ def main():
              f"(0.4 s from rest) for {args.duration} s at the given theta; q_sat after the first "
              f"{args.cut} s, errors are block-average standard errors. Wall times come from runs "
              f"taken {args.jobs} at a time on the 2 cores: read them to +-20 %; overhead.md has "
-             "side-by-side per-step costs.\n\n![flux error against wall time](flux_accuracy.png)\n")
-    _plot(points, DOCS / "flux_accuracy.png")
-    (WORK / "flux" / "table.json").write_text(json.dumps(
-        {"|".join(map(str, k)): v for k, v in res.items()}, indent=1))
-    write_doc("flux_accuracy", "Saturated flux against wall time",
+             "side-by-side per-step costs.\n\n"
+             f"![flux error against wall time]({args.doc}.png)\n")
+    if points:
+        _plot(points, DOCS / f"{args.doc}.png")
+    write_doc(args.doc, "Saturated flux against wall time",
               "python benchmarks/flux_accuracy.py --thetas " + " ".join(map(str, args.thetas))
               + " --seeds " + " ".join(map(str, args.seeds))
-              + f" --duration {args.duration} --cut {args.cut} --jobs {args.jobs}", body)
+              + f" --duration {args.duration} --cut {args.cut} --jobs {args.jobs}"
+              + (f" --doc {args.doc}" if args.doc != "flux_accuracy" else ""), body)
 
 
 def _plot(points, path):
@@ -155,7 +199,7 @@ def _plot(points, path):
         ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
         ax.set_xticks([10, 20, 50, 100, 200])
         ax.set_xlabel("wall time per physical second (s, one core, 2 runs at a time)")
-        ax.set_ylabel("q_sat deviation from the reference (%, mean of 4 seeds)")
+        ax.set_ylabel("q_sat deviation from the reference (%, mean over seeds)")
         ax.set_title(f"theta = {theta}: saturated flux error against cost")
     fig.tight_layout()
     fig.savefig(path, dpi=120)
