@@ -41,6 +41,7 @@ FixSaltationStep::FixSaltationStep(LAMMPS *lmp, int narg, char **arg) : Fix(lmp,
       error->all(FLERR, "fix saltation/step: unknown or incomplete keyword {}", arg[i]);
     }
   }
+  maxexchange = 3;  // the wind force travels with an atom that changes processor
   grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
 }
