@@ -4,7 +4,7 @@ VENV    := .venv
 BIN     := $(VENV)/bin
 CORES   ?= 2
 
-.PHONY: setup test test-fast test-slurm study onset variants seeds variants-table claim7 statistics statistics-report statistics-status report bench clean help
+.PHONY: setup test test-fast test-slurm study onset variants seeds variants-table claim7 statistics statistics-report statistics-status report bench bench-flux-0.02 clean help
 
 help:
 	@echo "make study   set up, run the default sweep (about 4 min on 2 cores), draw the figures"
@@ -20,6 +20,7 @@ help:
 	@echo "make statistics-status  how many records each statistics study has of its plan"
 	@echo "make report  the browsable Snakemake report of the last study: results/report.html"
 	@echo "make bench   the benchmarks of docs/benchmarks/ (about 2 h on 2 cores; the flux accuracy one is most of it)"
+	@echo "make bench-flux-0.02  the 1 % flux comparison at theta = 0.02 (about 8 core-hours; resumes from its committed records)"
 	@echo "make setup   only create .venv and install the project"
 
 $(BIN)/saltation: pyproject.toml
@@ -106,6 +107,12 @@ claim7: setup
 report: setup
 	$(BIN)/snakemake --report results/report.html
 	@echo "Report: results/report.html"
+
+# 24 seeds x 10 s of the reference and dt_fraction 0.1, 0.15, 0.2: a difference of 1 %
+# resolved at theta = 0.02; finished runs are committed records, so it continues anywhere
+bench-flux-0.02: setup
+	cd benchmarks && ../$(BIN)/python flux_accuracy.py --thetas 0.02 --seeds $$(seq -s ' ' 1 24) \
+		--duration 10 --cut 1.0 --jobs 2 --doc flux_accuracy_theta0.02
 
 bench: setup
 	cd benchmarks && ../$(BIN)/python overhead.py && ../$(BIN)/python accuracy.py && \
