@@ -275,21 +275,24 @@ def exponential_model(theta, a, b):
         return a * np.exp(np.asarray(theta, dtype=float) / b)
 
 
-def median_of_weibull(mean, k):
-    """The median of Weibull lifetimes of shape k with the given mean (s)."""
+def weibull_scale(mean, k):
+    """The scale (s) of Weibull lifetimes of shape k with the given mean (s)."""
     from scipy.special import gamma
 
-    return mean / gamma(1 + 1 / k) * math.log(2) ** (1 / k)
+    return mean / gamma(1 + 1 / k)
+
+
+def median_of_weibull(mean, k):
+    """The median of Weibull lifetimes of shape k with the given mean (s)."""
+    return weibull_scale(mean, k) * math.log(2) ** (1 / k)
 
 
 def _weibull_nll(mean, t, died, k) -> float:
     """-log L of Weibull lifetimes t of shape k and the given means (s), right-censored at
     t where not died."""
-    from scipy.special import gamma
-
     if np.any(died & ~np.isfinite(mean)):
         return math.inf  # a death where the law says no run dies
-    scale = mean / gamma(1 + 1 / k)
+    scale = weibull_scale(mean, k)
     with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
         z = np.where(np.isfinite(scale), t / scale, 0.0)
         log_s = -(z**k)
@@ -416,18 +419,16 @@ def divergence_test(theta, lifetimes, died, caps, sims: int = 50, seed: int = 0,
     alone overstates the evidence; the share of null samples at least as extreme is the
     p-value. ``observed``: fit_divergence of these lifetimes, if already made. Returns
     {delta_aic, p_value, sims, null_delta_aic_95 (the null's 95th percentile)}."""
-    from scipy.special import gamma
-
     theta, t, died, caps = (np.asarray(v, dtype=float) for v in (theta, lifetimes, died, caps))
     died = died.astype(bool)
     if observed is None:
         observed = fit_divergence(theta, t, died, bootstrap=0)
     null = observed["exponential"]
-    mean = exponential_model(theta, null["a"], null["b"])
+    scale = weibull_scale(exponential_model(theta, null["a"], null["b"]), null["k"])
     rng = np.random.default_rng(seed)
     deltas = []
     for _ in range(sims):
-        life = mean / gamma(1 + 1 / null["k"]) * rng.weibull(null["k"], theta.size)
+        life = scale * rng.weibull(null["k"], theta.size)
         d = life < caps
         if np.unique(theta[d]).size < 3:
             continue

@@ -65,11 +65,11 @@ def main():
         after = [u for u, _ in res[("current", theta)]]
         sb = statistics.median(s for _, s in res[(rev, theta)])
         sa = statistics.median(s for _, s in res[("current", theta)])
-        ratio = statistics.median(b / a for b, a in zip(before, after))
+        ratios = [b / a for b, a in zip(before, after)]
         rows.append([f"{theta} ({describe(state)})", f"{statistics.median(before):.1f}",
                      f"{statistics.median(after):.1f}", f"{sb:.4f}", f"{sa:.4f}",
-                     f"{ratio:.3f} ({min(b / a for b, a in zip(before, after)):.3f} - "
-                     f"{max(b / a for b, a in zip(before, after)):.3f})"])
+                     f"{statistics.median(ratios):.3f} ({min(ratios):.3f} - "
+                     f"{max(ratios):.3f})"])
     body = table(["theta (state)", f"us/step at {rev}", "us/step now",
                   f"physical s per wall s at {rev}", "now",
                   "speed-up: time per step before / now, median of the rounds (range)"], rows)

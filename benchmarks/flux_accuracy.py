@@ -120,18 +120,21 @@ def main():
     # seed by seed, so that a partial plan has whole seeds: every setting of a theta
     jobs = [(label, theta, seed) for theta in args.thetas for seed in args.seeds
             for label in AT.get(theta, SETTINGS)]
-    have = {j for j in jobs if record_path(SETTINGS[j[0]], j[1], j[2], args.duration,
-                                           args.cut).exists()}
-    todo = [j for j in jobs if j not in have][:args.max_runs]
-    print(f"{len(have)} of {len(jobs)} runs recorded; running {len(todo)}", flush=True)
+
+    def record_of(job):
+        label, theta, seed = job
+        return record_path(SETTINGS[label], theta, seed, args.duration, args.cut)
+
+    todo = [j for j in jobs if not record_of(j).exists()]
+    print(f"{len(jobs) - len(todo)} of {len(jobs)} runs recorded; running "
+          f"{len(todo[:args.max_runs])}", flush=True)
+    todo = todo[:args.max_runs]
     for s in sorted({j[2] for j in todo}):  # the states first (one run each, shared)
         saltating_state(seed=s)
     with ThreadPoolExecutor(args.jobs) as pool:
         list(pool.map(lambda j: run_setting(j[0], SETTINGS[j[0]], j[1], j[2], args.duration,
                                             args.cut), todo))
-    res = {j: run_setting(j[0], SETTINGS[j[0]], j[1], j[2], args.duration, args.cut)
-           for j in jobs if record_path(SETTINGS[j[0]], j[1], j[2], args.duration,
-                                        args.cut).exists()}
+    res = {j: json.loads(record_of(j).read_text()) for j in jobs if record_of(j).exists()}
     body, points = "", []
     for theta in args.thetas:
         ref = "reference (t_c 2e-5 s, dt_fraction 0.05)"

@@ -22,12 +22,11 @@ block of steps, in a new random order, so machine noise hits every variant alike
 from __future__ import annotations
 
 import argparse
+import gc
 import math
 import random
 import re
 import time
-
-import gc
 
 from saltation import parameters, physics  # first: it keeps numpy's BLAS to one thread
 from saltation.simulation import check_run, open_system
