@@ -130,8 +130,8 @@ def plot(rows, out):
     ax.set_yticks(y, [f"theta {t}: {n}" for n, t, _ in rows], fontsize=7)
     ax.axvline(1.0, color="0.5", lw=0.8)
     ax.set_xscale("log")
-    ax.set_xlabel("physical s per wall s / pair granular at the old defaults with the wind fix"
-                  " (median over rounds, 95 % CI)")
+    ax.set_xlabel("throughput over pair granular, old defaults, wind fix\n"
+                  "(physical s per wall s; median over rounds, 95 % CI)")
     fig.tight_layout()
     fig.savefig(out, dpi=130)
     plt.close(fig)
