@@ -109,18 +109,33 @@ def load(lmp) -> None:
                           f"`make setup` rebuilds it, {FALLBACK}")
 
 
-def overlap_record(lmp):
-    """A live numpy view of the deepest contact pair saltation/contact has seen in ``lmp``:
-    [overlap / pair mean diameter, grain id, grain id, step]; None for another pair style."""
+def _pair_doubles(lmp, name: bytes, n: int):
+    """A live numpy view of ``n`` doubles that pair saltation/contact's extract hands out
+    under ``name``; None for another pair style."""
     getter = lmp.lib["lammps_extract_pair"]  # a fresh handle: its types are ours to set
     getter.argtypes = [ctypes.c_void_p, ctypes.c_char_p]
     getter.restype = ctypes.c_void_p
-    ptr = getter(lmp.lmp, b"overlap")
+    ptr = getter(lmp.lmp, name)
     if not ptr:
         return None
     import numpy as np
 
-    return np.ctypeslib.as_array(ctypes.cast(ptr, ctypes.POINTER(ctypes.c_double)), shape=(4,))
+    return np.ctypeslib.as_array(ctypes.cast(ptr, ctypes.POINTER(ctypes.c_double)), shape=(n,))
+
+
+def overlap_record(lmp):
+    """A live numpy view of the deepest contact pair saltation/contact has seen in ``lmp``:
+    [overlap / pair mean diameter, grain id, grain id, step]; None for another pair style."""
+    return _pair_doubles(lmp, b"overlap", 4)
+
+
+def contact_list_builds(lmp) -> int:
+    """How often pair saltation/contact in ``lmp`` has made its short contact list (at
+    every neighbour-list build, and in between whenever grains moved half the margin)."""
+    view = _pair_doubles(lmp, b"builds", 1)
+    if view is None:
+        raise PluginError("the pair style is not saltation/contact: it has no contact list")
+    return int(view[0])
 
 
 def set_wind_callback(lmp, fix_id: str, cfunc) -> None:

@@ -33,6 +33,7 @@ def system_variables(p: dict, data_file: str, floor: bool = True, restart=None) 
         "plugin_file": str(contact_plugin.library()) if plugin else "none",
         "law": "letter" if model == "letter" else "pair",
         "discrete": 1 if p["restitution_correction"] else 0,
+        "margin": "auto",  # the plugin's short contact list (speed only; docs/model.md)
         "kn": cc.kn,
         "e_grain": cc.e_grain,
         "e_wall": cc.e_wall,

@@ -267,6 +267,52 @@ def test_a_broken_plugin_file_is_refused_in_one_line(monkeypatch, tmp_path, caps
     assert not any(tmp_path.glob("r.*"))
 
 
+def _run_with_margin(state, margin, steps, other_integrator=False):
+    """Positions and velocities (sorted by id) after ``steps`` steps with the short
+    contact list's margin ``margin`` (m), and how often the list was made."""
+    from saltation.plugins.contact_plugin import contact_list_builds
+
+    p = parameters.resolve({})
+    v = {**system_variables(p, str(state)), "margin": margin}
+    lmp = new_lammps()
+    try:
+        run_template(lmp, "bed.lmp", v)
+        if other_integrator:  # a second integrator, on no atom: the pair cannot know
+            lmp.command("group nobody empty")  # how far grains move
+            lmp.command("fix other nobody nve")
+        lmp.command(f"run {steps}")
+        a = mobile_views(lmp)
+        order = np.argsort(a["id"])
+        return a["x"][order, :2].copy(), a["v"][order, :2].copy(), contact_list_builds(lmp)
+    finally:
+        lmp.close()
+
+
+def test_the_short_contact_list_changes_no_force(saltating_state):
+    """Between neighbour-list builds the pair loops over the pairs whose gap was below the
+    margin, remade once the fastest grain's steps add up to half of it. It holds the same
+    pairs in the same order as the full list, less pairs that cannot touch, so 2000 steps
+    of splash from the saltating state must end in the same positions and velocities bit
+    for bit as without it (-1). A margin of 1e-3 D remakes it every few steps: a move the
+    bound missed would leave out a contact that formed, and the trajectories would part.
+    A margin above the skin never needs a remake between list builds; auto, the default,
+    picks one from the grains' speed at every remake."""
+    skin = parameters.resolve({})["neighbor_skin"] * D
+    x0, v0, _ = _run_with_margin(saltating_state, -1.0, 2000)
+    x1, v1, tight = _run_with_margin(saltating_state, 1e-3 * D, 2000)
+    x2, v2, wide = _run_with_margin(saltating_state, 2.0 * skin, 2000)
+    x4, v4, _ = _run_with_margin(saltating_state, "auto", 2000)  # the default
+    for x, v in ((x1, v1), (x2, v2), (x4, v4)):
+        np.testing.assert_array_equal(x, x0)
+        np.testing.assert_array_equal(v, v0)
+    assert wide >= 2  # the neighbour list was rebuilt in these steps (grains in flight)
+    assert tight > 10 * wide  # the tight list was remade between the list builds
+    # with a second integrator the pair cannot bound the moves: the full list, always
+    x3, v3, fallback = _run_with_margin(saltating_state, 1e-3 * D, 2000, other_integrator=True)
+    np.testing.assert_array_equal(x3, x0)
+    assert fallback == wide
+
+
 # --- fix saltation/step against the five fixes it replaces -------------------------------
 
 

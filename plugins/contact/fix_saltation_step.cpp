@@ -180,11 +180,13 @@ void FixSaltationStep::initial_integrate(int /*vflag*/)
   const int *__restrict mask = atom->mask;
   const int nlocal = atom->nlocal;
   const double dg = dtf * g / force->ftm2v;  // half-step velocity change from gravity
+  double v2max = 0.0;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     const double dtfm = dtf * im[i];
     const double vx = v[i].x + dtfm * (f[i].x + fw[i].x);
     double vy = v[i].y + dtfm * (f[i].y + fw[i].y) - dg;
+    v2max = std::fmax(v2max, vx * vx + vy * vy);
     double y = x[i].y + dtv * vy;
     if (y > lid) {  // the specular lid
       y = 2.0 * lid - y;
@@ -194,6 +196,8 @@ void FixSaltationStep::initial_integrate(int /*vflag*/)
     x[i].x += dtv * vx;
     x[i].y = y;
   }
+  step_travel = dtv * std::sqrt(v2max);
+  moves++;
 }
 
 void FixSaltationStep::post_force(int /*vflag*/)

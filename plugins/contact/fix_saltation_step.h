@@ -59,6 +59,12 @@ class FixSaltationStep : public Fix {
     wind_caller = caller;
   }
 
+  // For pair saltation/contact's short contact list: the longest distance any grain of the
+  // group moved in the last position update (|v| dt of the fastest, an upper bound also
+  // for a grain mirrored at the lid), and how many position updates there have been.
+  double step_travel = 0.0;
+  bigint moves = 0;
+
  private:
   double g = 0.0, dtv = 0.0, dtf = 0.0, lid = 0.0;
   int wall = 0, wall_law = 0, wall_discrete = 1;

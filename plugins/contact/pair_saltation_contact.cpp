@@ -4,8 +4,10 @@
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "fix_saltation_step.h"
 #include "force.h"
 #include "memory.h"
+#include "modify.h"
 #include "neigh_list.h"
 #include "neighbor.h"
 #include "update.h"
@@ -13,6 +15,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 using namespace LAMMPS_NS;
 
@@ -66,6 +69,10 @@ void PairSaltationContact::settings(int narg, char **arg)
     if (i + 1 >= narg) error->all(FLERR, "pair_style saltation/contact: {} needs a value", arg[i]);
     if (strcmp(arg[i], "frozen") == 0) frozen_type = utils::inumeric(FLERR, arg[i + 1], false, lmp);
     else if (strcmp(arg[i], "discrete") == 0) discrete = utils::logical(FLERR, arg[i + 1], false, lmp);
+    else if (strcmp(arg[i], "margin") == 0) {
+      margin_auto = strcmp(arg[i + 1], "auto") == 0;
+      margin = margin_auto ? 0.0 : utils::numeric(FLERR, arg[i + 1], false, lmp);
+    }
     else error->all(FLERR, "pair_style saltation/contact: unknown keyword {}", arg[i]);
   }
 }
@@ -101,6 +108,18 @@ void PairSaltationContact::init_style()
     error->all(FLERR, "pair saltation/contact requires comm_modify vel yes");
   neighbor->add_request(this, NeighConst::REQ_SIZE);
   dt = update->dt;
+
+  // the short contact list needs to know how far grains move: only when one fix
+  // saltation/step moves them all (no other integrator, nothing else moving atoms)
+  stepfix = nullptr;
+  if (margin_auto || margin >= 0.0) {
+    int integrators = 0;
+    for (auto *fix : modify->get_fix_list())
+      if (fix->time_integrate) integrators++;
+    auto steps = modify->get_fix_by_style("^saltation/step$");
+    if (integrators == 1 && steps.size() == 1) stepfix = dynamic_cast<FixSaltationStep *>(steps[0]);
+  }
+  contacts_valid = false;
 
   // largest radius (cutoff) and smallest mass (largest omega_0 dt) of all atoms
   // and the mass range of the mobile grains (the range of omega_0 dt of the pair law)
@@ -200,10 +219,71 @@ void PairSaltationContact::build_coefficients()
   coef_built = true;
 }
 
+void PairSaltationContact::build_contact_list(double gap)
+{
+  const Vec3 *__restrict x = reinterpret_cast<const Vec3 *>(atom->x[0]);
+  const int inum = list->inum;
+  const int *ilist = list->ilist, *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  near_j.resize(coef.size());
+  near_c.resize(coef.size());
+  rows.clear();
+  const PairCoef *__restrict c = coef.data();
+  int *__restrict nj = near_j.data();
+  PairCoef *__restrict nc = near_c.data();
+  int k = 0;
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const double xi = x[i].x, yi = x[i].y;
+    const int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    const int begin = k;
+    for (int jj = 0; jj < jnum; jj++, c++) {  // branch-free: write every pair, keep the near
+      const int j = jlist[jj] & NEIGHMASK;
+      const double dx = xi - x[j].x, dy = yi - x[j].y;
+      const double reach = c->radsum + gap;
+      nj[k] = j;
+      nc[k] = *c;
+      k += (c->cutsq >= 0.0) & (dx * dx + dy * dy < reach * reach);
+    }
+    if (k > begin) rows.push_back({i, begin, k});
+  }
+  travel = 0.0;
+  contacts_valid = true;
+  contact_builds++;
+}
+
 void PairSaltationContact::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
-  if (neighbor->ago == 0 || !coef_built) build_coefficients();  // a list built this step
+  if (neighbor->ago == 0 || !coef_built) {  // a list built this step
+    build_coefficients();
+    contacts_valid = false;
+  }
+  if (stepfix) {
+    // how far grains moved since the last call: one position update, or none (a set-up)
+    if (stepfix->moves == seen_moves + 1) {
+      double step = stepfix->step_travel;
+      if (comm->nprocs > 1) MPI_Allreduce(&stepfix->step_travel, &step, 1, MPI_DOUBLE, MPI_MAX, world);
+      travel += step;
+      peak_step = std::fmax(peak_step, step);
+    } else if (stepfix->moves != seen_moves) {
+      contacts_valid = false;  // steps without a force computation: unknown
+    }
+    seen_moves = stepfix->moves;
+    if (!contacts_valid || 2.0 * travel >= gap) {
+      // auto: a margin the fastest grain of the last list's lifetime needs AUTO_STEPS steps
+      // to use up, between AUTO_MIN of the skin (a bed at rest: the touching pairs only)
+      // and the skin (fast grains: the neighbour list itself)
+      const double skin = neighbor->skin;
+      gap = margin_auto ? std::fmin(skin, std::fmax(AUTO_MIN * skin, 2.0 * AUTO_STEPS * peak_step))
+                        : margin;
+      build_contact_list(gap);
+      peak_step = 0.0;
+    }
+  } else if (!contacts_valid) {
+    build_contact_list(std::numeric_limits<double>::infinity());  // every pair
+  }
 
   // flat, non-aliasing views of the per-atom arrays (LAMMPS stores x, v, f contiguously)
   const Vec3 *__restrict x = reinterpret_cast<const Vec3 *>(atom->x[0]);
@@ -211,36 +291,32 @@ void PairSaltationContact::compute(int eflag, int vflag)
   Vec3 *__restrict f = reinterpret_cast<Vec3 *>(atom->f[0]);
   const int nlocal = atom->nlocal;
   const int newton_pair = force->newton_pair;
-  const int inum = list->inum;
-  const int *ilist = list->ilist, *numneigh = list->numneigh;
-  int **firstneigh = list->firstneigh;
-  const PairCoef *__restrict c = coef.data();
+  const int *__restrict nj = near_j.data();
+  const PairCoef *__restrict c = near_c.data();
   double deepest = overlap_record[0];  // overlap / (r_i + r_j) of the deepest contact
   int deep_i = -1, deep_j = -1;
 
-  for (int ii = 0; ii < inum; ii++) {
-    const int i = ilist[ii];
+  for (const Row &row : rows) {
+    const int i = row.i;
     const double xi = x[i].x, yi = x[i].y;
     const double vxi = v[i].x, vyi = v[i].y;
-    const int *jlist = firstneigh[i];
-    const int jnum = numneigh[i];
     double fxi = 0.0, fyi = 0.0;
-    for (int jj = 0; jj < jnum; jj++, c++) {
-      const int j = jlist[jj] & NEIGHMASK;
+    for (int k = row.begin; k < row.end; k++) {
+      const int j = nj[k];
       const double dx = xi - x[j].x, dy = yi - x[j].y;
       const double rsq = dx * dx + dy * dy;
-      if (rsq >= c->cutsq) continue;
+      if (rsq >= c[k].cutsq) continue;
       const double r = std::sqrt(rsq), rinv = 1.0 / r;
       const double nx = dx * rinv, ny = dy * rinv;
-      const double delta = c->radsum - r;
-      if (delta > deepest * c->radsum) {  // rare: no division in the common case
-        deepest = delta / c->radsum;
+      const double delta = c[k].radsum - r;
+      if (delta > deepest * c[k].radsum) {  // rare: no division in the common case
+        deepest = delta / c[k].radsum;
         deep_i = i;
         deep_j = j;
       }
       const double vn = (vxi - v[j].x) * nx + (vyi - v[j].y) * ny;
-      const double fn_i = c->ks * delta - c->kd * vn;
-      const double fn_j = c->ks_j * delta - c->kd_j * vn;
+      const double fn_i = c[k].ks * delta - c[k].kd * vn;
+      const double fn_j = c[k].ks_j * delta - c[k].kd_j * vn;
       fxi += fn_i * nx;
       fyi += fn_i * ny;
       if (newton_pair || j < nlocal) {
@@ -265,6 +341,10 @@ void *PairSaltationContact::extract(const char *str, int &dim)
 {
   dim = 0;
   if (strcmp(str, "dt") == 0) return (void *) &dt;
+  if (strcmp(str, "builds") == 0) {  // how often the short contact list was made
+    contact_builds_out = static_cast<double>(contact_builds);
+    return (void *) &contact_builds_out;
+  }
   if (strcmp(str, "overlap") == 0) {
     dim = 1;
     return (void *) overlap_record;

@@ -1,6 +1,6 @@
 /* pair_style saltation/contact: normal-only soft-sphere contacts in 2D.
 
-   pair_style saltation/contact LAW frozen FTYPE discrete yes|no
+   pair_style saltation/contact LAW frozen FTYPE discrete yes|no [margin M]
    pair_coeff I J K E
 
    LAW pair:    the momentum-conserving linear spring-dashpot. K is the spring (N/m);
@@ -14,6 +14,11 @@
                 (m_eff = mass of the other grain), never integrated.
    discrete yes: zeta corrected for the velocity-Verlet step (discrete_damping.h), so
                 that the realised restitution, averaged over contact phases, is E.
+   margin M:    (distance) between neighbour-list builds, loop over a short list of the
+                pairs whose gap was below M when it was made (below: how it stays exact);
+                any M >= 0 gives the same forces, it only changes the speed. auto: M
+                chosen anew at each remake from how fast the fastest grain moved (a bed at
+                rest: only the touching pairs). Default -1: no short list.
    Only 2D (x, y). docs/model.md ("Contacts") gives the equations.
 */
 #ifdef PAIR_CLASS
@@ -66,6 +71,35 @@ class PairSaltationContact : public Pair {
     double radsum, cutsq, ks, kd, ks_j, kd_j;
   };
   std::vector<PairCoef> coef;
+
+  // The short contact list: the pairs of the neighbour list whose gap was below `margin`
+  // when it was made, in the same order, with their coefficients. A pair outside it cannot
+  // touch while every grain has moved less than margin / 2 since (the gap of a pair shrinks
+  // by at most the sum of the two grains' displacements); fix saltation/step reports how
+  // far the fastest grain moved in each step, and the list is made anew from the neighbour
+  // list once the sum of those distances reaches margin / 2, or when LAMMPS builds a new
+  // neighbour list. Between contacts and near misses, a resting bed's list holds few
+  // non-touching pairs, whose unpredictable test costs as much as a contact. Without a
+  // single fix saltation/step as the only integrator (or with margin < 0) the list is every
+  // pair of the neighbour list and is made only with it.
+  double margin = -1.0;                   // distance; < 0: no short list
+  bool margin_auto = false;               // margin auto: chosen at each remake
+  static constexpr double AUTO_STEPS = 15.0, AUTO_MIN = 0.02;
+  double gap = 0.0;                       // the margin of the list in use
+  double peak_step = 0.0;                 // the fastest grain's longest step since made
+  class FixSaltationStep *stepfix = nullptr;
+  bigint seen_moves = 0;                  // stepfix->moves when last looked at
+  double travel = 0.0;                    // sum of the fastest grain's steps since made
+  bool contacts_valid = false;
+  struct Row {
+    int i, begin, end;
+  };
+  std::vector<Row> rows;                  // atoms with pairs in the list
+  std::vector<int> near_j;                // the other atom of each pair
+  std::vector<PairCoef> near_c;           // its coefficients
+  bigint contact_builds = 0;              // how often the list was made (extract "builds")
+  double contact_builds_out = 0.0;
+  void build_contact_list(double gap);
 
   // the deepest contact since the pair style was made: overlap over the pair's mean
   // diameter, the two grains' ids and the step (read by the wind fix, extract "overlap")
