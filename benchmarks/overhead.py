@@ -46,9 +46,20 @@ VARIANTS = {
     "plugin, new defaults, lift scene": ({}, True, "lift"),
     "plugin, letter law, wind fix": ({"contact_model": "letter"}, True, "plain"),
     "pair granular, new defaults, wind fix": ({"pair_backend": "granular"}, True, "plain"),
+    "plugin, new defaults, full pair list, LAMMPS's list check": ({}, True, "plain"),
+}
+# LAMMPS commands after the set-up of some variants: the plugin as it was before its short
+# contact list and its own list check (the same build, both turned off)
+COMMANDS = {
+    "plugin, new defaults, full pair list, LAMMPS's list check": (
+        "pair_style saltation/contact pair frozen 2 discrete 1 margin -1",
+        "fix_modify step neighbor_check no", "neigh_modify every 1 delay 0 check yes"),
 }
 STATES = {0.01: 1.0, 0.015: 1.0, 0.1: 0.4}  # theta: seconds from rest before the state
 REFERENCE = "pair granular, old defaults, wind fix"
+# the change measured head to head in the same rounds: (without it, with it)
+CHANGE = ("plugin, new defaults, full pair list, LAMMPS's list check",
+          "plugin, new defaults, wind fix")
 
 
 class TimedCallback:
@@ -78,6 +89,8 @@ def instance(state, theta, name, overrides, with_fix, scene):
         lmp.command("fix_modify step wind 0" if parameters.uses_plugin(spec.p) else "unfix wind")
     else:
         timer = fix.callback = TimedCallback(fix)
+    for command in COMMANDS.get(name, ()):
+        lmp.command(command)
     lmp.command("run 200 pre yes post no")  # set-up and neighbour lists, not timed
     if timer is not None:
         timer.s, timer.calls = 0.0, 0
@@ -182,7 +195,12 @@ def main():
             rows.append([name, f"{inst['dt'] * 1e6:.2f}", f"{median(ts) * 1e6:.1f}",
                          f"{median(speed):.4f}", f"{ratio[0]:.2f} ({ratio[1]:.2f} - {ratio[2]:.2f})",
                          over])
+        gain = median_ci([a / b for a, b in zip(per_step[(theta, CHANGE[0])],
+                                                 per_step[(theta, CHANGE[1])])])
         body += (f"## theta = {theta} (state: {STATES[theta]} s from rest, {described[theta]})"
+                 f"\n\nThe short contact list and fix saltation/step's list check: time per "
+                 f"step without them (\"{CHANGE[0]}\") over the new defaults with the wind "
+                 f"fix, in the same rounds: **{gain[0]:.3f}** ({gain[1]:.3f} - {gain[2]:.3f})."
                  "\n\n" + table(
             ["variant", "dt (us)", "us/step (median)", "physical s per wall s (median)",
              "throughput / pair granular at the old defaults (95 % CI)",

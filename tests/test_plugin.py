@@ -267,9 +267,10 @@ def test_a_broken_plugin_file_is_refused_in_one_line(monkeypatch, tmp_path, caps
     assert not any(tmp_path.glob("r.*"))
 
 
-def _run_with_margin(state, margin, steps, other_integrator=False):
+def _run_with_margin(state, margin, steps, other_integrator=False, redo=()):
     """Positions and velocities (sorted by id) after ``steps`` steps with the short
-    contact list's margin ``margin`` (m), and how often the list was made."""
+    contact list's margin ``margin`` (m), and how often the list was made; ``redo``:
+    LAMMPS commands given before the run."""
     from saltation.plugins.contact_plugin import contact_list_builds
 
     p = parameters.resolve({})
@@ -280,6 +281,13 @@ def _run_with_margin(state, margin, steps, other_integrator=False):
         if other_integrator:  # a second integrator, on no atom: the pair cannot know
             lmp.command("group nobody empty")  # how far grains move
             lmp.command("fix other nobody nve")
+            lmp.command("unfix step")  # nor can the step fix check the list for LAMMPS
+            lmp.command(f"fix step mobile saltation/step gravity {v['gravity']}")
+            lmp.command("neigh_modify every 1 delay 0 check yes")
+        for command in redo:
+            if command.startswith("fix step"):
+                lmp.command("unfix step")
+            lmp.command(command)
         lmp.command(f"run {steps}")
         a = mobile_views(lmp)
         order = np.argsort(a["id"])
@@ -313,6 +321,37 @@ def test_the_short_contact_list_changes_no_force(saltating_state):
     assert fallback == wide
 
 
+def test_the_step_fix_checks_the_list_as_lammps_does(saltating_state):
+    """fix saltation/step neighbor_check yes (the template's default) makes LAMMPS's test
+    for a list rebuild in its position update, LAMMPS's own being off: the same test on
+    the same positions, so 2000 steps of splash rebuild the list at the same steps and end
+    in the same state bit for bit as with LAMMPS's check at every step (neighbor_check no).
+    A late rebuild (a missed check) would part the trajectories: the list order changes
+    the sums' rounding, and a missed contact changes the motion."""
+    skin = parameters.resolve({})["neighbor_skin"] * D
+    g = parameters.resolve({})["gravity"]
+    lammps_check = [f"fix step mobile saltation/step gravity {g}",
+                    "neigh_modify every 1 delay 0 check yes"]
+    # margin 2 skin: the contact list is remade at the list builds only, and counts them
+    x0, v0, builds0 = _run_with_margin(saltating_state, 2.0 * skin, 2000, redo=lammps_check)
+    x1, v1, builds1 = _run_with_margin(saltating_state, 2.0 * skin, 2000)
+    np.testing.assert_array_equal(x1, x0)
+    np.testing.assert_array_equal(v1, v0)
+    assert builds1 == builds0 >= 2
+
+
+@pytest.mark.parametrize("redo, message", [
+    (["fix step mobile nve"], "there is none"),
+    (["group nobody empty", "fix other nobody nve"], "also moves atoms"),
+    (["neigh_modify every 1000000000 delay 0 check no"], "never rebuilds the list"),
+])
+def test_a_list_nobody_checks_is_refused(saltating_state, redo, message):
+    """With LAMMPS's list check off (the template), the run must not start without fix
+    saltation/step's check, or with an integrator the fix cannot see, or with check no."""
+    with pytest.raises(Exception, match=message):
+        _run_with_margin(saltating_state, "auto", 10, redo=redo)
+
+
 # --- fix saltation/step against the five fixes it replaces -------------------------------
 
 
@@ -326,6 +365,7 @@ def _trajectory(state, fused, steps, kick=None):
         run_template(lmp, "bed.lmp", v)
         if not fused:
             lmp.command("unfix step")
+            lmp.command("neigh_modify every 1 delay 0 check yes")  # LAMMPS's own list check
             lmp.command("fix freeze floor freeze")
             lmp.command("fix integrate mobile nve")
             lmp.command(f"fix gravity mobile gravity {v['gravity']} vector 0 -1 0")

@@ -1,12 +1,14 @@
 #include "fix_saltation_step.h"
 
 #include "atom.h"
+#include "comm.h"
 #include "domain.h"
 #include "error.h"
 #include "force.h"
 #include "lammps.h"
 #include "memory.h"
 #include "modify.h"
+#include "neighbor.h"
 #include "update.h"
 #include "utils.h"
 
@@ -37,10 +39,15 @@ FixSaltationStep::FixSaltationStep(LAMMPS *lmp, int narg, char **arg) : Fix(lmp,
     } else if (strcmp(arg[i], "discrete") == 0 && i + 1 < narg) {
       wall_discrete = utils::logical(FLERR, arg[i + 1], false, lmp);
       i += 2;
+    } else if (strcmp(arg[i], "neighbor_check") == 0 && i + 1 < narg) {
+      neighbor_check = utils::logical(FLERR, arg[i + 1], false, lmp);
+      i += 2;
     } else {
       error->all(FLERR, "fix saltation/step: unknown or incomplete keyword {}", arg[i]);
     }
   }
+  force_reneighbor = 1;  // LAMMPS asks this fix at every step whether to rebuild
+  next_reneighbor = -1;  // (never, unless neighbor_check)
   maxexchange = 3;  // the wind force travels with an atom that changes processor
   grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
@@ -61,6 +68,11 @@ int FixSaltationStep::setmask()
 
 int FixSaltationStep::modify_param(int narg, char **arg)
 {
+  if (strcmp(arg[0], "neighbor_check") == 0) {
+    if (narg < 2) error->all(FLERR, "fix_modify {} neighbor_check: expected yes or no", id);
+    neighbor_check = utils::logical(FLERR, arg[1], false, lmp);
+    return 2;
+  }
   if (strcmp(arg[0], "wind") != 0) return 0;
   if (narg < 2) error->all(FLERR, "fix_modify {} wind: expected N (steps between callbacks)", id);
   wind_every = utils::inumeric(FLERR, arg[1], false, lmp);
@@ -131,6 +143,23 @@ void FixSaltationStep::init()
   if (!atom->rmass_flag) error->all(FLERR, "fix saltation/step requires per-atom masses (rmass)");
   reset_dt();
   lid = domain->boxhi[1];
+  // the check LAMMPS would make (Neighbor::check_distance), done in the position update;
+  // with neigh_modify check no LAMMPS rebuilds on its own schedule and keeps no xhold
+  checking = neighbor_check && neighbor->dist_check;
+  if (neighbor_check) {
+    if (!neighbor->dist_check && neighbor->every >= 1000000)
+      error->all(FLERR, "fix saltation/step neighbor_check yes: neigh_modify check no with "
+                 "every {} never rebuilds the list; use check yes", neighbor->every);
+    if (neighbor->delay != 0)
+      error->all(FLERR, "fix saltation/step neighbor_check yes needs neigh_modify delay 0");
+    if (domain->box_change)
+      error->all(FLERR, "fix saltation/step neighbor_check yes: the box changes; use neighbor_check no");
+    for (auto *fix : modify->get_fix_list())
+      if (fix != this && fix->time_integrate)
+        error->all(FLERR, "fix saltation/step neighbor_check yes: fix {} also moves atoms, which "
+                   "this fix does not see; use neighbor_check no", fix->id);
+    trigger_sq = 0.25 * neighbor->skin * neighbor->skin;
+  }
   if (wall) {
     // largest omega_0 dt of a wall contact: the lightest grain of the group
     double mm[2] = {1e300, 1e300}, all[2];  // smallest mass, minus the largest
@@ -170,17 +199,15 @@ struct Vec3 {
 };
 // flat, non-aliasing views of LAMMPS's per-atom N x 3 arrays (each one contiguous block)
 inline Vec3 *flat(double **a) { return reinterpret_cast<Vec3 *>(a[0]); }
-}  // namespace
 
-void FixSaltationStep::initial_integrate(int /*vflag*/)
+// the first half kick and the drift of the group's grains; the largest squared speed, and
+// with CHECK the largest squared distance from xh (the positions of the last list build)
+template <bool CHECK>
+void first_half(Vec3 *__restrict x, Vec3 *__restrict v, const Vec3 *__restrict f,
+                const Vec3 *__restrict fw, const double *__restrict im, const int *__restrict mask,
+                int groupbit, int nlocal, double dtf, double dtv, double dg, double lid,
+                const Vec3 *__restrict xh, double &v2max, double &d2max)
 {
-  Vec3 *__restrict x = flat(atom->x), *__restrict v = flat(atom->v);
-  const Vec3 *__restrict f = flat(atom->f), *__restrict fw = flat(fwind);
-  const double *__restrict im = invmass;
-  const int *__restrict mask = atom->mask;
-  const int nlocal = atom->nlocal;
-  const double dg = dtf * g / force->ftm2v;  // half-step velocity change from gravity
-  double v2max = 0.0;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     const double dtfm = dtf * im[i];
@@ -193,11 +220,36 @@ void FixSaltationStep::initial_integrate(int /*vflag*/)
       vy = -vy;
     }
     v[i] = {vx, vy, 0.0};
-    x[i].x += dtv * vx;
+    const double xn = x[i].x + dtv * vx;
+    x[i].x = xn;
     x[i].y = y;
+    if (CHECK) {
+      const double dx = xn - xh[i].x, dy = y - xh[i].y;
+      d2max = std::fmax(d2max, dx * dx + dy * dy);
+    }
   }
+}
+}  // namespace
+
+void FixSaltationStep::initial_integrate(int /*vflag*/)
+{
+  const double dg = dtf * g / force->ftm2v;  // half-step velocity change from gravity
+  double v2max = 0.0, d2max = 0.0;
+  if (checking)  // xhold: kept by LAMMPS at every build (neigh_modify check yes)
+    first_half<true>(flat(atom->x), flat(atom->v), flat(atom->f), flat(fwind), invmass,
+                     atom->mask, groupbit, atom->nlocal, dtf, dtv, dg, lid,
+                     flat(neighbor->get_xhold()), v2max, d2max);
+  else
+    first_half<false>(flat(atom->x), flat(atom->v), flat(atom->f), flat(fwind), invmass,
+                      atom->mask, groupbit, atom->nlocal, dtf, dtv, dg, lid, nullptr, v2max,
+                      d2max);
   step_travel = dtv * std::sqrt(v2max);
   moves++;
+  if (checking) {  // a grain moved more than half the skin: rebuild in this step
+    int flag = d2max > trigger_sq, any = flag;
+    if (comm->nprocs > 1) MPI_Allreduce(&flag, &any, 1, MPI_INT, MPI_MAX, world);
+    if (any) next_reneighbor = update->ntimestep;
+  }
 }
 
 void FixSaltationStep::post_force(int /*vflag*/)

@@ -1,5 +1,6 @@
-/* fix ID GROUP saltation/step gravity G [wall LAW K E] [discrete yes|no]
+/* fix ID GROUP saltation/step gravity G [wall LAW K E] [discrete yes|no] [neighbor_check yes|no]
    fix_modify ID wind N
+   fix_modify ID neighbor_check yes|no
 
    One pass per half step over the mobile grains for everything a saltation run does to
    them besides contacts (six LAMMPS fixes before: nve, gravity, wall/reflect at the lid,
@@ -14,6 +15,12 @@
      y velocity reversed (as fix wall/reflect);
    * 2D: z velocity kept at zero, z never integrated.
    Frozen floor grains are simply not in GROUP.
+   neighbor_check yes: LAMMPS's test whether a grain has moved half the skin since the last
+   neighbour-list build (Neighbor::check_distance, a pass over all atoms at every step) is
+   made in the position update instead, and the fix asks for the rebuild (force_reneighbor);
+   the template then turns LAMMPS's own test off (neigh_modify every 1000000000 delay 0
+   check yes). The same test on the same positions: the list is rebuilt at the same steps.
+   Only for a fix that moves every atom that moves (error otherwise).
    wall: an optional dissipative bottom wall at y = 0 for systems without a floor (the
    single-grain checks), acting like an immobile grain (see pair saltation/contact):
    LAW pair, K in N/m; LAW letter, K per unit mass (1/s^2); E its restitution.
@@ -64,6 +71,7 @@ class FixSaltationStep : public Fix {
   // for a grain mirrored at the lid), and how many position updates there have been.
   double step_travel = 0.0;
   bigint moves = 0;
+  bool checks_neighbor_list() const { return neighbor_check != 0; }
 
  private:
   double g = 0.0, dtv = 0.0, dtf = 0.0, lid = 0.0;
@@ -71,6 +79,9 @@ class FixSaltationStep : public Fix {
   double wall_k = 0.0, wall_e = 0.0;
   Saltation::DampingTable wall_table;
 
+  int neighbor_check = 0;  // yes: the neighbour-list check of LAMMPS made here
+  bool checking = false;   // neighbor_check, and LAMMPS keeps xhold (check yes)
+  double trigger_sq = 0.0;  // (skin / 2)^2
   int wind_every = 0;  // 0: no wind
   WindCallback wind_callback = nullptr;
   void *wind_caller = nullptr;

@@ -109,6 +109,17 @@ void PairSaltationContact::init_style()
   neighbor->add_request(this, NeighConst::REQ_SIZE);
   dt = update->dt;
 
+  // a list that LAMMPS never checks must be checked by fix saltation/step
+  if (neighbor->every >= 1000000) {
+    bool checked = false;
+    for (auto *fix : modify->get_fix_by_style("^saltation/step$"))
+      checked = checked || static_cast<FixSaltationStep *>(fix)->checks_neighbor_list();
+    if (!checked)
+      error->all(FLERR, "pair saltation/contact: neigh_modify every {} leaves the neighbour-list "
+                 "check to fix saltation/step neighbor_check yes, and there is none: give the fix "
+                 "neighbor_check yes, or neigh_modify every 1 delay 0 check yes", neighbor->every);
+  }
+
   // the short contact list needs to know how far grains move: only when one fix
   // saltation/step moves them all (no other integrator, nothing else moving atoms)
   stepfix = nullptr;
