@@ -158,7 +158,8 @@ void FixSaltationStep::init()
       if (fix != this && fix->time_integrate)
         error->all(FLERR, "fix saltation/step neighbor_check yes: fix {} also moves atoms, which "
                    "this fix does not see; use neighbor_check no", fix->id);
-    trigger_sq = 0.25 * neighbor->skin * neighbor->skin;
+    trigger_sq = 0.25 * neighbor->skin * neighbor->skin;  // as Neighbor::init
+    trigger = 0.5 * neighbor->skin;
   }
   if (wall) {
     // largest omega_0 dt of a wall contact: the lightest grain of the group
@@ -200,14 +201,14 @@ struct Vec3 {
 // flat, non-aliasing views of LAMMPS's per-atom N x 3 arrays (each one contiguous block)
 inline Vec3 *flat(double **a) { return reinterpret_cast<Vec3 *>(a[0]); }
 
-// the first half kick and the drift of the group's grains; the largest squared speed, and
-// with CHECK the largest squared distance from xh (the positions of the last list build)
-template <bool CHECK>
-void first_half(Vec3 *__restrict x, Vec3 *__restrict v, const Vec3 *__restrict f,
-                const Vec3 *__restrict fw, const double *__restrict im, const int *__restrict mask,
-                int groupbit, int nlocal, double dtf, double dtv, double dg, double lid,
-                const Vec3 *__restrict xh, double &v2max, double &d2max)
+// the first half kick and the drift of the group's grains; returns the largest squared
+// speed of the step
+double first_half(Vec3 *__restrict x, Vec3 *__restrict v, const Vec3 *__restrict f,
+                  const Vec3 *__restrict fw, const double *__restrict im,
+                  const int *__restrict mask, int groupbit, int nlocal, double dtf, double dtv,
+                  double dg, double lid)
 {
+  double v2max = 0.0;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     const double dtfm = dtf * im[i];
@@ -220,36 +221,48 @@ void first_half(Vec3 *__restrict x, Vec3 *__restrict v, const Vec3 *__restrict f
       vy = -vy;
     }
     v[i] = {vx, vy, 0.0};
-    const double xn = x[i].x + dtv * vx;
-    x[i].x = xn;
+    x[i].x += dtv * vx;
     x[i].y = y;
-    if (CHECK) {
-      const double dx = xn - xh[i].x, dy = y - xh[i].y;
-      d2max = std::fmax(d2max, dx * dx + dy * dy);
-    }
   }
+  return v2max;
+}
+
+// Neighbor::check_distance's test: has any atom moved more than the trigger distance from
+// xh, its position at the last list build?
+int moved_too_far(const Vec3 *__restrict x, const Vec3 *__restrict xh, int nlocal,
+                  double trigger_sq)
+{
+  int flag = 0;
+  for (int i = 0; i < nlocal; i++) {
+    const double dx = x[i].x - xh[i].x, dy = x[i].y - xh[i].y, dz = x[i].z - xh[i].z;
+    flag |= dx * dx + dy * dy + dz * dz > trigger_sq;
+  }
+  return flag;
 }
 }  // namespace
 
 void FixSaltationStep::initial_integrate(int /*vflag*/)
 {
   const double dg = dtf * g / force->ftm2v;  // half-step velocity change from gravity
-  double v2max = 0.0, d2max = 0.0;
-  if (checking)  // xhold: kept by LAMMPS at every build (neigh_modify check yes)
-    first_half<true>(flat(atom->x), flat(atom->v), flat(atom->f), flat(fwind), invmass,
-                     atom->mask, groupbit, atom->nlocal, dtf, dtv, dg, lid,
-                     flat(neighbor->get_xhold()), v2max, d2max);
-  else
-    first_half<false>(flat(atom->x), flat(atom->v), flat(atom->f), flat(fwind), invmass,
-                      atom->mask, groupbit, atom->nlocal, dtf, dtv, dg, lid, nullptr, v2max,
-                      d2max);
+  const double v2max = first_half(flat(atom->x), flat(atom->v), flat(atom->f), flat(fwind),
+                                  invmass, atom->mask, groupbit, atom->nlocal, dtf, dtv, dg, lid);
   step_travel = dtv * std::sqrt(v2max);
   moves++;
-  if (checking) {  // a grain moved more than half the skin: rebuild in this step
-    int flag = d2max > trigger_sq, any = flag;
-    if (comm->nprocs > 1) MPI_Allreduce(&flag, &any, 1, MPI_INT, MPI_MAX, world);
-    if (any) next_reneighbor = update->ntimestep;
+  if (!checking) return;
+  // No atom can have moved farther from its position at the last list build than the sum
+  // of the fastest grain's steps since: while that sum is below the trigger distance
+  // (with room for rounding), LAMMPS's test would say no, and is not made.
+  if (neighbor->lastcall != seen_build) {
+    seen_build = neighbor->lastcall;
+    travel_since_build = 0.0;
   }
+  travel_since_build += step_travel;
+  int flag = 0;
+  if (travel_since_build >= 0.999 * trigger)
+    flag = moved_too_far(flat(atom->x), flat(neighbor->get_xhold()), atom->nlocal, trigger_sq);
+  int any = flag;
+  if (comm->nprocs > 1) MPI_Allreduce(&flag, &any, 1, MPI_INT, MPI_MAX, world);
+  if (any) next_reneighbor = update->ntimestep;  // rebuild in this step
 }
 
 void FixSaltationStep::post_force(int /*vflag*/)
