@@ -323,21 +323,67 @@ def test_the_short_contact_list_changes_no_force(saltating_state):
 
 def test_the_step_fix_checks_the_list_as_lammps_does(saltating_state):
     """fix saltation/step neighbor_check yes (the template's default) makes LAMMPS's test
-    for a list rebuild in its position update, LAMMPS's own being off: the same test on
+    for a list rebuild, LAMMPS's own being off: the same test on
     the same positions, so 2000 steps of splash rebuild the list at the same steps and end
     in the same state bit for bit as with LAMMPS's check at every step (neighbor_check no).
     A late rebuild (a missed check) would part the trajectories: the list order changes
     the sums' rounding, and a missed contact changes the motion."""
-    skin = parameters.resolve({})["neighbor_skin"] * D
     g = parameters.resolve({})["gravity"]
     lammps_check = [f"fix step mobile saltation/step gravity {g}",
                     "neigh_modify every 1 delay 0 check yes"]
-    # margin 2 skin: the contact list is remade at the list builds only, and counts them
-    x0, v0, builds0 = _run_with_margin(saltating_state, 2.0 * skin, 2000, redo=lammps_check)
-    x1, v1, builds1 = _run_with_margin(saltating_state, 2.0 * skin, 2000)
+    # a margin of 1 m: the contact list is remade at the list builds only, and counts them
+    x0, v0, builds0 = _run_with_margin(saltating_state, 1.0, 2000, redo=lammps_check)
+    x1, v1, builds1 = _run_with_margin(saltating_state, 1.0, 2000)
     np.testing.assert_array_equal(x1, x0)
     np.testing.assert_array_equal(v1, v0)
     assert builds1 == builds0 >= 2
+
+
+def _first_rebuild(tmp_path, lammps_check):
+    """The step of the first neighbour-list build after the set-up, for two free grains
+    at 40 D: A drifting at 0.5 m/s, B three times as fast but sent back and forth every
+    10 steps (it never gets farther than 0.2 of the skin from where it started). A is the
+    one that crosses half the skin, at about step 57; B's steps alone add up to half the
+    skin by step 19, so the step fix must bound the moves by what it measured then, not
+    by the sum of the fastest grain's steps."""
+    from saltation.plugins.contact_plugin import contact_list_builds
+
+    u = 0.5
+    write_grain_box(tmp_path / "two.data", [(D, 5 * D, 40 * D, u, 0.0),
+                                            (D, 12 * D, 40 * D, 3 * u, 0.0)])
+    p = parameters.resolve({"gravity": 0.0})
+    v = {**system_variables(p, str(tmp_path / "two.data")), "margin": 1.0}  # 1 m: remade
+    # at the list builds only, so that it counts them
+    lmp = new_lammps()
+    try:
+        run_template(lmp, "bed.lmp", v)
+        if lammps_check:
+            lmp.command("unfix step")
+            lmp.command("fix step mobile saltation/step gravity 0.0")
+            lmp.command("neigh_modify every 1 delay 0 check yes")
+        lmp.command("group fast id 2")
+        lmp.command("run 0")
+        builds = contact_list_builds(lmp)
+        for step in range(1, 200):
+            if step > 1 and step % 10 == 1:
+                lmp.command(f"velocity fast set {3 * u * (-1) ** (step // 10)} 0.0 0.0")
+            lmp.command("run 1 pre no post no")
+            if contact_list_builds(lmp) > builds:
+                return step
+    finally:
+        lmp.close()
+    return None
+
+
+def test_a_rattling_grain_does_not_hide_one_that_moves_away(tmp_path):
+    """The step fix's list check against LAMMPS's, where the fastest grain is not the one
+    that moves farthest: the same first rebuild step, the one of grain A (half the skin,
+    0.375 D = 7.5e-5 m at 0.5 m/s and dt = 2.64 us: step 57, to a step)."""
+    ours = _first_rebuild(tmp_path, lammps_check=False)
+    theirs = _first_rebuild(tmp_path, lammps_check=True)
+    assert theirs is not None and ours == theirs
+    dt = physics.contact_coefficients(parameters.resolve({})).dt
+    assert abs(theirs - 0.375 * D / (0.5 * dt)) <= 1.5
 
 
 @pytest.mark.parametrize("redo, message", [

@@ -214,7 +214,8 @@ double first_half(Vec3 *__restrict x, Vec3 *__restrict v, const Vec3 *__restrict
     const double dtfm = dtf * im[i];
     const double vx = v[i].x + dtfm * (f[i].x + fw[i].x);
     double vy = v[i].y + dtfm * (f[i].y + fw[i].y) - dg;
-    v2max = std::fmax(v2max, vx * vx + vy * vy);
+    const double v2 = vx * vx + vy * vy;
+    v2max = v2 > v2max ? v2 : v2max;  // one instruction (std::fmax is a libm call)
     double y = x[i].y + dtv * vy;
     if (y > lid) {  // the specular lid
       y = 2.0 * lid - y;
@@ -227,17 +228,17 @@ double first_half(Vec3 *__restrict x, Vec3 *__restrict v, const Vec3 *__restrict
   return v2max;
 }
 
-// Neighbor::check_distance's test: has any atom moved more than the trigger distance from
-// xh, its position at the last list build?
-int moved_too_far(const Vec3 *__restrict x, const Vec3 *__restrict xh, int nlocal,
-                  double trigger_sq)
+// Neighbor::check_distance's measure: the largest squared distance of an atom from xh,
+// its position at the last list build (LAMMPS rebuilds when it exceeds (skin/2)^2)
+double farthest_move_sq(const Vec3 *__restrict x, const Vec3 *__restrict xh, int nlocal)
 {
-  int flag = 0;
+  double d2max = 0.0;
   for (int i = 0; i < nlocal; i++) {
     const double dx = x[i].x - xh[i].x, dy = x[i].y - xh[i].y, dz = x[i].z - xh[i].z;
-    flag |= dx * dx + dy * dy + dz * dz > trigger_sq;
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    d2max = d2 > d2max ? d2 : d2max;
   }
-  return flag;
+  return d2max;
 }
 }  // namespace
 
@@ -249,17 +250,21 @@ void FixSaltationStep::initial_integrate(int /*vflag*/)
   step_travel = dtv * std::sqrt(v2max);
   moves++;
   if (!checking) return;
-  // No atom can have moved farther from its position at the last list build than the sum
-  // of the fastest grain's steps since: while that sum is below the trigger distance
-  // (with room for rounding), LAMMPS's test would say no, and is not made.
+  // No atom can be farther from its position at the last list build than `reach`: the
+  // farthest one was when last measured, plus the fastest grain's steps since. While that
+  // is below the trigger distance (with room for rounding), LAMMPS's test would say no,
+  // and it is not made.
   if (neighbor->lastcall != seen_build) {
     seen_build = neighbor->lastcall;
-    travel_since_build = 0.0;
+    reach = 0.0;
   }
-  travel_since_build += step_travel;
+  reach += step_travel;
   int flag = 0;
-  if (travel_since_build >= 0.999 * trigger)
-    flag = moved_too_far(flat(atom->x), flat(neighbor->get_xhold()), atom->nlocal, trigger_sq);
+  if (reach >= 0.999 * trigger) {
+    const double d2max = farthest_move_sq(flat(atom->x), flat(neighbor->get_xhold()), atom->nlocal);
+    flag = d2max > trigger_sq;
+    reach = std::sqrt(d2max);  // a grain rattling in place does not use up the skin
+  }
   int any = flag;
   if (comm->nprocs > 1) MPI_Allreduce(&flag, &any, 1, MPI_INT, MPI_MAX, world);
   if (any) next_reneighbor = update->ntimestep;  // rebuild in this step

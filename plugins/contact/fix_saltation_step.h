@@ -17,10 +17,10 @@
    Frozen floor grains are simply not in GROUP.
    neighbor_check yes: LAMMPS's test whether a grain has moved half the skin since the last
    neighbour-list build (Neighbor::check_distance, a pass over all atoms at every step) is
-   made by this fix instead, and only once the fastest grain's steps since the last build
-   add up to half the skin (no grain can have moved farther before); it asks for the
-   rebuild (force_reneighbor), and the template turns LAMMPS's own test off (neigh_modify
-   every 1000000000 delay 0 check yes). The same test on the same positions: the list is rebuilt at the same steps.
+   made by this fix instead, and only once the farthest move measured last plus the
+   fastest grain's steps since reach half the skin (no grain can have moved farther
+   before); it asks for the rebuild (force_reneighbor), and the template turns LAMMPS's own
+   test off (neigh_modify every 1000000000 delay 0 check yes). The same test on the same positions: the list is rebuilt at the same steps.
    Only for a fix that moves every atom that moves (error otherwise).
    wall: an optional dissipative bottom wall at y = 0 for systems without a floor (the
    single-grain checks), acting like an immobile grain (see pair saltation/contact):
@@ -84,7 +84,7 @@ class FixSaltationStep : public Fix {
   bool checking = false;   // neighbor_check, and LAMMPS keeps xhold (check yes)
   double trigger_sq = 0.0, trigger = 0.0;  // (skin / 2)^2, skin / 2
   bigint seen_build = -1;                   // neighbor->lastcall when last looked at
-  double travel_since_build = 0.0;          // sum of step_travel since that build
+  double reach = 0.0;                       // bound on any atom's distance from xhold
   int wind_every = 0;  // 0: no wind
   WindCallback wind_callback = nullptr;
   void *wind_caller = nullptr;
