@@ -13,8 +13,8 @@ results. A finished run leaves a small record (q_sat, its error, cost, settings,
 versions) in studies/flux_accuracy/records/, committed: the benchmark never reruns a
 run that has one, on any machine, so a long plan (1 % at theta = 0.02 takes about 8
 core-hours) grows across sessions; runs go `--jobs` at a time, and `--max-runs N` stops
-after N new runs, writing the tables from what exists. The tables use, per theta, the
-seeds every setting of that theta has (and say how many).
+after N new runs, writing the tables from what exists. The tables compare each setting
+with the reference on the seeds both have (and say how many).
 
     python benchmarks/flux_accuracy.py [--thetas 0.1 0.02] [--seeds 1 2 3 4]
                                        [--duration 4.5] [--cut 0.5] [--jobs 2] [--max-runs N]
@@ -53,13 +53,17 @@ SETTINGS = {
     "t_c 3e-5 s, dt_fraction 0.15, callback every 40 steps": dict(
         BASE, callback_interval=40, wind_update_interval=520),
     "t_c 4e-5 s, dt_fraction 0.15": dict(BASE, contact_time=4e-5),
+    "t_c 2e-5 s, dt_fraction 0.15": dict(BASE, contact_time=2e-5),
     "t_c 3e-5 s, dt_fraction 0.05, pair granular (the old defaults)": dict(
         BASE, dt_fraction=0.05, restitution_correction=False, pair_backend="granular"),
 }
 # which settings run at which theta (theta = 0.02 is the expensive one: fewer settings)
-AT = {0.1: list(SETTINGS), 0.02: ["reference (t_c 2e-5 s, dt_fraction 0.05)",
-                                 "t_c 3e-5 s, dt_fraction 0.1", "t_c 3e-5 s, dt_fraction 0.15",
-                                 "t_c 3e-5 s, dt_fraction 0.2"]}
+# (at 0.02, t_c 2e-5 s at the default step splits the defaults' deviation into the part of
+# the contact time and the part of the step)
+AT = {0.1: [k for k in SETTINGS if k != "t_c 2e-5 s, dt_fraction 0.15"],
+      0.02: ["reference (t_c 2e-5 s, dt_fraction 0.05)", "t_c 3e-5 s, dt_fraction 0.1",
+             "t_c 3e-5 s, dt_fraction 0.15", "t_c 3e-5 s, dt_fraction 0.2",
+             "t_c 2e-5 s, dt_fraction 0.15"]}
 
 
 def key_of(overrides):
@@ -139,12 +143,18 @@ def main():
     for theta in args.thetas:
         ref = "reference (t_c 2e-5 s, dt_fraction 0.05)"
         labels = AT.get(theta, SETTINGS)
-        seeds = [s for s in args.seeds if all((lb, theta, s) in res for lb in labels)]
-        if not seeds:
-            body += f"## theta = {theta}\n\nNo seed has all its runs yet.\n\n"
+        # each setting against the reference on the seeds both have (a setting added to
+        # the plan later has fewer for a while)
+        with_ref = [s for s in args.seeds if (ref, theta, s) in res]
+        if not with_ref:
+            body += f"## theta = {theta}\n\nNo seed has its reference run yet.\n\n"
             continue
         rows = []
         for label in labels:
+            seeds = [s for s in with_ref if (label, theta, s) in res]
+            if not seeds:
+                rows.append([label, "not run yet", "", "", "", ""])
+                continue
             rs = [res[(label, theta, s)] for s in seeds]
             refs = [res[(ref, theta, s)] for s in seeds]
             dev = np.array([(r["q"] - f["q"]) / f["q"] for r, f in zip(rs, refs)])
@@ -155,16 +165,16 @@ def main():
             if label == ref:  # the reference's own statistical error, not a difference
                 dev_err = q_err / q
             wall = float(np.median([r["wall_per_s"] for r in rs]))
-            rows.append([label, f"{q:.5f} +- {q_err:.5f}",
+            rows.append([label, str(len(seeds)), f"{q:.5f} +- {q_err:.5f}",
                          "0 (itself)" if label == ref else
                          f"{100 * dev.mean():+.2f} +- {100 * dev_err:.2f}",
                          f"{wall:.1f}", f"{max(r['overlap'] for r in rs):.3f}"])
             points.append((theta, label, wall, dev.mean(), dev_err))
-        body += (f"## theta = {theta} ({len(seeds)} of {len(args.seeds)} seeds)\n\n" + table(
-            ["setting", f"q_sat (mean of {len(seeds)} seeds)",
+        body += (f"## theta = {theta} ({len(with_ref)} of {len(args.seeds)} seeds)\n\n" + table(
+            ["setting", "seeds", "q_sat (mean over its seeds)",
              "deviation from the reference (%, mean over seeds +- standard error)",
              "wall s per physical s (median, runs 2 at a time)", "max overlap (d)"], rows)
-            + "\n\n")
+            + "\n\n" + _contact_time_part(res, theta, args.seeds))
     body += (f"Seeds {args.seeds}; each run continues the theta = 0.1 state of its seed "
              f"(0.4 s from rest) for {args.duration} s at the given theta; q_sat after the first "
              f"{args.cut} s, errors are block-average standard errors. Wall times come from runs "
@@ -178,6 +188,22 @@ def main():
               + " --seeds " + " ".join(map(str, args.seeds))
               + f" --duration {args.duration} --cut {args.cut} --jobs {args.jobs}"
               + (f" --doc {args.doc}" if args.doc != "flux_accuracy" else ""), body)
+
+
+def _contact_time_part(res, theta, seeds):
+    """The part of the defaults' deviation that is the contact time's: the defaults
+    against t_c 2e-5 s at the same step fraction, paired by seed (empty if not run)."""
+    soft, stiff = "t_c 3e-5 s, dt_fraction 0.15", "t_c 2e-5 s, dt_fraction 0.15"
+    both = [s for s in seeds if (soft, theta, s) in res and (stiff, theta, s) in res]
+    if not both:
+        return ""
+    pairs = [(res[(soft, theta, s)], res[(stiff, theta, s)]) for s in both]
+    dev = np.mean([(a["q"] - b["q"]) / b["q"] for a, b in pairs])
+    err = math.sqrt(sum((a["err"] ** 2 + b["err"] ** 2) / b["q"] ** 2 for a, b in pairs)) / len(pairs)
+    return (f"The contact time's part: the defaults (t_c 3e-5 s) against t_c 2e-5 s at the same "
+            f"dt_fraction 0.15, paired by seed over {len(both)} seeds: "
+            f"**{100 * dev:+.2f} +- {100 * err:.2f} %**; the rest of the defaults' deviation "
+            "from the reference is the step's.\n\n")
 
 
 def _plot(points, path):
