@@ -310,7 +310,11 @@ def test_the_short_contact_list_changes_no_force(saltating_state):
     x1, v1, tight = _run_with_margin(saltating_state, 1e-3 * D, 2000)
     x2, v2, wide = _run_with_margin(saltating_state, 2.0 * skin, 2000)
     x4, v4, _ = _run_with_margin(saltating_state, "auto", 2000)  # the default
-    for x, v in ((x1, v1), (x2, v2), (x4, v4)):
+    # floor-floor pairs left out of LAMMPS's list (pair granular's template) or not (the
+    # plugin's: the pair skips them)
+    x5, v5, _ = _run_with_margin(saltating_state, "auto", 2000,
+                                 redo=["neigh_modify exclude type 2 2"])
+    for x, v in ((x1, v1), (x2, v2), (x4, v4), (x5, v5)):
         np.testing.assert_array_equal(x, x0)
         np.testing.assert_array_equal(v, v0)
     assert wide >= 2  # the neighbour list was rebuilt in these steps (grains in flight)
