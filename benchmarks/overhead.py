@@ -49,11 +49,13 @@ VARIANTS = {
     "plugin, new defaults, full pair list, LAMMPS's list check": ({}, True, "plain"),
 }
 # LAMMPS commands after the set-up of some variants: the plugin as it was before its short
-# contact list and its own list check (the same build, both turned off)
+# contact list, its own list check, floor pairs kept and wide bins (the same build with
+# these turned off: the state of 2026-12-17, second stop)
 COMMANDS = {
     "plugin, new defaults, full pair list, LAMMPS's list check": (
         "pair_style saltation/contact pair frozen 2 discrete 1 margin -1",
-        "fix_modify step neighbor_check no", "neigh_modify every 1 delay 0 check yes"),
+        "fix_modify step neighbor_check no",
+        "neigh_modify every 1 delay 0 check yes exclude type 2 2 binsize 0.0"),
 }
 STATES = {0.01: 1.0, 0.015: 1.0, 0.1: 0.4}  # theta: seconds from rest before the state
 REFERENCE = "pair granular, old defaults, wind fix"
@@ -198,7 +200,8 @@ def main():
         gain = median_ci([a / b for a, b in zip(per_step[(theta, CHANGE[0])],
                                                  per_step[(theta, CHANGE[1])])])
         body += (f"## theta = {theta} (state: {STATES[theta]} s from rest, {described[theta]})"
-                 f"\n\nThe short contact list and fix saltation/step's list check: time per "
+                 f"\n\nThis stop's list changes (the short contact list, fix saltation/step's "
+                 f"list check, floor pairs in LAMMPS's list, wide bins): time per "
                  f"step without them (\"{CHANGE[0]}\") over the new defaults with the wind "
                  f"fix, in the same rounds: **{gain[0]:.3f}** ({gain[1]:.3f} - {gain[2]:.3f})."
                  "\n\n" + table(

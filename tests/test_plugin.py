@@ -27,9 +27,11 @@ D = 2.0e-4
 SIZE_PAIRS = [(0.7, 0.7), (1.0, 1.0), (0.7, 1.3), (1.3, 1.3)]
 
 
-def pair_forces(data_file, backend, p_over=None, velocities=False):
+def pair_forces(data_file, backend, p_over=None, velocities=False, lammps_bins=False):
     """Contact forces (N) on the mobile grains of a data file, sorted by id: ``run 0``
-    with only the contacts acting (no gravity, no wind)."""
+    with only the contacts acting (no gravity, no wind). ``lammps_bins``: LAMMPS's default
+    neighbour bins (pair granular's) instead of the plugin template's wide ones, so that
+    both sum a grain's contacts in the same order."""
     p = parameters.resolve({"pair_backend": backend, "restitution_correction": False,
                             **(p_over or {})})
     lmp = new_lammps()
@@ -37,6 +39,8 @@ def pair_forces(data_file, backend, p_over=None, velocities=False):
         run_template(lmp, "bed.lmp", system_variables(p, str(data_file)))
         if backend == "granular":  # the plugin's integrator has gravity in its kick
             lmp.command("unfix gravity")
+        if lammps_bins:
+            lmp.command("neigh_modify binsize 0.0")
         if velocities:  # the same random velocities in both instances: dashpots active
             lmp.command("velocity mobile create 2.0e14 4928459 dist gaussian mom no rot no")
         lmp.command("run 0")
@@ -65,7 +69,7 @@ def saltating_state(bed_file, tmp_path_factory):
 def test_forces_equal_pair_granular(bed_file, saltating_state, state, moving):
     path = bed_file if state == "bed" else saltating_state
     fg, vg = pair_forces(path, "granular", velocities=moving)
-    fp, vp = pair_forces(path, "plugin", velocities=moving)
+    fp, vp = pair_forces(path, "plugin", velocities=moving, lammps_bins=True)
     np.testing.assert_array_equal(vg, vp)  # the same state in both
     scale = np.abs(fg).max()
     assert scale > 0
@@ -74,8 +78,18 @@ def test_forces_equal_pair_granular(bed_file, saltating_state, state, moving):
     rel = np.abs(fp - fg).max(axis=1) / np.maximum(np.abs(fg).max(axis=1), 1e-6 * scale)
     assert rel.max() < 1e-10
     if moving:  # the dashpots carry a good share of the force: damping is compared too
-        fs, _ = pair_forces(path, "plugin", velocities=False)
+        fs, _ = pair_forces(path, "plugin", velocities=False, lammps_bins=True)
         assert np.abs(fp - fs).max() > 0.1 * scale
+    # The template's wide bins give the same contacts in another order, and a pair across
+    # the periodic boundary may have the other grain as the ghost, whose x (x + width) is
+    # rounded: the gap moves by an ulp of the box width, the force by kn times that
+    # (3e-16 N here, 1e-9 of the net force of a grain whose contacts cancel). Allowed:
+    # 10 such ulps per grain; a missing contact is 1e-8 N or more (a tenth of the bed's
+    # contacts overlap by less than 6e-10 m, 4e-8 N).
+    fw, _ = pair_forces(path, "plugin", velocities=moving)
+    p = parameters.resolve({"restitution_correction": False})
+    ulp_force = physics.contact_coefficients(p).kn * np.spacing(p["box_width"] * D)
+    np.testing.assert_allclose(fw, fp, rtol=0, atol=10 * ulp_force)
 
 
 def test_a_set_up_that_re_sorts_the_atoms_gets_the_new_list_coefficients(saltating_state):
