@@ -208,7 +208,11 @@ void PairSaltationContact::build_coefficients()
       const double mj = rmass[j];
       const bool fi = itype == ft, fj = jtype == ft;
       c->radsum = radius[i] + radius[j];
-      c->cutsq = (fi && fj) ? -1.0 : c->radsum * c->radsum;  // frozen pairs never touch
+      if (fi && fj) {  // frozen pairs never touch (LAMMPS lists them: its exclusion costs more)
+        *c = {c->radsum, -1.0, 0.0, 0.0, 0.0, 0.0};
+        continue;
+      }
+      c->cutsq = c->radsum * c->radsum;
       const double k = kcoef[itype][jtype];
       if (law == PAIR) {
         // momentum conserving: m_eff of the pair (a frozen grain is infinitely heavy)
