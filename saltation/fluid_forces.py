@@ -12,20 +12,22 @@ DRAG_LAWS = {"cheng": CHENG, "schiller_naumann": SCHILLER_NAUMANN}
 
 
 @jit
-def drag_speed_coefficient(speed, visc_speed, law, a=-1.0):
-    """C_d |v_r| (m/s) for relative speed |v_r| (m/s).
+def drag_speed_coefficient(speed_sq, visc_speed, law, a=-1.0):
+    """C_d |v_r| (m/s) for the squared relative speed |v_r|^2 (m^2/s^2).
 
     visc_speed = mu / (rho_a d_Re), so that Re = |v_r| / visc_speed.
     Cheng (1997): C_d = ((32/Re)^(2/3) + 1)^(3/2), hence
-        C_d |v_r| = ((32 visc_speed)^(2/3) + |v_r|^(2/3))^(3/2)   (finite at v_r = 0).
+        C_d |v_r| = ((32 visc_speed)^(2/3) + |v_r|^(2/3))^(3/2)   (finite at v_r = 0),
+    with |v_r|^(2/3) = (|v_r|^2)^(1/3): no square root on the way.
     Schiller-Naumann: C_d = 24/Re (1 + 0.15 Re^0.687) for Re < 1000, 0.44 above.
     ``a`` = (32 visc_speed)^(2/3) if the caller has it (one pow less per grain).
     """
     if law == CHENG:
         if a < 0.0:
             a = (32.0 * visc_speed) ** (2.0 / 3.0)
-        t = a + (speed * speed) ** (1.0 / 3.0)
+        t = a + speed_sq ** (1.0 / 3.0)
         return t * math.sqrt(t)
+    speed = math.sqrt(speed_sq)
     re = speed / visc_speed
     if re < 1000.0:
         return 24.0 * visc_speed * (1.0 + 0.15 * re**0.687)
@@ -36,16 +38,16 @@ def drag_speed_coefficient(speed, visc_speed, law, a=-1.0):
 def drag_force(vrx, vry, d, rho_a, visc_speed, law, a=-1.0):
     """Drag (N) on a sphere of diameter d moving at v_r relative to the air:
     F = -(pi d^2 / 8) rho_a C_d |v_r| v_r."""
-    speed = math.sqrt(vrx * vrx + vry * vry)
-    c = -(math.pi * d * d / 8.0) * rho_a * drag_speed_coefficient(speed, visc_speed, law, a)
+    c = -(math.pi * d * d / 8.0) * rho_a * drag_speed_coefficient(vrx * vrx + vry * vry,
+                                                                 visc_speed, law, a)
     return c * vrx, c * vry
 
 
 @jit
 def lift_force(vrx, vry, u, dudy, vx, d, rho_a, visc_speed, law, lift_ratio, a=-1.0):
     """Vertical lift (N): (pi d^3/4) rho_a C_l (u - v_x) du/dy with C_l = lift_ratio C_d."""
-    speed = math.sqrt(vrx * vrx + vry * vry)
-    if speed == 0.0:
+    speed_sq = vrx * vrx + vry * vry
+    if speed_sq == 0.0:
         return 0.0
-    cd = drag_speed_coefficient(speed, visc_speed, law, a) / speed
+    cd = drag_speed_coefficient(speed_sq, visc_speed, law, a) / math.sqrt(speed_sq)
     return (math.pi * d**3 / 4.0) * rho_a * lift_ratio * cd * (u - vx) * dudy
