@@ -7,7 +7,7 @@ CORES   ?= 2
 .PHONY: setup test test-fast test-slurm study onset variants seeds variants-table claim7 statistics statistics-report statistics-status report bench bench-flux-0.02 clean help
 
 help:
-	@echo "make study   set up, run the default sweep (about 4 min on 2 cores), draw the figures"
+	@echo "make study   set up, run the default sweep (about 3 min on 2 cores), draw the figures"
 	@echo "make test    set up and run the test suite (about 3 min)"
 	@echo "make test-fast  the tests not marked slow (under a minute)"
 	@echo "make test-slurm  start a one-node SLURM (apt-get, root), run the slurm profile test (about 2.5 min), stop it"

@@ -7,8 +7,9 @@ and theta = 0.1 after 0.4 s (strong saltation). On each, several LAMMPS instance
 process continue the same state at its theta. In each round every instance runs one
 block of steps, in a new random order, so machine noise hits every variant alike.
 
-* throughput: physical seconds simulated per wall second (median over rounds), and its
-  ratio to pair granular at the old defaults (dt_fraction 0.05, skin 0.5 D, no
+* throughput: physical seconds simulated per wall second (median over rounds, and the
+  fastest round: on a shared machine the one least slowed by others), and its ratio to
+  pair granular at the old defaults (dt_fraction 0.05, skin 0.5 D, no
   restitution correction) in the same round, with the 95 % interval of the median;
 * the wind fix's overhead: time per step of the coupled run over the same instance
   without the fix (its grains then move without wind, slightly differently), and,
@@ -195,8 +196,8 @@ def main():
                 over = (f"{o[0]:.3f} ({o[1]:.3f} - {o[2]:.3f}); in callback {100 * share:.1f} %"
                         f" = {1 / (1 - share):.3f}")
             rows.append([name, f"{inst['dt'] * 1e6:.2f}", f"{median(ts) * 1e6:.1f}",
-                         f"{median(speed):.4f}", f"{ratio[0]:.2f} ({ratio[1]:.2f} - {ratio[2]:.2f})",
-                         over])
+                         f"{median(speed):.4f}", f"{max(speed):.4f}",
+                         f"{ratio[0]:.2f} ({ratio[1]:.2f} - {ratio[2]:.2f})", over])
         gain = median_ci([a / b for a, b in zip(per_step[(theta, CHANGE[0])],
                                                  per_step[(theta, CHANGE[1])])])
         body += (f"## theta = {theta} (state: {STATES[theta]} s from rest, {described[theta]})"
@@ -206,7 +207,7 @@ def main():
                  f"fix, in the same rounds: **{gain[0]:.3f}** ({gain[1]:.3f} - {gain[2]:.3f})."
                  "\n\n" + table(
             ["variant", "dt (us)", "us/step (median)", "physical s per wall s (median)",
-             "throughput / pair granular at the old defaults (95 % CI)",
+             "fastest round", "throughput / pair granular at the old defaults (95 % CI)",
              "wind fix: time per step / without it (95 % CI); share in the callback"], rows)
             + "\n\n")
         secs = []
