@@ -251,6 +251,7 @@ class WindFix:
         self._head = np.full(ncell_x * int(self.lid_y / self._cell + 2), -1, dtype=np.int64)
         self._nxt = np.empty(nlocal, dtype=np.int64)
         self._cidx = np.empty(nlocal, dtype=np.int64)
+        self._work = np.empty((4, nlocal))  # apply_fluid_forces' scratch
 
     def _callback(self, step, nlocal, tag, x, f):
         repeat = step == self._last_step  # LAMMPS also calls at every run setup
@@ -268,7 +269,7 @@ class WindFix:
         px, vmax, bad, lid = wind_kernels.apply_fluid_forces(
             x, v, radius, mass, types, 1, f, re_visc, self.rho_a, self.law, self.lift_ratio,
             self.ut, self.ub, self.yl, self.origin, self.y0, self.h0, self.kappa, self.dy,
-            self.binned, weight, self.lid_y)
+            self.binned, weight, self.lid_y, self._work)
         if bad >= 0:
             self.error = (step, f"grain {int(tag[bad])} has a non-finite position or velocity "
                                 f"(x={x[bad, 0]:.4g} m, y={x[bad, 1]:.4g} m, v={v[bad, 0]:.4g},"

@@ -8,33 +8,29 @@ import math
 
 
 from saltation.compiled import jit
-from saltation.fluid_forces import drag_force, lift_force
+from saltation.fluid_forces import CHENG, cube_roots, drag_force, lift_force
 from saltation.wind_profile import wind_at
 
 
 @jit
 def apply_fluid_forces(x, v, radius, mass, types, mobile_type, f, re_visc, rho_a, law,
                        lift_ratio, ut, ub, yl, origin, y0, h0, kappa, dy, binned_force,
-                       weight, lid_y):
+                       weight, lid_y, work):
     """Write drag (and lift if lift_ratio > 0) into f for every mobile grain.
 
-    Adds weight * F_x into binned_force by slab of the grain centre. Returns
-    (sum m v_x (kg m/s), fastest speed (m/s), index of a non-finite grain or -1,
-    1 if a grain touches the lid else 0).
+    Adds weight * F_x into binned_force by slab of the grain centre. ``work``: a
+    (4, >= n) scratch array (the wind and its shear at each grain, |v_r|^2, its cube
+    root). Returns (sum m v_x (kg m/s), fastest speed (m/s), index of a non-finite grain
+    or -1, 1 if a grain touches the lid else 0).
     """
     n = f.shape[0]
     nslab = binned_force.shape[0]
-    px = 0.0
-    vmax = 0.0
+    u_at, dudy_at, speed_sq, cbrt_sq = work[0], work[1], work[2], work[3]
     bad = -1
-    lid = 0
-    last_visc = -1.0
-    a = -1.0
+    # the wind at every grain and the squared relative speed (-1: no force on this atom)
     for i in range(n):
+        speed_sq[i] = -1.0
         if types[i] != mobile_type:
-            f[i, 0] = 0.0
-            f[i, 1] = 0.0
-            f[i, 2] = 0.0
             continue
         yi = x[i, 1]
         vx = v[i, 0]
@@ -42,19 +38,40 @@ def apply_fluid_forces(x, v, radius, mass, types, mobile_type, f, re_visc, rho_a
         if not (math.isfinite(yi) and math.isfinite(x[i, 0]) and math.isfinite(vx)
                 and math.isfinite(vy)):
             bad = i
+            continue
+        u, dudy = wind_at(yi, ut, ub, yl, origin, y0, h0, kappa, dy)
+        u_at[i] = u
+        dudy_at[i] = dudy
+        vrx = vx - u
+        speed_sq[i] = vrx * vrx + vy * vy
+    # |v_r|^(2/3) of all grains at once, for Cheng's drag (no library call per grain)
+    if law == CHENG:
+        cube_roots(speed_sq[:n], cbrt_sq[:n])
+    px = 0.0
+    vmax = 0.0
+    lid = 0
+    last_visc = -1.0
+    a = -1.0
+    for i in range(n):
+        if speed_sq[i] < 0.0:
             f[i, 0] = 0.0
             f[i, 1] = 0.0
             f[i, 2] = 0.0
             continue
+        yi = x[i, 1]
+        vx = v[i, 0]
+        vy = v[i, 1]
         d = 2.0 * radius[i]
-        u, dudy = wind_at(yi, ut, ub, yl, origin, y0, h0, kappa, dy)
+        u = u_at[i]
         vrx = vx - u
+        cr = cbrt_sq[i] if law == CHENG else -1.0
         if re_visc[i] != last_visc:  # the same for every grain with the mean-D Reynolds number
             last_visc = re_visc[i]
             a = (32.0 * last_visc) ** (2.0 / 3.0)
-        fx, fy = drag_force(vrx, vy, d, rho_a, last_visc, law, a)
+        fx, fy = drag_force(vrx, vy, d, rho_a, last_visc, law, a, cr)
         if lift_ratio > 0.0:
-            fy += lift_force(vrx, vy, u, dudy, vx, d, rho_a, last_visc, law, lift_ratio, a)
+            fy += lift_force(vrx, vy, u, dudy_at[i], vx, d, rho_a, last_visc, law, lift_ratio,
+                             a, cr)
         f[i, 0] = fx
         f[i, 1] = fy
         f[i, 2] = 0.0

@@ -256,6 +256,18 @@ def test_threshold_height_of_a_clipped_feedback_profile():
     assert u_at(h0 - 1e-3 * D) < thr
 
 
+def test_cube_roots_against_libm():
+    """The drag's |v_r|^(2/3) comes from fluid_forces.cube_roots (a guess from the bits and
+    three Halley steps): within 4 ulps (1e-15 relative) of numpy's cbrt from 1e-300 to
+    1e30, zero at zero; an error there is an error of the drag of the same size."""
+    rng = np.random.default_rng(7)
+    x = np.r_[0.0, 10.0 ** rng.uniform(-300, 30, 200_000), np.linspace(1.0, 8.0, 100_001)]
+    out = np.empty_like(x)
+    fluid_forces.cube_roots(x, out)
+    assert out[0] == 0.0
+    np.testing.assert_allclose(out[1:], np.cbrt(x[1:]), rtol=1e-15, atol=0)
+
+
 # --- the force kernel alone ------------------------------------------------------------
 
 
@@ -265,7 +277,7 @@ def _kernel(x, v, radius, mass, types, re_visc, u=2.0, weight=10.0, nslab=8, dy=
     ut, ub, yl = np.zeros(nslab), np.full(nslab, u), np.zeros(nslab)  # u = u everywhere
     out = wind_kernels.apply_fluid_forces(x, v, radius, mass, types, 1, f, re_visc, RHO, fluid_forces.CHENG,
                                   0.0, ut, ub, yl, -1.0, Y0, -1.0, KAPPA, dy, binned, weight,
-                                  7.5 * D)
+                                  7.5 * D, np.empty((4, len(mass))))
     return f, binned, out
 
 
