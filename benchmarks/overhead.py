@@ -47,13 +47,13 @@ VARIANTS = {
     "plugin, new defaults, lift scene": ({}, True, "lift"),
     "plugin, letter law, wind fix": ({"contact_model": "letter"}, True, "plain"),
     "pair granular, new defaults, wind fix": ({"pair_backend": "granular"}, True, "plain"),
-    "plugin, new defaults, full pair list, LAMMPS's list check": ({}, True, "plain"),
+    "plugin, new defaults, without the list changes of 2026-12-17": ({}, True, "plain"),
 }
 # LAMMPS commands after the set-up of some variants: the plugin as it was before its short
 # contact list, its own list check, floor pairs kept and wide bins (the same build with
 # these turned off: the state of 2026-12-17, second stop)
 COMMANDS = {
-    "plugin, new defaults, full pair list, LAMMPS's list check": (
+    "plugin, new defaults, without the list changes of 2026-12-17": (
         "pair_style saltation/contact pair frozen 2 discrete 1 margin -1",
         "fix_modify step neighbor_check no",
         "neigh_modify every 1 delay 0 check yes exclude type 2 2 binsize 0.0"),
@@ -61,7 +61,7 @@ COMMANDS = {
 STATES = {0.01: 1.0, 0.015: 1.0, 0.1: 0.4}  # theta: seconds from rest before the state
 REFERENCE = "pair granular, old defaults, wind fix"
 # the change measured head to head in the same rounds: (without it, with it)
-CHANGE = ("plugin, new defaults, full pair list, LAMMPS's list check",
+CHANGE = ("plugin, new defaults, without the list changes of 2026-12-17",
           "plugin, new defaults, wind fix")
 
 

@@ -114,7 +114,7 @@ PARAMETERS: tuple[Parameter, ...] = (
     _P("pair_backend", "plugin", "-", "plugin: the project's compiled LAMMPS pair style and "
        "integrator (plugins/contact/); granular: LAMMPS's pair granular with its fixes (the "
        "reference; always used by the viscous and friction models)",
-       "benchmarks/overhead.py: the plugin is 3.6-6.8 times faster per step (theta 0.1, "
+       "benchmarks/overhead.py: the plugin is 3.8-7.8 times faster per step (theta 0.1, "
        "0.015, 0.01), tests/test_plugin.py: the same forces to 1e-10",
        choices=("plugin", "granular"), bed=True),
     _P("restitution_correction", True, "-", "plugin: correct the dashpot for the discrete "
