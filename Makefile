@@ -20,7 +20,7 @@ help:
 	@echo "make statistics-status  how many records each statistics study has of its plan"
 	@echo "make report  the browsable Snakemake report of the last study: results/report.html"
 	@echo "make bench   the benchmarks of docs/benchmarks/ (about 2 h on 2 cores; the flux accuracy one is most of it)"
-	@echo "make bench-flux-0.02  the 1 % flux comparison at theta = 0.02 (28 seeds, about 7 core-hours; resumes from its committed records)"
+	@echo "make bench-flux-0.02  the 1 % flux comparison at theta = 0.02 (80 seeds of 10 s, about 20 core-hours; resumes from its committed records)"
 	@echo "make setup   only create .venv and install the project"
 
 $(BIN)/saltation: pyproject.toml
@@ -111,7 +111,7 @@ report: setup
 # 24 seeds x 10 s of the reference and dt_fraction 0.1, 0.15, 0.2: a difference of 1 %
 # resolved at theta = 0.02; finished runs are committed records, so it continues anywhere
 bench-flux-0.02: setup
-	cd benchmarks && ../$(BIN)/python flux_accuracy.py --thetas 0.02 --seeds $$(seq -s ' ' 1 28) \
+	cd benchmarks && ../$(BIN)/python flux_accuracy.py --thetas 0.02 --seeds $$(seq -s ' ' 1 80) \
 		--duration 10 --cut 1.0 --jobs 2 --doc flux_accuracy_theta0.02
 
 bench: setup

@@ -6,8 +6,10 @@ saltation from rest, one per seed) at theta = 0.1 and at theta = 0.02 for
 blocks. The reference is the stiffest, finest setting affordable here (contact_time
 2e-5 s, dt_fraction 0.05 with the restitution correction: 34 steps per contact of the
 shortest pair). A setting's deviation is the mean over seeds of its relative difference
-to the reference of the same seed, with the standard error of that mean (from the
-seeds' block errors, not from the scatter between seeds, which is chaos, not bias).
+to the reference of the same seed, with the standard error of that mean: the larger of
+the seeds' scatter and the runs' block errors (the scatter is the honest one once there
+are enough seeds: the block errors of the intermittent flux at theta = 0.02 came out 1.5
+times too small).
 Every run names all its numerical settings, so a later change of a default does not mix
 results. A finished run leaves a small record (q_sat, its error, cost, settings,
 versions) in studies/flux_accuracy/records/, committed: the benchmark never reruns a
@@ -158,8 +160,8 @@ def main():
             rs = [res[(label, theta, s)] for s in seeds]
             refs = [res[(ref, theta, s)] for s in seeds]
             dev = np.array([(r["q"] - f["q"]) / f["q"] for r, f in zip(rs, refs)])
-            dev_err = math.sqrt(sum((r["err"] ** 2 + f["err"] ** 2) / f["q"] ** 2
-                                    for r, f in zip(rs, refs))) / len(rs)
+            dev_err = _paired_error(dev, [(r["err"] ** 2 + f["err"] ** 2) / f["q"] ** 2
+                                          for r, f in zip(rs, refs)])
             q = np.mean([r["q"] for r in rs])
             q_err = math.sqrt(sum(r["err"] ** 2 for r in rs)) / len(rs)
             if label == ref:  # the reference's own statistical error, not a difference
@@ -172,12 +174,12 @@ def main():
             points.append((theta, label, wall, dev.mean(), dev_err))
         body += (f"## theta = {theta} ({len(with_ref)} of {len(args.seeds)} seeds)\n\n" + table(
             ["setting", "seeds", "q_sat (mean over its seeds)",
-             "deviation from the reference (%, mean over seeds +- standard error)",
+             "deviation from the reference (%, mean over seeds +- standard error: seed scatter or block errors, the larger)",
              "wall s per physical s (median, runs 2 at a time)", "max overlap (d)"], rows)
             + "\n\n" + _contact_time_part(res, theta, args.seeds))
     body += (f"Seeds {args.seeds}; each run continues the theta = 0.1 state of its seed "
              f"(0.4 s from rest) for {args.duration} s at the given theta; q_sat after the first "
-             f"{args.cut} s, errors are block-average standard errors. Wall times come from runs "
+             f"{args.cut} s, the q_sat errors are block-average standard errors. Wall times come from runs "
              f"taken {args.jobs} at a time on the 2 cores: read them to +-20 %; overhead.md has "
              "side-by-side per-step costs.\n\n"
              f"![flux error against wall time]({args.doc}.png)\n")
@@ -190,6 +192,18 @@ def main():
               + (f" --doc {args.doc}" if args.doc != "flux_accuracy" else ""), body)
 
 
+def _paired_error(devs, block_vars):
+    """Standard error of the mean of per-seed relative differences: the larger of the
+    seeds' scatter (each seed's difference is one draw: the runs part by chaos) and the
+    runs' own block errors (which at theta = 0.02 came out 1.5 times smaller than the
+    scatter: the intermittent flux is correlated longer than a block)."""
+    n = len(devs)
+    from_blocks = math.sqrt(sum(block_vars)) / n
+    if n < 2:
+        return from_blocks
+    return max(float(np.std(devs, ddof=1)) / math.sqrt(n), from_blocks)
+
+
 def _contact_time_part(res, theta, seeds):
     """The part of the defaults' deviation that is the contact time's: the defaults
     against t_c 2e-5 s at the same step fraction, paired by seed (empty if not run)."""
@@ -198,8 +212,9 @@ def _contact_time_part(res, theta, seeds):
     if not both:
         return ""
     pairs = [(res[(soft, theta, s)], res[(stiff, theta, s)]) for s in both]
-    dev = np.mean([(a["q"] - b["q"]) / b["q"] for a, b in pairs])
-    err = math.sqrt(sum((a["err"] ** 2 + b["err"] ** 2) / b["q"] ** 2 for a, b in pairs)) / len(pairs)
+    devs = np.array([(a["q"] - b["q"]) / b["q"] for a, b in pairs])
+    dev = devs.mean()
+    err = _paired_error(devs, [(a["err"] ** 2 + b["err"] ** 2) / b["q"] ** 2 for a, b in pairs])
     return (f"The contact time's part: the defaults (t_c 3e-5 s) against t_c 2e-5 s at the same "
             f"dt_fraction 0.15, paired by seed over {len(both)} seeds: "
             f"**{100 * dev:+.2f} +- {100 * err:.2f} %**; the rest of the defaults' deviation "
