@@ -118,11 +118,24 @@ def main():
     ap.add_argument("--duration", type=float, default=4.5)
     ap.add_argument("--cut", type=float, default=0.5, help="transient cut (s)")
     ap.add_argument("--jobs", type=int, default=2)
-    ap.add_argument("--doc", default="flux_accuracy",
-                    help="name of the page in docs/benchmarks/ (and of its figure)")
+    ap.add_argument("--doc", default=None,
+                    help="name of the page in docs/benchmarks/ (and of its figure); by default "
+                         "flux_accuracy for a plan with theta = 0.1, else "
+                         "flux_accuracy_theta<thetas> (so a theta = 0.02 plan does not "
+                         "overwrite the theta = 0.1 page)")
     ap.add_argument("--max-runs", type=int, default=None,
                     help="stop after this many new runs (the tables use what exists)")
+    ap.add_argument("--only", nargs="+", default=None, metavar="LABEL",
+                    help="run only these settings (labels as in the tables); the tables "
+                         "still show every setting of the plan")
     args = ap.parse_args()
+    unknown = [o for o in args.only or [] if o not in SETTINGS]
+    if unknown:
+        ap.error(f"--only: no setting named {unknown}; the settings are: "
+                 + "; ".join(repr(k) for k in SETTINGS))
+    if args.doc is None:
+        args.doc = ("flux_accuracy" if 0.1 in args.thetas else
+                    "flux_accuracy_theta" + "_".join(str(t) for t in args.thetas))
     # seed by seed, so that a partial plan has whole seeds: every setting of a theta
     jobs = [(label, theta, seed) for theta in args.thetas for seed in args.seeds
             for label in AT.get(theta, SETTINGS)]
@@ -131,7 +144,8 @@ def main():
         label, theta, seed = job
         return record_path(SETTINGS[label], theta, seed, args.duration, args.cut)
 
-    todo = [j for j in jobs if not record_of(j).exists()]
+    todo = [j for j in jobs if not record_of(j).exists()
+            and (args.only is None or j[0] in args.only)]
     print(f"{len(jobs) - len(todo)} of {len(jobs)} runs recorded; running "
           f"{len(todo[:args.max_runs])}", flush=True)
     todo = todo[:args.max_runs]
@@ -189,7 +203,7 @@ def main():
               "python benchmarks/flux_accuracy.py --thetas " + " ".join(map(str, args.thetas))
               + " --seeds " + " ".join(map(str, args.seeds))
               + f" --duration {args.duration} --cut {args.cut} --jobs {args.jobs}"
-              + (f" --doc {args.doc}" if args.doc != "flux_accuracy" else ""), body)
+              + f" --doc {args.doc}", body)
 
 
 def _paired_error(devs, block_vars):
