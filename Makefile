@@ -20,7 +20,7 @@ help:
 	@echo "make statistics-status  how many records each statistics study has of its plan"
 	@echo "make report  the browsable Snakemake report of the last study: results/report.html"
 	@echo "make bench   the benchmarks of docs/benchmarks/ (about 2 h on 2 cores; the flux accuracy one is most of it)"
-	@echo "make bench-flux-0.02  the 1 % flux comparison at theta = 0.02 (80 seeds of 10 s, about 20 core-hours; resumes from its committed records)"
+	@echo "make bench-flux-0.02  the 1 % flux comparison at theta = 0.02 (60-100 seeds of 10 s per setting, about 16 core-hours; resumes from its committed records)"
 	@echo "make setup   only create .venv and install the project"
 
 $(BIN)/saltation: pyproject.toml
@@ -108,11 +108,14 @@ report: setup
 	$(BIN)/snakemake --report results/report.html
 	@echo "Report: results/report.html"
 
-# 24 seeds x 10 s of the reference and dt_fraction 0.1, 0.15, 0.2: a difference of 1 %
-# resolved at theta = 0.02; finished runs are committed records, so it continues anywhere
+# the 1 % flux comparison at theta = 0.02, 10 s runs: the settings' means are independent,
+# so the cheap ones get more seeds (seeds ~ scatter / sqrt(cost)): 100 seeds of the
+# defaults and of dt_fraction 0.2, 60 of the reference and the rest (about 16 core-hours
+# in all); finished runs are committed records, so it continues anywhere
+FLUX02 = cd benchmarks && ../$(BIN)/python flux_accuracy.py --thetas 0.02 --duration 10 --cut 1.0 --jobs 2
 bench-flux-0.02: setup
-	cd benchmarks && ../$(BIN)/python flux_accuracy.py --thetas 0.02 --seeds $$(seq -s ' ' 1 80) \
-		--duration 10 --cut 1.0 --jobs 2 --doc flux_accuracy_theta0.02
+	$(FLUX02) --seeds $$(seq -s ' ' 61 100) --only "t_c 3e-5 s, dt_fraction 0.15" "t_c 3e-5 s, dt_fraction 0.2"
+	$(FLUX02) --seeds $$(seq -s ' ' 1 60)
 
 bench: setup
 	cd benchmarks && ../$(BIN)/python overhead.py && ../$(BIN)/python accuracy.py && \

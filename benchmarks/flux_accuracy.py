@@ -5,21 +5,24 @@ saltation from rest, one per seed) at theta = 0.1 and at theta = 0.02 for
 `--duration` s; q_sat is the mean of q~ after the first `--cut` s, its error from 8
 blocks. The reference is the stiffest, finest setting affordable here (contact_time
 2e-5 s, dt_fraction 0.05 with the restitution correction: 34 steps per contact of the
-shortest pair). A setting's deviation is the mean over seeds of its relative difference
-to the reference of the same seed, with the standard error of that mean: the larger of
-the seeds' scatter and the runs' block errors (the scatter is the honest one once there
-are enough seeds: the block errors of the intermittent flux at theta = 0.02 came out 1.5
-times too small).
+shortest pair). A setting's deviation is the ratio of its mean q_sat to the reference's,
+minus one. Each mean has the larger of two standard errors: its runs' scatter over
+sqrt(runs), and their block errors combined (the block errors of the intermittent flux
+at theta = 0.02 came out 1.5 times too small). The two means are independent (runs of two
+settings from one state part by chaos; the tables print their correlation as a check),
+so a cheap setting can have more seeds than the expensive reference: for a given error
+of the difference, seeds go as scatter / sqrt(cost).
 Every run names all its numerical settings, so a later change of a default does not mix
 results. A finished run leaves a small record (q_sat, its error, cost, settings,
 versions) in studies/flux_accuracy/records/, committed: the benchmark never reruns a
-run that has one, on any machine, so a long plan (1 % at theta = 0.02 takes about 8
-core-hours) grows across sessions; runs go `--jobs` at a time, and `--max-runs N` stops
-after N new runs, writing the tables from what exists. The tables compare each setting
-with the reference on the seeds both have (and say how many).
+run that has one, on any machine, so a long plan (1 % at theta = 0.02: `make
+bench-flux-0.02`) grows across sessions; runs go `--jobs` at a time, `--only` runs some
+settings, and `--max-runs N` stops after N new runs. The tables use every record of the
+given theta, duration and cut, whichever command made it.
 
     python benchmarks/flux_accuracy.py [--thetas 0.1 0.02] [--seeds 1 2 3 4]
                                        [--duration 4.5] [--cut 0.5] [--jobs 2] [--max-runs N]
+                                       [--only LABEL ...] [--doc NAME]
 """
 from __future__ import annotations
 
@@ -72,10 +75,15 @@ def key_of(overrides):
     return "_".join(f"{k}{v}" for k, v in sorted(overrides.items()))
 
 
-def record_path(overrides, theta, seed, duration, cut):
-    """The committed record of one run: by theta, a hash of the settings, seed, length."""
+def setting_dir(overrides, theta):
+    """The folder of one setting's committed records at theta: a hash of the settings."""
     h = hashlib.sha1(json.dumps(overrides, sort_keys=True).encode()).hexdigest()[:10]
-    return RECORDS / f"theta{theta}" / h / f"seed{seed}_{duration}s_cut{cut}s.json"
+    return RECORDS / f"theta{theta}" / h
+
+
+def record_path(overrides, theta, seed, duration, cut):
+    """The committed record of one run: by theta, settings, seed, length."""
+    return setting_dir(overrides, theta) / f"seed{seed}_{duration}s_cut{cut}s.json"
 
 
 def run_setting(label, overrides, theta, seed, duration, cut):
@@ -154,85 +162,122 @@ def main():
     with ThreadPoolExecutor(args.jobs) as pool:
         list(pool.map(lambda j: run_setting(j[0], SETTINGS[j[0]], j[1], j[2], args.duration,
                                             args.cut), todo))
-    res = {j: json.loads(record_of(j).read_text()) for j in jobs if record_of(j).exists()}
     body, points = "", []
+    ref = "reference (t_c 2e-5 s, dt_fraction 0.05)"
     for theta in args.thetas:
-        ref = "reference (t_c 2e-5 s, dt_fraction 0.05)"
-        labels = AT.get(theta, SETTINGS)
-        # each setting against the reference on the seeds both have (a setting added to
-        # the plan later has fewer for a while)
-        with_ref = [s for s in args.seeds if (ref, theta, s) in res]
-        if not with_ref:
-            body += f"## theta = {theta}\n\nNo seed has its reference run yet.\n\n"
+        recs = {label: _records(SETTINGS[label], theta, args.duration, args.cut)
+                for label in AT.get(theta, SETTINGS)}
+        if not recs[ref]:
+            body += f"## theta = {theta}\n\nNo reference run yet.\n\n"
             continue
         rows = []
-        for label in labels:
-            seeds = [s for s in with_ref if (label, theta, s) in res]
-            if not seeds:
-                rows.append([label, "not run yet", "", "", "", ""])
+        for label, by_seed in recs.items():
+            if not by_seed:
+                rows.append([label, "not run yet", "", "", "", "", "", ""])
                 continue
-            rs = [res[(label, theta, s)] for s in seeds]
-            refs = [res[(ref, theta, s)] for s in seeds]
-            dev = np.array([(r["q"] - f["q"]) / f["q"] for r, f in zip(rs, refs)])
-            dev_err = _paired_error(dev, [(r["err"] ** 2 + f["err"] ** 2) / f["q"] ** 2
-                                          for r, f in zip(rs, refs)])
-            q = np.mean([r["q"] for r in rs])
-            q_err = math.sqrt(sum(r["err"] ** 2 for r in rs)) / len(rs)
-            if label == ref:  # the reference's own statistical error, not a difference
-                dev_err = q_err / q
-            wall = float(np.median([r["wall_per_s"] for r in rs]))
-            rows.append([label, str(len(seeds)), f"{q:.5f} +- {q_err:.5f}",
-                         "0 (itself)" if label == ref else
-                         f"{100 * dev.mean():+.2f} +- {100 * dev_err:.2f}",
-                         f"{wall:.1f}", f"{max(r['overlap'] for r in rs):.3f}"])
-            points.append((theta, label, wall, dev.mean(), dev_err))
-        body += (f"## theta = {theta} ({len(with_ref)} of {len(args.seeds)} seeds)\n\n" + table(
-            ["setting", "seeds", "q_sat (mean over its seeds)",
-             "deviation from the reference (%, mean over seeds +- standard error: seed scatter or block errors, the larger)",
+            rs = list(by_seed.values())
+            q, q_err = _mean_flux(rs)
+            dev, dev_err = _deviation(rs, list(recs[ref].values()))
+            common = sorted(set(by_seed) & set(recs[ref]))
+            r = (np.corrcoef([by_seed[s]["q"] for s in common],
+                             [recs[ref][s]["q"] for s in common])[0, 1]
+                 if label != ref and len(common) > 2 else float("nan"))
+            wall = float(np.median([x["wall_per_s"] for x in rs]))
+            scatter = float(np.std([x["q"] for x in rs], ddof=1) / q) if len(rs) > 1 else 0.0
+            rows.append([label, str(len(rs)), f"{q:.5f} +- {q_err:.5f}",
+                         f"{100 * scatter:.1f}",
+                         f"0 (itself: +- {100 * q_err / q:.2f})" if label == ref else
+                         f"{100 * dev:+.2f} +- {100 * dev_err:.2f}",
+                         "" if label == ref else f"{r:+.2f} ({len(common)})",
+                         f"{wall:.1f}", f"{max(x['overlap'] for x in rs):.3f}"])
+            points.append((theta, label, wall, dev, q_err / q if label == ref else dev_err))
+        body += (f"## theta = {theta}\n\n" + table(
+            ["setting", "runs (seeds)", "q_sat (mean over its runs +- standard error)",
+             "scatter of one run's q_sat (%)",
+             "deviation from the reference (%, ratio of the means - 1, +- standard error)",
+             "correlation with the reference's runs of the same seeds (seeds)",
              "wall s per physical s (median, runs 2 at a time)", "max overlap (d)"], rows)
-            + "\n\n" + _contact_time_part(res, theta, args.seeds))
-    body += (f"Seeds {args.seeds}; each run continues the theta = 0.1 state of its seed "
-             f"(0.4 s from rest) for {args.duration} s at the given theta; q_sat after the first "
-             f"{args.cut} s, the q_sat errors are block-average standard errors. Wall times come from runs "
-             f"taken {args.jobs} at a time on the 2 cores: read them to +-20 %; overhead.md has "
-             "side-by-side per-step costs.\n\n"
+            + "\n\n" + _contact_time_part(recs))
+    body += (f"Each run continues the theta = 0.1 state of its seed (0.4 s from rest) for "
+             f"{args.duration} s at the given theta; q_sat is its mean after the first "
+             f"{args.cut} s. The tables use every committed record of this length "
+             "(studies/flux_accuracy/records/), whichever command made it. A setting's mean "
+             "has the larger of two standard errors: its runs' scatter over the square root "
+             "of their number, and the runs' block errors combined. The deviation is the "
+             "ratio of a setting's mean to the reference's minus one, its error the two "
+             "means' errors combined as independent: runs of two settings from one state "
+             "part by chaos within a fraction of a second, and the correlation column checks "
+             "that their fluxes are unrelated (|r| below about 2/sqrt(seeds) is no "
+             "correlation). So the cheap settings can have more seeds than the reference. "
+             f"Wall times come from runs taken two at a time on the 2 cores: read them to "
+             "+-20 %; overhead.md has side-by-side per-step costs.\n\n"
              f"![flux error against wall time]({args.doc}.png)\n")
     if points:
         _plot(points, DOCS / f"{args.doc}.png")
     write_doc(args.doc, "Saturated flux against wall time",
               "python benchmarks/flux_accuracy.py --thetas " + " ".join(map(str, args.thetas))
-              + " --seeds " + " ".join(map(str, args.seeds))
+              + " --seeds " + _ranges(args.seeds)
               + f" --duration {args.duration} --cut {args.cut} --jobs {args.jobs}"
+              + (f" --only {' '.join(repr(o) for o in args.only)}" if args.only else "")
               + f" --doc {args.doc}", body)
 
 
-def _paired_error(devs, block_vars):
-    """Standard error of the mean of per-seed relative differences: the larger of the
-    seeds' scatter (each seed's difference is one draw: the runs part by chaos) and the
-    runs' own block errors (which at theta = 0.02 came out 1.5 times smaller than the
-    scatter: the intermittent flux is correlated longer than a block)."""
-    n = len(devs)
-    from_blocks = math.sqrt(sum(block_vars)) / n
+def _records(overrides, theta, duration, cut):
+    """Every committed record of one setting at theta and this length: seed -> record."""
+    out = {}
+    for f in setting_dir(overrides, theta).glob(f"seed*_{duration}s_cut{cut}s.json"):
+        r = json.loads(f.read_text())
+        out[r["seed"]] = r
+    return dict(sorted(out.items()))
+
+
+def _mean_flux(recs):
+    """A setting's mean q_sat over its runs and the standard error of that mean: the larger
+    of the runs' scatter over sqrt(n) (each run is one draw) and their block errors combined
+    (the block errors of the intermittent flux at theta = 0.02 came out 1.5 times smaller
+    than the scatter: the flux is correlated longer than a block)."""
+    q = np.array([r["q"] for r in recs])
+    n = len(q)
+    from_blocks = math.sqrt(sum(r["err"] ** 2 for r in recs)) / n
     if n < 2:
-        return from_blocks
-    return max(float(np.std(devs, ddof=1)) / math.sqrt(n), from_blocks)
+        return float(q.mean()), from_blocks
+    return float(q.mean()), max(float(q.std(ddof=1)) / math.sqrt(n), from_blocks)
 
 
-def _contact_time_part(res, theta, seeds):
-    """The part of the defaults' deviation that is the contact time's: the defaults
-    against t_c 2e-5 s at the same step fraction, paired by seed (empty if not run)."""
+def _deviation(recs, ref_recs):
+    """mean(q) / mean(q_ref) - 1 and its standard error, the two means taken as independent
+    (the runs of two settings from one state part by chaos: their fluxes are uncorrelated,
+    which the tables check). Independent means need not share seeds, so a cheap setting
+    can be given more seeds than the reference; the error of the difference is then set
+    by sqrt(se_a^2 + se_ref^2)."""
+    (qa, sa), (qr, sr) = _mean_flux(recs), _mean_flux(ref_recs)
+    ratio = qa / qr
+    return ratio - 1.0, ratio * math.hypot(sa / qa, sr / qr)
+
+
+def _contact_time_part(recs):
+    """The part of the defaults' deviation that is the contact time's: the defaults against
+    t_c 2e-5 s at the same step fraction (empty if not run)."""
     soft, stiff = "t_c 3e-5 s, dt_fraction 0.15", "t_c 2e-5 s, dt_fraction 0.15"
-    both = [s for s in seeds if (soft, theta, s) in res and (stiff, theta, s) in res]
-    if not both:
+    if not recs.get(soft) or not recs.get(stiff):
         return ""
-    pairs = [(res[(soft, theta, s)], res[(stiff, theta, s)]) for s in both]
-    devs = np.array([(a["q"] - b["q"]) / b["q"] for a, b in pairs])
-    dev = devs.mean()
-    err = _paired_error(devs, [(a["err"] ** 2 + b["err"] ** 2) / b["q"] ** 2 for a, b in pairs])
-    return (f"The contact time's part: the defaults (t_c 3e-5 s) against t_c 2e-5 s at the same "
-            f"dt_fraction 0.15, paired by seed over {len(both)} seeds: "
+    dev, err = _deviation(list(recs[soft].values()), list(recs[stiff].values()))
+    return (f"The contact time's part: the defaults (t_c 3e-5 s, {len(recs[soft])} runs) "
+            f"against t_c 2e-5 s at the same dt_fraction 0.15 ({len(recs[stiff])} runs): "
             f"**{100 * dev:+.2f} +- {100 * err:.2f} %**; the rest of the defaults' deviation "
             "from the reference is the step's.\n\n")
+
+
+def _ranges(seeds):
+    """Seeds as shell words for the page's command: 1 2 3 4 7 8 -> '$(seq 1 4) 7 8'."""
+    out, i, s = [], 0, sorted(seeds)
+    while i < len(s):
+        j = i
+        while j + 1 < len(s) and s[j + 1] == s[j] + 1:
+            j += 1
+        out.append(f"$(seq {s[i]} {s[j]})" if j - i >= 2 else " ".join(map(str, s[i:j + 1])))
+        i = j + 1
+    return " ".join(out)
 
 
 def _plot(points, path):
@@ -248,7 +293,10 @@ def _plot(points, path):
             if th != theta:
                 continue
             ax.errorbar(w, 100 * dev, yerr=100 * err, fmt="o", capsize=3)
-            ax.annotate(label.replace("t_c 3e-5 s, ", ""), (w, 100 * dev), fontsize=7,
+            text = label.replace("t_c 3e-5 s, ", "")
+            if label == "t_c 3e-5 s, dt_fraction 0.15":
+                text += " (the defaults)"
+            ax.annotate(text, (w, 100 * dev), fontsize=7,
                         xytext=(4, 3), textcoords="offset points")
         ax.axhline(0, color="k", lw=0.5)
         ax.axhspan(-1, 1, color="0.9", zorder=0)
@@ -257,7 +305,7 @@ def _plot(points, path):
         ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
         ax.set_xticks([10, 20, 50, 100, 200])
         ax.set_xlabel("wall time per physical second (s, one core, 2 runs at a time)")
-        ax.set_ylabel("q_sat deviation from the reference (%, mean over seeds)")
+        ax.set_ylabel("q_sat against the reference (%, ratio of the means - 1)")
         ax.set_title(f"theta = {theta}: saturated flux error against cost")
     fig.tight_layout()
     fig.savefig(path, dpi=120)
