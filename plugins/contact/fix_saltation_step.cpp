@@ -137,6 +137,13 @@ void FixSaltationStep::post_neighbor()
   refresh_invmass();  // after a sort or an exchange
 }
 
+Fix *FixSaltationStep::other_integrator() const
+{
+  for (auto *fix : modify->get_fix_list())
+    if (fix != this && fix->time_integrate) return fix;
+  return nullptr;
+}
+
 void FixSaltationStep::init()
 {
   if (domain->dimension != 2) error->all(FLERR, "fix saltation/step is 2D only");
@@ -154,10 +161,9 @@ void FixSaltationStep::init()
       error->all(FLERR, "fix saltation/step neighbor_check yes needs neigh_modify delay 0");
     if (domain->box_change)
       error->all(FLERR, "fix saltation/step neighbor_check yes: the box changes; use neighbor_check no");
-    for (auto *fix : modify->get_fix_list())
-      if (fix != this && fix->time_integrate)
-        error->all(FLERR, "fix saltation/step neighbor_check yes: fix {} also moves atoms, which "
-                   "this fix does not see; use neighbor_check no", fix->id);
+    if (Fix *other = other_integrator())
+      error->all(FLERR, "fix saltation/step neighbor_check yes: fix {} also moves atoms, which "
+                 "this fix does not see; use neighbor_check no", other->id);
     trigger_sq = 0.25 * neighbor->skin * neighbor->skin;  // as Neighbor::init
     trigger = 0.5 * neighbor->skin;
   }

@@ -73,6 +73,10 @@ class FixSaltationStep : public Fix {
   double step_travel = 0.0;
   bigint moves = 0;
   bool checks_neighbor_list() const { return neighbor_check != 0; }
+  // The first other fix that moves atoms, or nullptr: then this fix moves every atom that
+  // moves, and step_travel bounds all motion (asked by the short contact list and by the
+  // neighbour-list check).
+  Fix *other_integrator() const;
 
  private:
   double g = 0.0, dtv = 0.0, dtf = 0.0, lid = 0.0;

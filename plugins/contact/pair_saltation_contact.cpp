@@ -124,11 +124,11 @@ void PairSaltationContact::init_style()
   // saltation/step moves them all (no other integrator, nothing else moving atoms)
   stepfix = nullptr;
   if (margin_auto || margin >= 0.0) {
-    int integrators = 0;
-    for (auto *fix : modify->get_fix_list())
-      if (fix->time_integrate) integrators++;
     auto steps = modify->get_fix_by_style("^saltation/step$");
-    if (integrators == 1 && steps.size() == 1) stepfix = dynamic_cast<FixSaltationStep *>(steps[0]);
+    if (steps.size() == 1) {
+      auto *fix = static_cast<FixSaltationStep *>(steps[0]);
+      if (!fix->other_integrator()) stepfix = fix;
+    }
   }
   contacts_valid = false;
 
