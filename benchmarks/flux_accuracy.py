@@ -42,6 +42,7 @@ from saltation.provenance import versions
 from saltation.statistics import saturated_flux
 
 RECORDS = ROOT / "studies" / "flux_accuracy" / "records"
+BIN = 0.5  # s: the width of the binned flux series a record keeps
 
 BASE = {"contact_time": 3e-5, "dt_fraction": 0.15, "callback_interval": 20,
         "wind_update_interval": 500, "slab_height": 0.5, "restitution_correction": True,
@@ -81,6 +82,11 @@ def setting_dir(overrides, theta):
     return RECORDS / f"theta{theta}" / h
 
 
+def h5_path(overrides, theta, seed, duration):
+    """The run's own output (not committed; gone on another machine)."""
+    return WORK / "flux" / f"theta{theta}_{key_of(overrides)}_seed{seed}_{duration}s.h5"
+
+
 def record_path(overrides, theta, seed, duration, cut):
     """The committed record of one run: by theta, settings, seed, length."""
     return setting_dir(overrides, theta) / f"seed{seed}_{duration}s_cut{cut}s.json"
@@ -91,7 +97,7 @@ def run_setting(label, overrides, theta, seed, duration, cut):
     rec = record_path(overrides, theta, seed, duration, cut)
     if rec.exists():
         return json.loads(rec.read_text())
-    out = WORK / "flux" / f"theta{theta}_{key_of(overrides)}_seed{seed}_{duration}s.h5"
+    out = h5_path(overrides, theta, seed, duration)
     if not out.exists():
         state = saltating_state(seed=seed)
         sets = [a for k, v in overrides.items() for a in ("--set", f"{k}={v}")]
@@ -101,11 +107,15 @@ def run_setting(label, overrides, theta, seed, duration, cut):
     r = measure(out, cut)
     r.update(setting=label, overrides=overrides, theta=theta, seed=seed, duration=duration,
              cut=cut, versions=versions())
+    _write_record(rec, r)
+    print(f"recorded {rec.relative_to(ROOT)}", flush=True)
+    return r
+
+
+def _write_record(rec, r):
     rec.parent.mkdir(parents=True, exist_ok=True)
     with atomic_path(rec) as tmp:
         tmp.write_text(json.dumps(r, indent=1) + "\n")
-    print(f"recorded {rec.relative_to(ROOT)}", flush=True)
-    return r
 
 
 def measure(path, cut):
@@ -114,9 +124,12 @@ def measure(path, cut):
         a = dict(h5.attrs)
     keep = 1.0 - cut / float(t[-1])
     qs, err, _ = saturated_flux(t, q, steady_fraction=keep)
+    # the whole series in BIN s means (the cut included), for the ensemble figure
+    edges = np.arange(0.0, float(t[-1]) + 1e-9, BIN)
+    bins = [float(q[(t >= b) & (t < b + BIN)].mean()) for b in edges[:-1]]
     return {"q": float(qs), "err": float(err),
             "wall_per_s": float(a["wall_time"] / a["duration_simulated"]),
-            "overlap": float(a["health.max_overlap"])}
+            "overlap": float(a["health.max_overlap"]), "q_bins": bins}
 
 
 def main():
@@ -162,11 +175,11 @@ def main():
     with ThreadPoolExecutor(args.jobs) as pool:
         list(pool.map(lambda j: run_setting(j[0], SETTINGS[j[0]], j[1], j[2], args.duration,
                                             args.cut), todo))
-    body, points = "", []
+    body, points, recs_of = "", [], {}
     ref = "reference (t_c 2e-5 s, dt_fraction 0.05)"
     for theta in args.thetas:
-        recs = {label: _records(SETTINGS[label], theta, args.duration, args.cut)
-                for label in AT.get(theta, SETTINGS)}
+        recs = recs_of[theta] = {label: _records(SETTINGS[label], theta, args.duration, args.cut)
+                                 for label in AT.get(theta, SETTINGS)}
         if not recs[ref]:
             body += f"## theta = {theta}\n\nNo reference run yet.\n\n"
             continue
@@ -214,6 +227,17 @@ def main():
              f"![flux error against wall time]({args.doc}.png)\n")
     if points:
         _plot(points, DOCS / f"{args.doc}.png")
+    series = {(theta, label): [r["q_bins"] for r in recs_of[theta][label].values()
+                               if "q_bins" in r]
+              for theta in recs_of for label in recs_of[theta]}
+    series = {k: v for k, v in series.items() if len(v) >= 5}
+    if series:
+        _plot_series(series, args.cut, DOCS / f"{args.doc}_series.png")
+        body += (f"\n![the mean flux series of each setting]({args.doc}_series.png)\n\n"
+                 f"The mean of q~ over each setting's runs in {BIN} s bins, the transient cut "
+                 "included, with its standard error (records made from 2026-12-17 on keep "
+                 "the binned series): whether the cut leaves the transient from theta = 0.1 "
+                 "out, and whether the flux drifts within a run.\n")
     write_doc(args.doc, "Saturated flux against wall time",
               "python benchmarks/flux_accuracy.py --thetas " + " ".join(map(str, args.thetas))
               + " --seeds " + _ranges(args.seeds)
@@ -223,10 +247,16 @@ def main():
 
 
 def _records(overrides, theta, duration, cut):
-    """Every committed record of one setting at theta and this length: seed -> record."""
+    """Every committed record of one setting at theta and this length: seed -> record
+    (a record made before records kept the binned series gets it, if its run's HDF5 file
+    is still here)."""
     out = {}
     for f in setting_dir(overrides, theta).glob(f"seed*_{duration}s_cut{cut}s.json"):
         r = json.loads(f.read_text())
+        h5 = h5_path(overrides, theta, r["seed"], duration)
+        if "q_bins" not in r and h5.exists():  # a record older than the binned series
+            r["q_bins"] = measure(h5, cut)["q_bins"]
+            _write_record(f, r)
         out[r["seed"]] = r
     return dict(sorted(out.items()))
 
@@ -307,6 +337,33 @@ def _plot(points, path):
         ax.set_xlabel("wall time per physical second (s, one core, 2 runs at a time)")
         ax.set_ylabel("q_sat against the reference (%, ratio of the means - 1)")
         ax.set_title(f"theta = {theta}: saturated flux error against cost")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def _plot_series(series, cut, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    thetas = sorted({k[0] for k in series}, reverse=True)
+    fig, axes = plt.subplots(1, len(thetas), figsize=(7 * len(thetas), 4.5), squeeze=False)
+    for ax, theta in zip(axes[0], thetas):
+        for (th, label), runs in series.items():
+            if th != theta:
+                continue
+            n = min(len(b) for b in runs)
+            qb = np.array([b[:n] for b in runs])
+            t = (np.arange(n) + 0.5) * BIN
+            m, se = qb.mean(axis=0), qb.std(axis=0, ddof=1) / np.sqrt(len(qb))
+            line, = ax.plot(t, m, label=f"{label} ({len(qb)} runs)")
+            ax.fill_between(t, m - se, m + se, color=line.get_color(), alpha=0.25, lw=0)
+        ax.axvspan(0, cut, color="0.85", zorder=0, label=f"cut ({cut} s)")
+        ax.set_xlabel("time since the wind dropped to theta (s)")
+        ax.set_ylabel(f"q~, mean over runs in {BIN} s bins (+- standard error)")
+        ax.set_title(f"theta = {theta}: the flux series, averaged over runs")
+        ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
