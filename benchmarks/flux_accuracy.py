@@ -125,8 +125,8 @@ def measure(path, cut):
     keep = 1.0 - cut / float(t[-1])
     qs, err, _ = saturated_flux(t, q, steady_fraction=keep)
     # the whole series in BIN s means (the cut included), for the ensemble figure
-    edges = np.arange(0.0, float(t[-1]) + 1e-9, BIN)
-    bins = [float(q[(t >= b) & (t < b + BIN)].mean()) for b in edges[:-1]]
+    n = max(1, int(np.ceil(float(t[-1]) / BIN - 1e-6)))  # the last sample is at t < duration
+    bins = [float(q[(t >= b * BIN) & (t < (b + 1) * BIN)].mean()) for b in range(n)]
     return {"q": float(qs), "err": float(err),
             "wall_per_s": float(a["wall_time"] / a["duration_simulated"]),
             "overlap": float(a["health.max_overlap"]), "q_bins": bins}
