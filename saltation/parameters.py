@@ -127,8 +127,8 @@ PARAMETERS: tuple[Parameter, ...] = (
        "letter: gamma_w = 0.8 with the same k", positive=True, maximum=0.99, bed=True),
     _P("contact_time", 3.0e-5, "s", "contact duration of a head-on collision of two mean grains "
        "(sets the spring stiffness)", "benchmarks/flux_accuracy.py: -1.0 +- 1.0 % in the flux "
-       "at theta = 0.1 against 2e-5 s (both at dt_fraction 0.05), -5.0 +- 1.0 % at theta = "
-       "0.02 (both at 0.15; 87 and 26 runs; 2e-5 s costs 1.5 times as much); 5e-5 s lost 5 % "
+       "at theta = 0.1 against 2e-5 s (both at dt_fraction 0.05), -4.1 +- 0.9 % at theta = "
+       "0.02 (both at 0.15; 100 and 43 runs; 2e-5 s costs 1.5 times as much); 5e-5 s lost 5 % "
        "(issue 4)",
        positive=True, bed=True),
     _P("dt_fraction", 0.15, "1", "time step over the shortest contact duration of any pair",
