@@ -4,12 +4,13 @@ VENV    := .venv
 BIN     := $(VENV)/bin
 CORES   ?= 2
 
+.PHONY: sensitivity sensitivity-status sensitivity-report
 .PHONY: setup test test-fast test-slurm study onset variants seeds variants-table claim7 statistics statistics-report statistics-status report bench bench-flux-0.02 clean help
 
 help:
 	@echo "make study   set up, run the default sweep (about 3 min on 2 cores), draw the figures"
 	@echo "make test    set up and run the test suite (about 5 min)"
-	@echo "make test-fast  the tests not marked slow (about 1.5 min)"
+	@echo "make test-fast  the tests not marked slow (under a minute)"
 	@echo "make test-slurm  start a one-node SLURM (apt-get, root), run the slurm profile test (about 2.5 min), stop it"
 	@echo "make onset   the study of docs/results.md in studies/onset (1 h on 2 cores before the plugin, 6-10x less now)"
 	@echo "make variants  the variant studies of config/variants/ in studies/ and their comparison"
@@ -18,6 +19,9 @@ help:
 	@echo "make statistics  the onset statistics of config/statistics/ (CPU hours; resumable, records committed), then docs/statistics/"
 	@echo "make statistics-report  docs/onset_statistics.csv and docs/statistics/ from the records so far (one to two minutes)"
 	@echo "make statistics-status  how many records each statistics study has of its plan"
+	@echo "make sensitivity  the onset's sensitivity to each model choice (config/sensitivity/; adaptive searches, resumable, records committed)"
+	@echo "make sensitivity-status  where each search of config/sensitivity/ stands"
+	@echo "make sensitivity-report  docs/sensitivity.md, .csv and the tornado figure from the records so far"
 	@echo "make report  the browsable Snakemake report of the last study: results/report.html"
 	@echo "make bench   the benchmarks of docs/benchmarks/ (about 2 h on 2 cores; the flux accuracy one is most of it)"
 	@echo "make bench-flux-0.02  the 1 % flux comparison at theta = 0.02 (60-100 seeds of 10 s per setting, about 16 core-hours; resumes from its committed records)"
@@ -40,7 +44,7 @@ setup: $(BIN)/saltation $(PLUGIN)
 test: setup
 	$(BIN)/python -m pytest -q
 
-# the edit-test loop: everything but the tests marked slow (about 1.5 min)
+# the edit-test loop: everything but the tests marked slow (under a minute)
 test-fast: setup
 	$(BIN)/python -m pytest -q -m "not slow and not slurm"
 
@@ -67,13 +71,35 @@ statistics: setup
 			|| status=1; done; \
 	$(MAKE) statistics-report || status=1; exit $$status
 
+# the sensitivity of the onset (issue 24): one adaptive onset search per config of
+# config/sensitivity/ (analysis/onset_search.py), two at once (one per core), in the order
+# below (the two choices that may change the defaults first); each resumes from its
+# committed records in studies/sensitivity/NAME/records/
+SENSITIVITY ?= contact_time_2.0e-5 grain_stress_moving contact_time_1.0e-4 contact_time_1.0e-5 \
+	restitution_0.2 restitution_0.6 restitution_wall_0.05 restitution_wall_0.37 \
+	drag_law_schiller_naumann system_thickness_0.125 system_thickness_0.25 \
+	system_thickness_0.5 system_thickness_2.0 diameter_spread_0.0 diameter_spread_0.3 \
+	n_grains_1000 n_released_0 n_released_40
+sensitivity: setup
+	printf '%s\n' $(SENSITIVITY) | xargs -P $(CORES) -I{} \
+		$(BIN)/python -m saltation.analysis.onset_search run config/sensitivity/{}.yaml
+	$(MAKE) sensitivity-status sensitivity-report
+
+sensitivity-status: setup
+	@$(BIN)/python -m saltation.analysis.onset_search status config/sensitivity/*.yaml
+
+# docs/sensitivity.md, docs/sensitivity.csv and the tornado figure from the records so far
+sensitivity-report: setup
+	$(BIN)/python -m saltation.analysis.sensitivity_report config/sensitivity/*.yaml
+
 statistics-status: setup
 	@$(BIN)/python -m saltation.analysis.statistics_report --status config/statistics/*.yaml
 
 # always rebuilt (a minute): its inputs are whatever records exist, and a fresh clone has
 # no Snakemake metadata to notice a removed one
 statistics-report: setup
-	$(BIN)/snakemake -s workflow/statistics.smk --cores 1 --forcerun statistics
+	$(BIN)/snakemake -s workflow/statistics.smk --cores 1 --forcerun statistics \
+		$(if $(POOL_MODELS),--config pool_models=true)
 
 VARIANTS ?= $(basename $(notdir $(wildcard config/variants/*.yaml)))
 variants: setup

@@ -21,6 +21,7 @@ from pathlib import Path
 
 from saltation.analysis.aggregate import by_theta, jump_test, onset
 from saltation.analysis.results import read_summary
+from saltation.parameters import check_writable, exits_on_bad_input
 
 
 def _summary_path(study_dir):
@@ -240,6 +241,7 @@ def figure(rows, out, theta_max=0.021):
     _save(fig, out)
 
 
+@exits_on_bad_input
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("studies", nargs="*")
@@ -251,6 +253,9 @@ def main(argv=None):
     ap.add_argument("--out", required=True, help="markdown table to write")
     ap.add_argument("--figure", help="PNG figure to write (and a PDF beside it)")
     args = ap.parse_args(argv)
+    check_writable(args.out, "table")
+    if args.figure:
+        check_writable(args.figure, "figure")
     if args.scaling:
         ref, sca = args.scaling
         for d in (ref, sca):
@@ -292,4 +297,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

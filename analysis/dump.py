@@ -65,7 +65,8 @@ def read_dump(path, dt: float) -> Frames:
                   vy=np.array(rows["vy"]), diameter=diam, mass=mass, box_x=box_x)
 
 
-def flux(frames: Frames, diameter: float, flux_scale: float) -> np.ndarray:
-    """Dimensionless flux per frame: q~ = sum_i m_i v_x,i / (L_x D) / flux_scale."""
-    area = frames.box_x * diameter
+def flux(frames: Frames, thickness: float, flux_scale: float) -> np.ndarray:
+    """Dimensionless flux per frame: q~ = sum_i m_i v_x,i / (L_x T) / flux_scale, T the
+    system's thickness in m (system_thickness D; the wind fix's cross-section)."""
+    area = frames.box_x * thickness
     return (frames.vx * frames.mass[None, :]).sum(axis=1) / area / flux_scale

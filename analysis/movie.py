@@ -21,7 +21,7 @@ import numpy as np  # noqa: E402
 from saltation.analysis.dump import read_dump  # noqa: E402
 from saltation.analysis.figures import floor_of, grain_discs  # noqa: E402
 from saltation.atomic import atomic_path  # noqa: E402
-from saltation.parameters import ConfigError  # noqa: E402
+from saltation.parameters import ConfigError, check_writable  # noqa: E402
 
 
 def render_movie(dump, out, fps=12.0, window=None, every=1, top=None, dpi=80):
@@ -41,6 +41,7 @@ def render_movie(dump, out, fps=12.0, window=None, every=1, top=None, dpi=80):
         raise ConfigError("an .mp4 needs ffmpeg (apt-get install ffmpeg); write a .gif instead")
     if not (fps > 0 and every >= 1):
         raise ConfigError(f"fps must be > 0 and every >= 1, got {fps} and {every}")
+    check_writable(out, "movie")
     with h5py.File(h5_path, "r") as h5:
         D = float(h5.attrs["diameter"])
         dt = float(h5.attrs["dt"])

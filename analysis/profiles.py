@@ -152,7 +152,8 @@ def analyse_run(h5_path, out, profile_top=40.0, profile_bottom=-5.0, slab=0.5):
         groups.update(grain_heights=prof.results.heights,
                       concentration=prof.results.concentration,
                       flux_density=prof.results.flux_density, q_dump_time=fr.time,
-                      q_dump=flux(fr, D, float(a["flux_scale"])))
+                      q_dump=flux(fr, D * float(a.get("system_thickness", 1.0)),
+                                  float(a["flux_scale"])))
         n_frames = int(prof.results.n_frames)
     groups.update(wind_heights=w["heights"], u=w["u"], tau_heights=w["tau_heights"],
                   tau_g=w["tau_g"], f_heights=w["f_heights"], f=w["f"])

@@ -17,6 +17,7 @@ from saltation.analysis import survival, survival_figures
 from saltation.analysis.aggregate import jump_test
 from saltation.analysis.field import FIELD_THRESHOLDS, field_thresholds
 from saltation.atomic import write_text
+from saltation.parameters import check_writable, exits_on_bad_input
 
 FIGURES = ["share_vs_theta", "survival_curves", "lifetimes_vs_theta", "flux_of_survivors"]
 FULL_SEEDS = 60  # the letter's runs per point, for the cost of the full version
@@ -298,8 +299,11 @@ def _plain(x):
     return x
 
 
-def build(records, field_csv, csv_out, readme_out, numbers_out, figures: dict) -> dict:
-    every = survival.read_records(records)
+def build(records, field_csv, csv_out, readme_out, numbers_out, figures: dict,
+          pool_models: bool = False) -> dict:
+    """The CSV, the page, numbers.json and the figures from the records (``pool_models``:
+    pool records of different model versions, survival.read_records)."""
+    every = survival.read_records(records, pool_models=pool_models)
     if not every:
         raise SystemExit("no per-run records found: run a statistics study first "
                          "(make statistics)")
@@ -329,7 +333,7 @@ def status(configs, studies=Path("studies/statistics")) -> str:
     for path in map(Path, configs):
         folder = studies / path.stem
         by_point = {}  # records/START/SCENE/thetaT -> [present, planned]
-        for f in record_files(load_and_validate(path)):
+        for f in record_files(load_and_validate(path), folder):
             count = by_point.setdefault(str(Path(f).parent), [0, 0])
             count[0] += (folder / f).exists()
             count[1] += 1
@@ -340,12 +344,15 @@ def status(configs, studies=Path("studies/statistics")) -> str:
     return "\n".join(lines) + "\n"
 
 
+@exits_on_bad_input
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("records", nargs="*", help="record files or folders holding them")
     ap.add_argument("--docs", default="docs", help="where the CSV and statistics/ go")
     ap.add_argument("--status", nargs="+", metavar="CONFIG",
                     help="only print how many records each study config has of its plan")
+    ap.add_argument("--pool-models", action="store_true",
+                    help="pool records of different model versions (refused by default)")
     args = ap.parse_args(argv)
     if args.status:
         print(status(args.status), end="")
@@ -353,9 +360,11 @@ def main(argv=None) -> int:
     if not args.records:
         ap.error("give the records (files or folders), or --status CONFIG...")
     docs = Path(args.docs)
+    for path in (docs / "onset_statistics.csv", docs / "statistics" / "README.md"):
+        check_writable(path, "statistics report's file")  # one of each folder, first
     build(args.records, FIELD_THRESHOLDS, docs / "onset_statistics.csv",
           docs / "statistics" / "README.md", docs / "statistics" / "numbers.json",
-          {n: docs / "statistics" / f"{n}.png" for n in FIGURES})
+          {n: docs / "statistics" / f"{n}.png" for n in FIGURES}, pool_models=args.pool_models)
     print((docs / "statistics" / "README.md").read_text())
     return 0
 

@@ -19,6 +19,7 @@ import numpy as np
 from scipy import stats
 
 from saltation.atomic import write_text
+from saltation.parameters import ADDED_LATER, check_writable, exits_on_bad_input
 
 COLUMNS = ("law", "start", "theta", "seed", "outcome", "lifetime", "cap", "q_sat", "q_sat_err")
 
@@ -152,12 +153,13 @@ def write_record(h5_path, start: str, out, start_h5=None) -> None:
                + "\n")
 
 
-def read_records(paths) -> list[dict]:
-    """The rows (COLUMNS, wall_time, scene, perturbations) of the per-run records at
+def read_records(paths, pool_models: bool = False) -> list[dict]:
+    """The rows (COLUMNS, wall_time, scene, perturbations, model) of the per-run records at
     ``paths`` (JSON files, or folders searched for them), sorted by law, start, theta,
-    seed. Records of one contact
-    law made with different parameters or versions of the model are refused: they are not
-    one sample."""
+    seed. Records of one contact law made with different parameters are refused: they are
+    not one sample. So are records of different model versions (``versions.model``,
+    saltation.provenance.MODEL_VERSION: the code computed something else), unless
+    ``pool_models`` says to pool them anyway."""
     files = []
     for p in map(Path, paths):
         files += sorted(p.rglob("*.json")) if p.is_dir() else [p]
@@ -169,16 +171,28 @@ def read_records(paths) -> list[dict]:
             raise ValueError(f"{seen[run]} and {f} are records of the same run (law, start, "
                              f"scene, theta, seed = {run}): give each study's records once")
         seen[run] = f
-        key = json.dumps({"parameters": r["parameters"],
-                          "saltation": r["versions"]["saltation"]}, sort_keys=True)
-        first = made_with.setdefault(r["law"], (key, f))
+        model = r["versions"].get("model")
+        if model is None:
+            raise ValueError(f"{f} says no model version (versions.model): it predates the "
+                             "stamp (docs/model.md, \"Model versions\"); redo its run "
+                             "(delete the record)")
+        key = json.dumps(ADDED_LATER | r["parameters"], sort_keys=True)
+        first = made_with.setdefault(r["law"], (key, f, model))
         if key != first[0]:
             raise ValueError(f"the records {first[1]} and {f} of the contact law {r['law']!r} "
-                             "were made with different parameters or versions: keep one "
-                             "set (delete the others' records to redo those runs)")
+                             "were made with different parameters: keep one set (delete "
+                             "the others' records to redo those runs)")
+        if model != first[2] and not pool_models:
+            raise ValueError(f"the records {first[1]} (model version {first[2]}) and {f} "
+                             f"(model version {model}) of the contact law {r['law']!r} were "
+                             "made by different models (docs/model.md, \"Model versions\"): "
+                             "redo the older runs (delete their records), or pool them "
+                             "anyway with --pool-models (make statistics-report "
+                             "POOL_MODELS=1)")
         rows.append({c: r[c] for c in COLUMNS} | {"wall_time": r["wall_time"],
                                                   "scene": r.get("scene", "plain"),
-                                                  "perturbations": r.get("perturbations")})
+                                                  "perturbations": r.get("perturbations"),
+                                                  "model": model})
     return sorted(rows, key=lambda r: (r["law"], r["start"], r["theta"], r["seed"]))
 
 
@@ -439,7 +453,7 @@ def divergence_test(theta, lifetimes, died, caps, sims: int = 50, seed: int = 0,
             "null_delta_aic_95": float(np.percentile(deltas, 95)) if deltas.size else math.nan}
 
 
-def _separated(theta, alive):
+def separated(theta, alive):
     """Whether the outcomes separate completely in theta (every run below some theta died,
     every run above it lived): then no logistic curve fits best (its width goes to 0)."""
     dead, live = theta[~alive], theta[alive]
@@ -468,7 +482,7 @@ def fit_share(theta, alive, clusters=None, bootstrap: int = 200, seed: int = 0):
         shares = [al[th == v].mean() for v in np.unique(th)]
         if not (min(shares) < 0.5 < max(shares)):
             return math.nan, math.nan  # the outcomes do not bracket a share of 1/2
-        if _separated(th, al):
+        if separated(th, al):
             return 0.5 * (th[~al].max() + th[al].min()), 0.0
 
         def nll(x):
@@ -483,7 +497,7 @@ def fit_share(theta, alive, clusters=None, bootstrap: int = 200, seed: int = 0):
 
     est = fit(theta, alive)
     out = {"theta_50": est[0], "width": est[1], "n_outcomes": int(theta.size),
-           "separated": bool(math.isfinite(est[0]) and _separated(theta, alive)),
+           "separated": bool(math.isfinite(est[0]) and separated(theta, alive)),
            "n_boot": 0}
     for name in ("theta_50", "width"):
         out[name + "_low"] = out[name + "_high"] = math.nan
@@ -509,6 +523,39 @@ def fit_share(theta, alive, clusters=None, bootstrap: int = 200, seed: int = 0):
     return out
 
 
+def profile_interval(theta, alive, confidence: float = 0.95, step: float = 2.5e-5) -> dict:
+    """theta_50 of the logistic P(alive) = 1 / (1 + exp(-(theta - theta_50) / w)) with
+    its profile-likelihood interval: the theta_50 whose best width w leaves -log L within
+    chi2_1(confidence) / 2 of its minimum. Unlike the per-theta bootstrap of fit_share it
+    stays honest for a few runs per theta and for outcomes that separate completely (the
+    likelihood is then flat over the gap and the interval reaches past it). Scanned on a
+    grid of ``step`` across the thetas run (plus 0.005 each side), w on a grid from 1e-5
+    to 0.05.
+    Returns {theta_50, low, high, width (w at the optimum), open_low, open_high (the
+    interval reaches the scan's end: not bounded by the data)}."""
+    theta = np.asarray(theta, dtype=float)
+    alive = np.asarray(alive, dtype=bool)
+    nan = {"theta_50": math.nan, "low": math.nan, "high": math.nan, "width": math.nan,
+           "open_low": True, "open_high": True}
+    if not (alive.any() and (~alive).any()):
+        return nan
+    grid = np.round(np.arange(theta.min() - 0.005, theta.max() + 0.005 + step / 2, step), 9)
+    widths = np.geomspace(1e-5, 0.05, 120)  # 7 % apart: the profile's minimum to < 0.1 %
+    # -log L on the (theta_50, width) grid, the runs of each theta taken together:
+    # z[t50, w, theta run]
+    levels, where = np.unique(theta, return_inverse=True)
+    n_alive = np.bincount(where, weights=alive, minlength=levels.size)
+    n_dead = np.bincount(where, weights=~alive, minlength=levels.size)
+    z = (levels[None, None, :] - grid[:, None, None]) / widths[None, :, None]
+    nll = (n_alive * np.logaddexp(0.0, -z) + n_dead * np.logaddexp(0.0, z)).sum(axis=2)
+    prof = nll.min(axis=1)
+    best = int(np.argmin(prof))
+    inside = np.flatnonzero(prof <= prof[best] + stats.chi2.ppf(confidence, 1) / 2)
+    return {"theta_50": float(grid[best]), "low": float(grid[inside[0]]),
+            "high": float(grid[inside[-1]]), "width": float(widths[np.argmin(nll[best])]),
+            "open_low": bool(inside[0] == 0), "open_high": bool(inside[-1] == grid.size - 1)}
+
+
 def share_gap(a, b, bootstrap: int = 200, seed: int = 0):
     """theta_50 of sample ``a`` minus that of sample ``b`` (each (theta, alive), as for
     fit_share), with a 95 % interval from resampling the runs of both at each theta
@@ -530,10 +577,11 @@ def share_gap(a, b, bootstrap: int = 200, seed: int = 0):
 
 
 def csv_text(rows: list[dict]) -> str:
-    """docs/onset_statistics.csv: one line per run, COLUMNS."""
-    lines = [",".join(COLUMNS)]
+    """docs/onset_statistics.csv: one line per run, COLUMNS and the model version."""
+    cols = COLUMNS + ("model",)
+    lines = [",".join(cols)]
     lines += [",".join(format(r[c], ".6g") if isinstance(r[c], float) else str(r[c])
-                       for c in COLUMNS) for r in rows]
+                       for c in cols) for r in rows]
     return "\n".join(lines) + "\n"
 
 
@@ -561,6 +609,7 @@ def markdown(table: list[dict]) -> str:
     return "\n".join(lines) + "\n"
 
 
+@exits_on_bad_input
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("records", nargs="+", metavar="RECORDS",
@@ -569,6 +618,9 @@ def main(argv=None) -> int:
     ap.add_argument("--out", required=True, help="CSV of every run (docs/onset_statistics.csv)")
     ap.add_argument("--table", help="also write the per-theta table (markdown) here")
     args = ap.parse_args(argv)
+    for path, what in ((args.out, "table of runs"), (args.table, "per-theta table")):
+        if path:
+            check_writable(path, what)
     rows = [r for r in read_records(args.records) if r["scene"] == "plain"]
     write_text(args.out, csv_text(rows))
     table = markdown(per_theta(rows))

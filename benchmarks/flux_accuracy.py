@@ -38,7 +38,7 @@ import numpy as np
 from common import DOCS, ROOT, WORK, saltating_state, sh, table, write_doc
 
 from saltation.atomic import atomic_path
-from saltation.provenance import versions
+from saltation.provenance import MODEL_VERSION, versions
 from saltation.statistics import saturated_flux
 
 RECORDS = ROOT / "studies" / "flux_accuracy" / "records"
@@ -124,8 +124,10 @@ def measure(path, cut):
         a = dict(h5.attrs)
     keep = 1.0 - cut / float(t[-1])
     qs, err, _ = saturated_flux(t, q, steady_fraction=keep)
-    # the whole series in BIN s means (the cut included), for the ensemble figure
-    n = max(1, int(np.ceil(float(t[-1]) / BIN - 1e-6)))  # the last sample is at t < duration
+    # the whole series in BIN s means (the cut included), for the ensemble figure, over the
+    # duration asked: the last sample lies up to half a callback step before or after it
+    # (4.500028 s of 4.5 with the callback every 40 steps), which must not open a bin
+    n = max(1, int(np.ceil(float(a["duration_requested"]) / BIN - 1e-6)))
     bins = [float(q[(t >= b * BIN) & (t < (b + 1) * BIN)].mean()) for b in range(n)]
     return {"q": float(qs), "err": float(err),
             "wall_per_s": float(a["wall_time"] / a["duration_simulated"]),
@@ -249,10 +251,16 @@ def main():
 def _records(overrides, theta, duration, cut):
     """Every committed record of one setting at theta and this length: seed -> record
     (a record made before records kept the binned series gets it, if its run's HDF5 file
-    is still here)."""
+    is still here). Records of another model version than the code's are refused: the
+    comparison is of one model's settings (delete them to redo their runs)."""
     out = {}
     for f in setting_dir(overrides, theta).glob(f"seed*_{duration}s_cut{cut}s.json"):
         r = json.loads(f.read_text())
+        model = r.get("versions", {}).get("model")
+        if model != MODEL_VERSION:
+            raise SystemExit(f"{f} was made by model version {model}, this code is version "
+                             f"{MODEL_VERSION} (docs/model.md, \"Model versions\"): delete "
+                             "the setting's old records to redo its runs")
         h5 = h5_path(overrides, theta, r["seed"], duration)
         if "q_bins" not in r and h5.exists():  # a record older than the binned series
             r["q_bins"] = measure(h5, cut)["q_bins"]

@@ -106,7 +106,10 @@ class WindFix:
         self.y0 = p["roughness"] * D
         self.dy = p["slab_height"] * D
         self.width = p["box_width"] * D
-        self.area = self.width * D  # horizontal cross-section L_x D (m^2)
+        # horizontal cross-section L_x T (m^2) of the stress and of q~ alike
+        self.area = self.width * p["system_thickness"] * D
+        # the grain stress counts every grain, or only the moving ones (grain_stress)
+        self.stress_speed_sq = p["settle_speed"] ** 2 if p["grain_stress"] == "moving" else 0.0
         self.lid_y = float(lid_y)
         self.nslab = int(math.ceil(self.lid_y / self.dy))
         self.law = fluid_forces.DRAG_LAWS[p["drag_law"]]
@@ -269,7 +272,7 @@ class WindFix:
         px, vmax, bad, lid = wind_kernels.apply_fluid_forces(
             x, v, radius, mass, types, 1, f, re_visc, self.rho_a, self.law, self.lift_ratio,
             self.ut, self.ub, self.yl, self.origin, self.y0, self.h0, self.kappa, self.dy,
-            self.binned, weight, self.lid_y, self._work)
+            self.binned, weight, self.lid_y, self._work, self.stress_speed_sq)
         if bad >= 0:
             self.error = (step, f"grain {int(tag[bad])} has a non-finite position or velocity "
                                 f"(x={x[bad, 0]:.4g} m, y={x[bad, 1]:.4g} m, v={v[bad, 0]:.4g},"

@@ -15,10 +15,11 @@ from saltation.wind_profile import wind_at
 @jit
 def apply_fluid_forces(x, v, radius, mass, types, mobile_type, f, re_visc, rho_a, law,
                        lift_ratio, ut, ub, yl, origin, y0, h0, kappa, dy, binned_force,
-                       weight, lid_y, work):
+                       weight, lid_y, work, stress_speed_sq=0.0):
     """Write drag (and lift if lift_ratio > 0) into f for every mobile grain.
 
-    Adds weight * F_x into binned_force by slab of the grain centre. ``work``: a
+    Adds weight * F_x into binned_force by slab of the grain centre, for the grains whose
+    squared speed is at least ``stress_speed_sq`` (m^2/s^2; 0: every grain). ``work``: a
     (4, >= n) scratch array (the wind and its shear at each grain, |v_r|^2, its cube
     root). Returns (sum m v_x (kg m/s), fastest speed (m/s), index of a non-finite grain
     or -1, 1 if a grain touches the lid else 0).
@@ -80,9 +81,10 @@ def apply_fluid_forces(x, v, radius, mass, types, mobile_type, f, re_visc, rho_a
             k = 0
         elif k >= nslab:
             k = nslab - 1
-        binned_force[k] += weight * fx
-        px += mass[i] * vx
         s = vx * vx + vy * vy
+        if s >= stress_speed_sq:
+            binned_force[k] += weight * fx
+        px += mass[i] * vx
         if s > vmax:
             vmax = s
         if yi + radius[i] >= lid_y:

@@ -11,12 +11,20 @@ A checkpoint is a full LAMMPS set-up of the next chunk (neighbour lists rebuilt,
 sorted), in the uninterrupted run as in the resumed one: a resumed run repeats the
 uninterrupted run bit for bit (tests/test_checkpoint.py). Runs with different
 checkpoint intervals differ at round-off and then, chaotically, in the details.
+
+A test hook: with the environment variable SALTATION_KILL_AFTER_CHECKPOINT=1 a run kills
+itself with SIGKILL (no clean-up, as ``kill -9`` or a lost node) right after its first
+checkpoint is complete, and with SALTATION_KILL_AFTER_CHECKPOINT=group it kills its whole
+process group (a Snakemake sweep started in a session of its own, with all its jobs): the
+tests kill a run at a known point, whatever the machine's speed.
 """
 from __future__ import annotations
 
 import hashlib
 import json
+import os
 import shutil
+import signal
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -29,6 +37,7 @@ from saltation.parameters import ConfigError
 # run at the onset (about 15 s of wall time per physical second on this project's 2-core
 # machine, docs/benchmarks/) loses at most about 15 s of work
 DEFAULT_INTERVAL = 1.0
+KILL_AFTER_CHECKPOINT = "SALTATION_KILL_AFTER_CHECKPOINT"  # the test hook (module docstring)
 
 
 def directory(out) -> Path:
@@ -80,7 +89,9 @@ def _sha256(path) -> str:
 
 def save(lmp, spec, loop: LoopState, fix_state: dict, rng, release: dict, carried: bool,
          dump_bytes: int) -> Path:
-    """Write the checkpoint of the current step; remove older ones. Returns the .npz."""
+    """Write the checkpoint of the current step; remove older ones. Returns the .npz.
+    The test hook SALTATION_KILL_AFTER_CHECKPOINT (module docstring) kills the process
+    here, once the first checkpoint is complete."""
     folder = directory(spec.out)
     folder.mkdir(parents=True, exist_ok=True)
     step = loop.step
@@ -98,6 +109,11 @@ def save(lmp, spec, loop: LoopState, fix_state: dict, rng, release: dict, carrie
     for old in folder.glob("step*.*"):
         if old.suffix in (".restart", ".npz") and _step_of(old) != step:
             old.unlink(missing_ok=True)
+    hook = os.environ.get(KILL_AFTER_CHECKPOINT)
+    if hook == "group":
+        os.killpg(os.getpgrp(), signal.SIGKILL)
+    elif hook == "1":
+        os.kill(os.getpid(), signal.SIGKILL)
     return npz
 
 

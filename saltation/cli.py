@@ -9,7 +9,7 @@ import sys
 
 from saltation import parameters
 from saltation.checkpoint import DEFAULT_INTERVAL
-from saltation.parameters import ConfigError
+from saltation.parameters import exits_on_bad_input
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -77,68 +77,72 @@ def _ending(summary, p) -> str:
     return "transport alive at the end" if p["stop_when_settled"] else "ran to the end"
 
 
+@exits_on_bad_input
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
-    try:
-        if args.command == "params":
-            if args.readme:
-                parameters.update_table_in(args.readme)
-            else:
-                print(parameters.markdown_table())
-            return 0
-        if args.command == "check":
-            from saltation.study_config import load_and_validate
-
-            config = load_and_validate(args.config)
-            seeds = len(config["seeds"])
-            runs = [f"{len(config['thetas']) * len(config['scenes']) * seeds} runs from rest"]
-            for key, what in (("continuation", "stepped-down runs"),
-                              ("lifetime", "lifetime runs")):
-                if config.get(key):
-                    runs.append(f"{len(config[key]['thetas']) * seeds} {what}")
-            print(f"{args.config}: a valid study config ({', '.join(runs)})")
-            return 0
-        if args.command == "movie":
-            from saltation.analysis.movie import render_movie
-
-            n = render_movie(args.dump, args.out, fps=args.fps, window=args.window,
-                             every=args.every, top=args.top)
-            print(f"wrote {args.out}: {n} frames at {args.fps:g} per second")
-            return 0
-        overrides = parameters.parse_assignments(args.set)
-        if args.command == "bed":
-            from saltation.bed import BedError, prepare_bed
-
-            parameters.resolve(overrides)
-            parameters.check_seed(args.seed)
-            parameters.check_writable(args.out, "bed file")
-            try:
-                prepare_bed(args.out, args.seed, overrides, quiet=args.quiet)
-            except BedError as exc:
-                print(f"saltation: bed not made: {exc}", file=sys.stderr)
-                return 3
-            return 0
-        from saltation.simulation import RunError, check_run, run
-
-        spec = check_run(args.bed, args.scene, args.duration, args.seed, args.out,
-                         theta=args.theta, u_star=args.u_star, overrides=overrides,
-                         dump=not args.no_dump, final_state=args.final_state,
-                         release=not args.cont, checkpoint_interval=args.checkpoint_interval,
-                         resume=args.resume)
-        try:
-            summary = run(spec, quiet=args.quiet)
-        except RunError as exc:
-            print(f"saltation: run stopped: {exc}", file=sys.stderr)
-            return 3
-        h = summary["health"]
-        print(f"wrote {spec.out}: theta = {spec.theta:.4g}, u* = {spec.u_star:.4g} m/s, "
-              f"simulated {summary['duration_simulated']:.3f} s, "
-              f"{_ending(summary, spec.p)}; "
-              f"max overlap {h['max_overlap']:.3f} d, lid contact share {h['lid_contact_share']:.3f}")
+    if args.command == "params":
+        if args.readme:
+            parameters.update_table_in(args.readme)
+        else:
+            print(parameters.markdown_table())
         return 0
-    except ConfigError as exc:
-        print(f"saltation: error: {exc}", file=sys.stderr)
-        return 2
+    if args.command == "check":
+        from saltation.study_config import load_and_validate
+
+        config = load_and_validate(args.config)
+        seeds = len(config["seeds"])
+        runs = [f"{len(config['thetas']) * len(config['scenes']) * seeds} runs from rest"]
+        for key, what in (("continuation", "stepped-down runs"),
+                          ("lifetime", "lifetime runs")):
+            if config.get(key):
+                runs.append(f"{len(config[key]['thetas']) * seeds} {what}")
+        if config.get("search") is not None:
+            from saltation.analysis.onset_search import settings
+
+            s = settings(config)
+            runs = [f"an adaptive onset search from rest: a coarse pass of {runs[0]}, then "
+                    f"rounds of {s['batch']} until theta_50's 95 % interval is at most "
+                    f"{s['target_width']:g} wide, {s['min_runs']} - {s['max_runs']} runs"]
+        print(f"{args.config}: a valid study config ({', '.join(runs)})")
+        return 0
+    if args.command == "movie":
+        from saltation.analysis.movie import render_movie
+
+        n = render_movie(args.dump, args.out, fps=args.fps, window=args.window,
+                         every=args.every, top=args.top)
+        print(f"wrote {args.out}: {n} frames at {args.fps:g} per second")
+        return 0
+    overrides = parameters.parse_assignments(args.set)
+    if args.command == "bed":
+        from saltation.bed import BedError, prepare_bed
+
+        parameters.resolve(overrides)
+        parameters.check_seed(args.seed)
+        parameters.check_writable(args.out, "bed file")
+        try:
+            prepare_bed(args.out, args.seed, overrides, quiet=args.quiet)
+        except BedError as exc:
+            print(f"saltation: bed not made: {exc}", file=sys.stderr)
+            return 3
+        return 0
+    from saltation.simulation import RunError, check_run, run
+
+    spec = check_run(args.bed, args.scene, args.duration, args.seed, args.out,
+                     theta=args.theta, u_star=args.u_star, overrides=overrides,
+                     dump=not args.no_dump, final_state=args.final_state,
+                     release=not args.cont, checkpoint_interval=args.checkpoint_interval,
+                     resume=args.resume)
+    try:
+        summary = run(spec, quiet=args.quiet)
+    except RunError as exc:
+        print(f"saltation: run stopped: {exc}", file=sys.stderr)
+        return 3
+    h = summary["health"]
+    print(f"wrote {spec.out}: theta = {spec.theta:.4g}, u* = {spec.u_star:.4g} m/s, "
+          f"simulated {summary['duration_simulated']:.3f} s, "
+          f"{_ending(summary, spec.p)}; "
+          f"max overlap {h['max_overlap']:.3f} d, lid contact share {h['lid_contact_share']:.3f}")
+    return 0
 
 
 if __name__ == "__main__":

@@ -166,6 +166,14 @@ PARAMETERS: tuple[Parameter, ...] = (
        "bed_wind_threshold; grain: h0 at the grain surface", "letter", choices=("letter", "grain")),
     _P("bed_wind_threshold", 0.1, "u*", "wind speed that marks the bed level (bed_rule=letter)",
        "letter", minimum=0.0, maximum=1.0),
+    _P("grain_stress", "all", "-", "which grains' drag counts as grain stress tau_g: all (every "
+       "mobile grain, resting surface grains too) or moving (only grains faster than "
+       "settle_speed)", "the letter as written (all); moving: issue 24, docs/model.md",
+       choices=("all", "moving")),
+    _P("system_thickness", 1.0, "D", "thickness T of the 2D system in the cross-section "
+       "A = L_x T that turns the grains' drag into a stress and their momentum into q~",
+       "choice: one grain layer (the letter: 'a finite system thickness', not given)",
+       positive=True, maximum=100.0),
     # --- scenes -----------------------------------------------------------
     _P("n_released", 10, "1", "grains released from rest above the bed at wind-on", "docs/model.md (scenes)",
        minimum=0),
@@ -262,29 +270,71 @@ def resolve(overrides: dict[str, Any] | None = None) -> dict[str, Any]:
 OMEGA_LIMIT = 1.2
 
 
+# Parameters added after runs were recorded, with the value that reproduces the runs made
+# before they existed (a record that lacks one was made with this value): records of the
+# same model compare equal with and without them (analysis/survival.read_records).
+ADDED_LATER = {"grain_stress": "all", "system_thickness": 1.0}
+
+
 def uses_plugin(p: dict) -> bool:
     """The run's contacts and integration come from the project's LAMMPS plugin."""
     return p["pair_backend"] == "plugin" and p["contact_model"] in ("normal", "letter")
 
 
 def check_writable(path, what="output file") -> None:
-    """ConfigError unless the file ``path`` can be written: its folder exists and is
-    writable, or can be created (the nearest existing ancestor is a writable folder).
-    Nothing is created here."""
-    import os
+    """ConfigError unless the file ``path`` can be written: it is no folder, and its folder
+    takes a new file or can be created. Tried for real, since only the file system knows
+    (no permission, a read-only file system, /proc, a name too long): the missing folders
+    and the file are made under their own names inside a temporary folder in the nearest
+    existing ancestor, which is removed again. Nothing is left behind, and nothing of
+    another process is touched. The message names the path and the system's reason."""
+    import shutil
+    import tempfile
     from pathlib import Path
 
     path = Path(path)
-    parent = path.parent.resolve()
-    probe = parent
-    while not probe.exists():
-        probe = probe.parent
-    if not probe.is_dir():
-        raise ConfigError(f"cannot write the {what} {path}: {probe} is a file, not a folder")
-    if not os.access(probe, os.W_OK | os.X_OK):
-        raise ConfigError(f"cannot write the {what} {path}: no permission to write in {probe}")
-    if path.is_dir():
-        raise ConfigError(f"cannot write the {what} {path}: it is a folder")
+    try:
+        if path.is_dir():
+            raise ConfigError(f"cannot write the {what} {path}: it is a folder")
+        folder, missing = path.parent.resolve(), []
+        while not folder.exists():
+            folder, missing = folder.parent, [folder.name, *missing]
+        if not folder.is_dir():
+            raise ConfigError(f"cannot write the {what} {path}: {folder} is a file, not a folder")
+    except OSError as exc:
+        raise ConfigError(f"cannot write the {what} {path}: {exc.strerror}") from None
+    try:
+        trial = tempfile.mkdtemp(prefix=".saltation-write-test-", dir=folder)
+    except OSError as exc:
+        where = (f"cannot create the folder {folder / missing[0]}" if missing
+                 else f"cannot create files in {folder}")
+        raise ConfigError(f"cannot write the {what} {path}: {where} ({exc.strerror}); "
+                          "choose a folder you can write to") from None
+    try:
+        inner = Path(trial).joinpath(*missing)
+        inner.mkdir(parents=True, exist_ok=True)
+        (inner / path.name).touch()
+    except OSError as exc:
+        raise ConfigError(f"cannot write the {what} {path}: {exc.strerror}") from None
+    finally:
+        shutil.rmtree(trial, ignore_errors=True)
+
+
+def exits_on_bad_input(main):
+    """A command's ``main(argv) -> int`` whose ConfigError becomes one line on stderr
+    (``saltation: error: MESSAGE``) and exit code 2, as for every command of the project."""
+    import functools
+    import sys
+
+    @functools.wraps(main)
+    def checked(argv=None) -> int:
+        try:
+            return main(argv)
+        except ConfigError as exc:
+            print(f"saltation: error: {exc}", file=sys.stderr)
+            return 2
+
+    return checked
 
 
 def check_seed(seed) -> int:
@@ -341,7 +391,11 @@ def update_table_in(path) -> None:
     from pathlib import Path
 
     path = Path(path)
-    lines = path.read_text().split("\n")
+    try:
+        lines = path.read_text().split("\n")
+    except OSError as exc:
+        raise ConfigError(f"cannot read {path}: {exc.strerror}") from None
+    check_writable(path, "parameter table's file")
     header = markdown_table().split("\n", 1)[0]
     try:
         start = lines.index(header)
@@ -351,4 +405,6 @@ def update_table_in(path) -> None:
     while end < len(lines) and lines[end].startswith("|"):
         end += 1
     lines[start:end] = markdown_table().split("\n")
-    path.write_text("\n".join(lines))
+    from saltation.atomic import write_text
+
+    write_text(path, "\n".join(lines))

@@ -9,11 +9,19 @@ from pathlib import Path
 
 import saltation
 
+# The version of the model: what a run computes (its physics, numerics, scenes, release and
+# the quantities it records). It goes up with every change that would change a run's
+# results beyond round-off, and with nothing else (a faster build that gives the same
+# results to round-off keeps it). Records of different model versions are not one sample:
+# analysis/survival.read_records refuses to pool them. The history is in docs/model.md
+# ("Model versions").
+MODEL_VERSION = 2
 
-def versions() -> dict[str, str]:
+
+def versions() -> dict:
     from saltation.lammps_driver import lammps_version
 
-    out = {"saltation": saltation.__version__, "source": source_commit(),
+    out = {"saltation": saltation.__version__, "model": MODEL_VERSION, "source": source_commit(),
            "python": sys.version.split()[0],
            "platform": platform.platform(), "lammps": lammps_version()}
     for pkg in ("numpy", "numba", "h5py", "lammps", "MDAnalysis"):

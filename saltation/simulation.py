@@ -130,7 +130,26 @@ def check_run(bed, scene, duration, seed, out, theta=None, u_star=None, override
                    checkpoint_interval=checkpoint_interval, restart=restart)
     if resume:  # a checkpoint of another run is an error now, not later
         spec.resume_from = checkpoint.latest(spec)
+        _check_resume_duration(spec)
     return spec
+
+
+def _check_resume_duration(spec: RunSpec) -> None:
+    """A checkpoint may be resumed with a longer duration, or a shorter one that still
+    ends after it; past its own end the run would never advance and its result would claim
+    the checkpoint's longer time (a lifetime record would call it alive at the shorter
+    cap). Refuse that case with what to do."""
+    cp = spec.resume_from
+    if cp is None:
+        return
+    dt = physics.contact_coefficients(spec.p).dt
+    total = schedule(spec, dt).total
+    if cp.step > total:
+        at = math.ceil(cp.step * dt * 1e4) / 1e4  # s, up to 0.1 ms (a whole callback step)
+        raise ConfigError(
+            f"the checkpoint in {checkpoint.directory(spec.out)} is at t = {at:g} s, past the "
+            f"duration of {spec.duration:g} s asked: resume with --duration >= {at:g}, "
+            "or remove that folder to run the shorter duration afresh")
 
 
 def _surface_and_tops(x, y, radius, mobile, p):

@@ -5,6 +5,8 @@ misspelt in a config file is the same clear error as on the command line.
 """
 from __future__ import annotations
 
+import re
+
 import jsonschema
 
 from saltation import parameters
@@ -72,12 +74,19 @@ def schema() -> dict:
                 "description": "which runs leave a per-run record (records/, small JSON "
                                "meant to be committed; target `records`): the runs from "
                                "rest and/or the lifetime runs of the saltating state"},
+            "search": _search_schema(),
             "report": {"type": "boolean", "default": True,
                        "description": "annotate the figures for `snakemake --report`"},
             "parameters": {"type": "object", "additionalProperties": False, "default": {},
                            "properties": parameters.json_schema_properties()},
         },
     }
+
+
+def _search_schema() -> dict:
+    from saltation.analysis.onset_search import SCHEMA
+
+    return SCHEMA
 
 
 def _continued_runs() -> dict:
@@ -103,17 +112,82 @@ def _check_start(config: dict, key: str, why: str) -> dict:
     return block
 
 
+# a number as YAML 1.2 writes it; PyYAML (YAML 1.1, also Snakemake's --configfile) reads
+# one without a dot or without the exponent's sign, such as 1e-4, as a string
+_YAML12_NUMBER = re.compile(r"[-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?")
+
+
+def _numbers_as_numbers(value, sch: dict):
+    """``value`` with every string that is a YAML 1.2 number where ``sch`` (the schema of
+    that place) asks for a number made a float, in place for mappings and lists."""
+    kinds = sch.get("type")
+    if "number" in (kinds if isinstance(kinds, list) else [kinds]) \
+            and isinstance(value, str) and _YAML12_NUMBER.fullmatch(value.strip()):
+        return float(value)
+    if isinstance(value, dict):
+        for key, sub in sch.get("properties", {}).items():
+            if key in value:
+                value[key] = _numbers_as_numbers(value[key], sub)
+    elif isinstance(value, list) and "items" in sch:
+        value[:] = [_numbers_as_numbers(v, sch["items"]) for v in value]
+    return value
+
+
+def _check_no_repeats(config: dict) -> None:
+    """A value repeated in a list that names runs (thetas, scenes, seeds, the continuation's
+    and the lifetime's thetas) would name the same run twice: refused, the repeat named.
+    Thetas count as the same when their path labels (6 significant digits) agree."""
+    run_lists = {("thetas",): theta_label, ("scenes",): str, ("seeds",): int,
+                 ("continuation", "thetas"): theta_label, ("lifetime", "thetas"): theta_label}
+    for keys, label in run_lists.items():
+        values = config
+        for key in keys:
+            values = (values or {}).get(key)
+        seen = {}
+        for i, v in enumerate(values or []):
+            j = seen.setdefault(label(v), i)
+            if j != i:
+                where = "/".join(keys)
+                same = (f"repeats {where}/{j}" if v == values[j] else f"names the same runs "
+                        f"as {where}/{j} ({values[j]}; to 6 significant digits)")
+                raise ConfigError(f"config error at {where}/{i}: {v} {same}: each value "
+                                  "names its own runs, remove the repeat")
+
+
+def _check_search(config: dict) -> None:
+    """An adaptive onset search (analysis/onset_search.py) places runs from rest of the
+    plain scene: its config asks for those records and nothing it cannot place."""
+    from saltation.analysis.onset_search import settings
+
+    if config["scenes"] != ["plain"]:
+        raise ConfigError("config error at scenes: an onset search runs the plain scene "
+                          f"only (scenes: [plain]), got {config['scenes']}")
+    if config["records"] != ["rest"]:
+        raise ConfigError("config error at records: an onset search records its runs from "
+                          f"rest (records: [rest]), got {config['records']}")
+    if config.get("lifetime") or config.get("continuation"):
+        raise ConfigError("config error at search: an onset search has no lifetime or "
+                          "continuation runs; make those a study of their own")
+    s = settings(config)
+    if s["min_runs"] > s["max_runs"]:
+        raise ConfigError(f"config error at search/min_runs: {s['min_runs']} is more than "
+                          f"max_runs ({s['max_runs']})")
+
+
 def validate(config: dict) -> dict:
-    """Fill defaults and check ``config``; raise ConfigError naming the bad key."""
+    """Fill defaults and check ``config``; raise ConfigError naming the bad key. Numbers
+    that YAML 1.1 left as strings (1e-4) become numbers, in ``config`` itself."""
     sch = schema()
     for key, prop in sch["properties"].items():
         if "default" in prop and key not in config:
             config[key] = prop["default"]
+    _numbers_as_numbers(config, sch)
     errors = sorted(jsonschema.Draft202012Validator(sch).iter_errors(config), key=str)
     if errors:
         e = errors[0]
         where = "/".join(str(p) for p in e.absolute_path) or "(top level)"
         raise ConfigError(f"config error at {where}: {e.message}")
+    _check_no_repeats(config)
     parameters.resolve(config["parameters"])  # cross-checks of the parameter table
     if config.get("continuation") is not None:
         cont = _check_start(config, "continuation", "the continuation starts from that run")
@@ -124,6 +198,8 @@ def validate(config: dict) -> dict:
                               f"starting below from_theta ({steps})")
     if config.get("lifetime") is not None:
         _check_start(config, "lifetime", "the saturated states are its runs")
+    if config.get("search") is not None:
+        _check_search(config)
     strong = config.get("strong_wind")
     if strong is not None:
         strong.setdefault("u_star", 1.4)
@@ -160,9 +236,18 @@ def theta_label(theta: float) -> str:
 RECORD_PATH = "records/{start}/{scene}/theta{theta}/seed{seed}.json"
 
 
-def record_files(config: dict) -> list[str]:
+def record_files(config: dict, folder=".") -> list[str]:
     """The per-run records a validated study config plans (its `records`): of its runs
-    from rest and of its lifetime runs, as paths in its study folder."""
+    from rest and of its lifetime runs, as paths in its study folder. With a `search`
+    block, the runs from rest are the next round of the adaptive onset search given the
+    records already in ``folder`` (analysis/onset_search.py): the records present and
+    the round it asks for."""
+    if config.get("search") is not None:
+        from saltation.analysis.onset_search import plan, read_outcomes
+
+        runs = list(read_outcomes(folder)) + plan(config, folder)
+        return [RECORD_PATH.format(start="rest", scene="plain", theta=theta_label(t),
+                                   seed=int(seed)) for t, seed in runs]
     plans = []
     if "rest" in config["records"]:
         plans += [("rest", sc, t) for sc in config["scenes"] for t in config["thetas"]]

@@ -1,6 +1,9 @@
 """Shared fixtures: a real bed (made once per test session); single-grain helpers."""
 from __future__ import annotations
 
+import os
+from pathlib import Path
+
 import pytest
 
 from saltation.bed import prepare_bed
@@ -15,3 +18,16 @@ def bed_file(tmp_path_factory):
     path = tmp_path_factory.mktemp("bed") / "bed_seed1.data"
     prepare_bed(path, seed=1, quiet=True)
     return path
+
+
+@pytest.fixture
+def unwritable(tmp_path):
+    """An existing folder in which nothing can be made: a folder of mode 0o555, or /proc
+    for root (whom no mode stops)."""
+    if os.geteuid() == 0:
+        yield Path("/proc")
+        return
+    folder = tmp_path / "read-only"
+    folder.mkdir(mode=0o555)
+    yield folder
+    folder.chmod(0o755)

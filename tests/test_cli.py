@@ -2,10 +2,16 @@
 a run that goes numerically wrong exits with code 3. Through the command line."""
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
+import yaml
 
 from saltation.cli import main
+from saltation.study_config import load_and_validate, validate
+
+# the installed console script (pyproject's [project.scripts])
+SALTATION = str(Path(sys.executable).with_name("saltation"))
 
 
 def _args(bed, out, *extra):
@@ -17,8 +23,16 @@ def _files(path):
     return sorted(p.relative_to(path) for p in path.rglob("*"))
 
 
+def _one_line(err, words):
+    """The message of a bad input: one line, the project's prefix, no traceback."""
+    err = err.strip()
+    assert words in err, err
+    assert err.startswith("saltation: error:") and "\n" not in err, err
+
+
 # (extra arguments of `saltation run`, words the one-line message must hold); BED, OUT,
-# NOTDATA and UNDER_FILE stand for files the test makes
+# NOTDATA and UNDER_FILE stand for files the test makes, UNWRITABLE for a folder in which
+# nothing can be made (the `unwritable` fixture)
 RUN_CASES = [
     (["--theta", "-0.1"], "theta must be > 0"),
     (["--theta", "nan"], "theta must be > 0"),
@@ -38,6 +52,11 @@ RUN_CASES = [
     (["--theta", "0.1", "--set", "wind_update_interval=510"], "must be a multiple of"),
     (["--theta", "0.1", "--out", "UNDER_FILE/r.h5"], "is a file, not a folder"),
     (["--theta", "0.1", "--final-state", "UNDER_FILE/s.data"], "cannot write the final state"),
+    (["--theta", "0.1", "--out", "UNWRITABLE/nope/r.h5"],
+     "cannot create the folder UNWRITABLE/nope"),
+    (["--theta", "0.1", "--out", "UNWRITABLE/r.h5"], "cannot create files in UNWRITABLE"),
+    (["--theta", "0.1", "--final-state", "UNWRITABLE/nope/s.data"],
+     "cannot write the final state UNWRITABLE/nope/s.data: cannot create the folder"),
     (["--theta", "0.1", "--set", "n_released=400"], "only"),
     (["--theta", "0.1", "--set", "release_height_min=70", "--set", "release_height_max=74"],
      "reaches the lid"),
@@ -51,7 +70,7 @@ RUN_CASES = [
 
 
 @pytest.mark.parametrize("extra, words", RUN_CASES)
-def test_bad_run_input(bed_file, tmp_path, capsys, extra, words):
+def test_bad_run_input(bed_file, tmp_path, unwritable, capsys, extra, words):
     work = tmp_path / "work"
     work.mkdir()
     (work / "notdata.data").write_text("hello\n")
@@ -60,40 +79,92 @@ def test_bad_run_input(bed_file, tmp_path, capsys, extra, words):
             "OUT.txt": str(work / "r.txt"), "UNDER_FILE/r.h5": str(work / "afile" / "r.h5"),
             "UNDER_FILE/s.data": str(work / "afile" / "s.data")}
     args = _args(bed_file, work / "r.h5")
-    extra = [subs.get(a, a) for a in extra]
+    extra = [subs.get(a, a).replace("UNWRITABLE", str(unwritable)) for a in extra]
+    words = words.replace("UNWRITABLE", str(unwritable))
     for flag in ("--bed", "--out", "--seed", "--duration"):  # the case's value wins
         if flag in extra:
             i = args.index(flag)
             del args[i:i + 2]
     before = _files(work)
     code = main(args + extra)
-    err = capsys.readouterr().err.strip()
     assert code == 2
-    assert words in err, err
-    assert err.startswith("saltation: error:") and "\n" not in err
+    _one_line(capsys.readouterr().err, words)
     assert _files(work) == before  # nothing written, not even a LAMMPS log
+    assert not (unwritable / "nope").exists()
 
 
 BED_CASES = [
     (["--seed", "-5"], "seed must be an integer from 0"),
     (["--seed", "1", "--out", "UNDER_FILE/b.data"], "is a file, not a folder"),
+    (["--seed", "1", "--out", "UNWRITABLE/nope/b.data"],
+     "cannot create the folder UNWRITABLE/nope"),
     (["--seed", "1", "--set", "diameter_spread=0.5"], "must be <= 0.3 D, got 0.5"),
     (["--seed", "1", "--set", "n_grain=10"], "unknown parameter 'n_grain'"),
 ]
 
 
 @pytest.mark.parametrize("extra, words", BED_CASES)
-def test_bad_bed_input(tmp_path, capsys, extra, words):
+def test_bad_bed_input(tmp_path, unwritable, capsys, extra, words):
     (tmp_path / "afile").write_text("")
-    extra = [str(tmp_path / "afile" / "b.data") if a == "UNDER_FILE/b.data" else a
-             for a in extra]
+    extra = [str(tmp_path / "afile" / "b.data") if a == "UNDER_FILE/b.data" else
+             a.replace("UNWRITABLE", str(unwritable)) for a in extra]
     args = ["bed", *extra] + ([] if "--out" in extra else ["--out", str(tmp_path / "b.data")])
     before = _files(tmp_path)
     code = main(args)
-    err = capsys.readouterr().err.strip()
-    assert code == 2 and words in err, err
-    assert err.startswith("saltation: error:") and "\n" not in err
+    assert code == 2
+    _one_line(capsys.readouterr().err, words.replace("UNWRITABLE", str(unwritable)))
     assert _files(tmp_path) == before
+    assert not (unwritable / "nope").exists()
+
+
+# every other command that writes: (module with main(argv), its arguments, words);
+# UNWRITABLE as above, RECORDS a folder of records (none: the output is checked first)
+WRITER_CASES = [
+    ("saltation.cli", ["params", "--readme", "UNWRITABLE/nope/README.md"], "cannot read"),
+    ("saltation.analysis.statistics_report", ["RECORDS", "--docs", "UNWRITABLE/nope"],
+     "cannot write the statistics report's file UNWRITABLE/nope/onset_statistics.csv: "
+     "cannot create the folder UNWRITABLE/nope"),
+    ("saltation.analysis.survival", ["RECORDS", "--out", "UNWRITABLE/nope/runs.csv"],
+     "cannot write the table of runs"),
+    ("saltation.analysis.survival", ["RECORDS", "--out", "OUT/runs.csv", "--table",
+                                     "UNWRITABLE/t.md"], "cannot write the per-theta table"),
+    ("saltation.analysis.compare", ["OUT", "--out", "UNWRITABLE/nope/variants.md"],
+     "cannot write the table UNWRITABLE/nope/variants.md: cannot create the folder"),
+    ("saltation.analysis.compare", ["OUT", "--out", "OUT/v.md", "--figure",
+                                    "UNWRITABLE/nope/v.png"], "cannot write the figure"),
+]
+
+
+@pytest.mark.parametrize("module, args, words", WRITER_CASES)
+def test_every_writer_refuses_an_output_it_cannot_make(tmp_path, unwritable, capsys, module,
+                                                        args, words):
+    import importlib
+
+    (tmp_path / "records").mkdir()
+    subs = {"RECORDS": str(tmp_path / "records"), "OUT": str(tmp_path),
+            "UNWRITABLE": str(unwritable)}
+
+    def sub(text):
+        for key, value in subs.items():
+            text = text.replace(key, value)
+        return text
+
+    before = _files(tmp_path)
+    assert importlib.import_module(module).main([sub(a) for a in args]) == 2
+    _one_line(capsys.readouterr().err, sub(words))
+    assert _files(tmp_path) == before
+    assert not (unwritable / "nope").exists()
+
+
+def test_the_console_script_refuses_an_output_folder_it_cannot_make(bed_file, unwritable):
+    """The installed `saltation`: one line, exit 2, nothing made, for bed and run."""
+    for args in (["bed", "--seed", "1", "--out", f"{unwritable}/nope/b.data"],
+                 _args(bed_file, f"{unwritable}/nope/r.h5", "--theta", "0.1")):
+        proc = subprocess.run([SALTATION, *args], capture_output=True, text=True)
+        assert proc.returncode == 2, proc.stderr
+        _one_line(proc.stderr, f"cannot create the folder {unwritable}/nope")
+        assert "Traceback" not in proc.stderr
+        assert not (unwritable / "nope").exists()
 
 
 GOOD_STUDY = "thetas: [0.01, 0.02]\nseeds: [1]\nduration: 1.0\n"
@@ -115,21 +186,66 @@ STUDY_CASES = [  # (the config file's text, words of the message); MISSING: no s
     (GOOD_STUDY + "lifetime:\n  from_theta: 0.05\n  thetas: [0.01]\n  duration: 5\n",
      "lifetime/from_theta: 0.05 is not one of `thetas`"),
     (GOOD_STUDY + "lifetime:\n  from_theta: 0.02\n  thetas: [0.01]\n", "'duration' is a required"),
+    (GOOD_STUDY + "parameters:\n  contact_time: 1e-4x\n", "'1e-4x' is not of type 'number'"),
+    # a repeated value would name the same runs twice
+    (GOOD_STUDY.replace("0.02", "0.01"), "thetas/1: 0.01 repeats thetas/0"),
+    (GOOD_STUDY.replace("0.02", "0.0100000001"),
+     "thetas/1: 0.0100000001 names the same runs as thetas/0 (0.01; to 6 significant digits)"),
+    (GOOD_STUDY.replace("[1]", "[1, 2, 1]"), "seeds/2: 1 repeats seeds/0"),
+    (GOOD_STUDY + "scenes: [plain, lift, plain]\n", "scenes/2: plain repeats scenes/0"),
+    (GOOD_STUDY + "continuation:\n  from_theta: 0.02\n  thetas: [0.01, 0.01]\n",
+     "continuation/thetas/1: 0.01 repeats continuation/thetas/0"),
+    (GOOD_STUDY + "lifetime:\n  from_theta: 0.02\n  thetas: [0.01, 0.01]\n  duration: 5\n",
+     "lifetime/thetas/1: 0.01 repeats lifetime/thetas/0"),
 ]
 
 
 @pytest.mark.parametrize("text, words", STUDY_CASES)
-def test_bad_study_config(tmp_path, text, words):
+def test_bad_study_config(tmp_path, capsys, text, words):
     path = tmp_path / "study.yaml"
     if text != "MISSING":
         path.write_text(text)
     before = _files(tmp_path)
-    proc = subprocess.run([sys.executable, "-m", "saltation.cli", "check", str(path)],
-                          capture_output=True, text=True)
-    err = proc.stderr.strip()
-    assert proc.returncode == 2 and words in err, err
-    assert err.startswith("saltation: error:") and "\n" not in err
+    assert main(["check", str(path)]) == 2
+    _one_line(capsys.readouterr().err, words)
     assert _files(tmp_path) == before
+
+
+# numbers that YAML 1.1 (PyYAML, and Snakemake's --configfile) reads as strings: (the
+# config's text beyond GOOD_STUDY's, where the number goes, its value)
+YAML_NUMBER_CASES = [
+    ("parameters:\n  contact_time: 1e-4\n", ("parameters", "contact_time"), 1e-4),
+    ("parameters:\n  restitution: 1e-1\n", ("parameters", "restitution"), 0.1),
+    ("parameters:\n  dump_interval: 1E-2\n", ("parameters", "dump_interval"), 0.01),
+    ("parameters:\n  box_height: 8e+1\n", ("parameters", "box_height"), 80.0),
+    ("strong_wind:\n  u_star: 1.4e0\n", ("strong_wind", "u_star"), 1.4),  # no sign
+    ("checkpoint_interval: 5e-1\n", ("checkpoint_interval",), 0.5),
+    ("lifetime:\n  from_theta: 2e-2\n  thetas: [5e-3]\n  duration: 1e1\n",
+     ("lifetime", "thetas", 0), 0.005),
+    ("lifetime:\n  from_theta: 2e-2\n  thetas: [5e-3]\n  duration: 1e1\n",
+     ("lifetime", "duration"), 10.0),
+    ("name: 1e3\n", ("name",), "1e3"),  # a string where the schema asks for one
+]
+
+
+@pytest.mark.parametrize("extra, keys, value", YAML_NUMBER_CASES)
+def test_numbers_yaml_reads_as_strings_are_numbers(tmp_path, capsys, extra, keys, value):
+    """Through `saltation check FILE` and through the dict Snakemake's own loader hands to
+    the workflow's validate()."""
+    from snakemake.common.configfile import load_configfile
+
+    def at(config):
+        for key in keys:
+            config = config[key]
+        return config
+
+    assert isinstance(at(yaml.safe_load(extra)), str)  # what PyYAML makes of it
+    path = tmp_path / "study.yaml"
+    path.write_text(GOOD_STUDY + extra)
+    assert main(["check", str(path)]) == 0, capsys.readouterr().err
+    assert "a valid study config" in capsys.readouterr().out
+    for config in (load_and_validate(path), validate(load_configfile(str(path)))):
+        assert at(config) == value and type(at(config)) is type(value)
 
 
 def test_a_good_study_config_passes_the_check(tmp_path, capsys):

@@ -554,3 +554,34 @@ def test_the_correction_limit_is_the_same_in_python_and_in_the_plugin():
     header = (SOURCE / "discrete_damping.h").read_text()
     m = re.search(r"OMEGA_LIMIT\s*=\s*([0-9.eE+-]+)\s*;", header)
     assert m and float(m.group(1)) == parameters.OMEGA_LIMIT
+
+
+def test_the_plugin_counts_as_built_only_when_newer_than_every_source(tmp_path, monkeypatch):
+    """up_to_date() decides whether a run rebuilds the plugin: an edited source (C++,
+    header or CMakeLists.txt) newer than the library must make it False, or every run and
+    every test of this file would go on with the old library. Modification times are set
+    by hand, 10 s apart (far above any file system's time resolution)."""
+    import os
+
+    from saltation.plugins import contact_plugin
+
+    source = tmp_path / "contact"
+    (source / "lib").mkdir(parents=True)
+    files = [source / n for n in ("pair.cpp", "pair.h", "CMakeLists.txt", "notes.md")]
+    library = source / "lib" / "saltation_contact.so"
+    monkeypatch.setattr(contact_plugin, "SOURCE", source)
+    monkeypatch.setattr(contact_plugin, "LIBRARY", library)
+    for f in files:
+        f.write_text("x")
+        os.utime(f, (1000.0, 1000.0))
+    assert not contact_plugin.up_to_date()  # never built
+    library.write_bytes(b"so")
+    os.utime(library, (2000.0, 2000.0))
+    assert contact_plugin.up_to_date()
+    for edited in files[:3]:  # each kind of source, edited after the build
+        os.utime(edited, (3000.0, 3000.0))
+        assert not contact_plugin.up_to_date(), edited.name
+        os.utime(edited, (1000.0, 1000.0))
+    assert contact_plugin.up_to_date()
+    os.utime(files[3], (3000.0, 3000.0))  # a file that is no source does not count
+    assert contact_plugin.up_to_date()

@@ -47,7 +47,7 @@ def _record(folder, **kw):
     r = {"law": "normal", "start": "rest", "theta": 0.012, "seed": 1, "outcome": "died",
          "lifetime": 0.17, "cap": 10.0, "q_sat": 0.0, "q_sat_err": 0.0, "wall_time": 3.0,
          "parameters": {"contact_model": "normal", "restitution": 0.5},
-         "versions": {"saltation": "0.1.0"}} | kw
+         "versions": {"saltation": "0.1.0", "model": 2}} | kw
     path = folder / r["start"] / f"theta{r['theta']:g}" / f"seed{r['seed']}.json"
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(r))
@@ -75,8 +75,8 @@ def test_records_are_read_into_the_per_theta_table(tmp_path):
     assert math.isnan(salt["mean_lifetime"])
     assert salt["restricted_mean"] == pytest.approx(2.4 + 0.5 * 2.6, rel=1e-12)
     lines = survival.csv_text(rows).splitlines()
-    assert lines[0] == ",".join(survival.COLUMNS) and len(lines) == 5
-    assert lines[1] == "normal,rest,0.012,1,died,0.17,10,0,0"
+    assert lines[0] == ",".join(survival.COLUMNS) + ",model" and len(lines) == 5
+    assert lines[1] == "normal,rest,0.012,1,died,0.17,10,0,0,2"
 
 
 def test_records_of_different_parameters_are_refused(tmp_path):
@@ -84,6 +84,50 @@ def test_records_of_different_parameters_are_refused(tmp_path):
     _record(tmp_path, seed=2, parameters={"contact_model": "normal", "restitution": 0.6})
     with pytest.raises(ValueError, match="different parameters"):
         survival.read_records([tmp_path])
+
+
+def test_records_of_different_models_are_refused_unless_pooled(tmp_path):
+    # a record made before a change to what runs compute is another sample: the two
+    # model versions are named, and --pool-models is the way to pool them anyway
+    _record(tmp_path)
+    _record(tmp_path, seed=2, versions={"saltation": "0.1.0", "model": 1})
+    with pytest.raises(ValueError, match=r"model version 2\).*model version 1\).*"
+                                         r"--pool-models"):
+        survival.read_records([tmp_path])
+    rows = survival.read_records([tmp_path], pool_models=True)
+    assert sorted(r["model"] for r in rows) == [1, 2]
+    # a record with no model version at all is refused even when pooling
+    _record(tmp_path, seed=3, versions={"saltation": "0.1.0"})
+    with pytest.raises(ValueError, match="no model version"):
+        survival.read_records([tmp_path], pool_models=True)
+
+
+def test_a_parameter_added_later_compares_equal_at_its_old_value(tmp_path):
+    # records made before grain_stress existed were made with "all": the same sample as
+    # new records that say so, another one than records with "moving"
+    _record(tmp_path)
+    _record(tmp_path, seed=2, parameters={"contact_model": "normal", "restitution": 0.5,
+                                          "grain_stress": "all", "system_thickness": 1.0})
+    assert len(survival.read_records([tmp_path])) == 2
+    _record(tmp_path, seed=3, parameters={"contact_model": "normal", "restitution": 0.5,
+                                          "grain_stress": "moving"})
+    with pytest.raises(ValueError, match="different parameters"):
+        survival.read_records([tmp_path])
+
+
+def test_the_statistics_report_passes_pool_models_on(tmp_path, monkeypatch):
+    from saltation.analysis import statistics_report
+
+    seen = {}
+    monkeypatch.setattr(statistics_report, "build",
+                        lambda *a, pool_models=False, **k: seen.setdefault("pool", pool_models))
+    monkeypatch.setattr(statistics_report.Path, "read_text", lambda self: "")
+    statistics_report.main([str(tmp_path), "--docs", str(tmp_path)])
+    statistics_report.main([str(tmp_path), "--docs", str(tmp_path), "--pool-models"])
+    assert seen == {"pool": False}  # setdefault: the first call's value
+    seen.clear()
+    statistics_report.main([str(tmp_path), "--docs", str(tmp_path), "--pool-models"])
+    assert seen == {"pool": True}
 
 
 def test_a_run_recorded_twice_is_refused(tmp_path):
@@ -103,7 +147,7 @@ def test_restricted_mean_is_the_mean_when_every_run_died():
     assert survival.restricted_mean([1.0, 2.0, 6.0], [True] * 3) == pytest.approx(3.0, rel=1e-12)
 
 
-@pytest.mark.parametrize("k", [1.0, 2.5])
+@pytest.mark.parametrize("k", [1.0, pytest.param(2.5, marks=pytest.mark.slow)])
 def test_divergence_fit_recovers_the_law_it_was_drawn_from(k):
     # Weibull lifetimes of shape k (1: exponential) with mean t0 [theta/(theta_c - theta)]^p,
     # censored at a cap of 10 s, 200 runs per theta: the fit recovers theta_c to a few
@@ -268,6 +312,7 @@ def test_status_counts_records_against_the_plan(tmp_path):
     assert "| normal_rest | rest | 0.018 | 0 | 20 |" in table
 
 
+@pytest.mark.slow
 def test_share_gap_between_two_logistic_samples():
     # two samples of 100 runs per theta whose midpoints differ by 0.001: the gap is found
     # within about two grid-spacing-over-sqrt(runs) and its interval holds the truth
@@ -281,6 +326,7 @@ def test_share_gap_between_two_logistic_samples():
     assert gap["low"] <= 0.001 <= gap["high"] and gap["low"] > 0
 
 
+@pytest.mark.slow
 def test_divergence_test_tells_a_divergence_from_exponential_growth():
     # Weibull lifetimes (k = 1.4, 20 runs per theta, cap 10 s) whose mean diverges at
     # theta_c = 0.0135, just above the grid, against ones whose mean grows exponentially
@@ -301,3 +347,118 @@ def test_divergence_test_tells_a_divergence_from_exponential_growth():
         p_values[name] = out["p_value"]
     assert p_values["power"] <= 0.05
     assert p_values["exponential"] > 0.2
+
+
+def _row(theta, seed, outcome, lifetime, q=0.0, q_err=0.0, start="rest", cap=10.0):
+    """A row of read_records (a plain-scene run), for the tables built from rows."""
+    return {"law": "normal", "start": start, "scene": "plain", "theta": theta, "seed": seed,
+            "outcome": outcome, "lifetime": lifetime, "cap": cap, "q_sat": q,
+            "q_sat_err": q_err, "wall_time": 1.0, "perturbations": None, "model": 1}
+
+
+def test_per_theta_errors_are_standard_errors_of_the_runs():
+    # four deaths at 1, 2, 3 and 6 s: mean 3 s, sample variance (4 + 1 + 0 + 9) / 3, so the
+    # standard error of the mean death time is sqrt(14 / 3) / 2 (exact to round-off)
+    rows = [_row(0.012, s, "died", t) for s, t in enumerate((1.0, 2.0, 3.0, 6.0), 1)]
+    # two live runs whose fluxes scatter more than their own errors say: the error of
+    # their mean is the scatter, std(ddof=1) / sqrt(2) = 0.001
+    rows += [_row(0.012, 5, "alive", 10.0, q=0.002, q_err=1e-5),
+             _row(0.012, 6, "alive", 10.0, q=0.004, q_err=3e-5)]
+    # at 0.013 two live runs that agree better than their errors: the mean error within a
+    # run (0.003) is the larger; at 0.014 one live run keeps its own error, and its one
+    # death gives no spread (NaN)
+    rows += [_row(0.013, 1, "alive", 10.0, q=0.0050, q_err=0.002),
+             _row(0.013, 2, "alive", 10.0, q=0.0051, q_err=0.004),
+             _row(0.014, 1, "alive", 10.0, q=0.006, q_err=0.0007),
+             _row(0.014, 2, "died", 0.5)]
+    table = {t["theta"]: t for t in survival.per_theta(rows)}
+    a, b, c = table[0.012], table[0.013], table[0.014]
+    assert (a["died"], a["mean_death"]) == (4, pytest.approx(3.0, rel=1e-12))
+    assert a["mean_death_err"] == pytest.approx(math.sqrt(14 / 3) / 2, rel=1e-12)
+    assert a["q_alive"] == pytest.approx(0.003, rel=1e-12)
+    assert a["q_alive_err"] == pytest.approx(0.001, rel=1e-9)
+    assert b["q_alive_err"] == pytest.approx(0.003, rel=1e-12)
+    assert math.isnan(b["mean_death_err"]) and math.isnan(b["mean_death"])
+    assert c["q_alive_err"] == 0.0007 and math.isnan(c["mean_death_err"])
+    # the jump verdict's margin is built on q_alive_err: the table and the markdown agree
+    assert "3.00 +- 1.08 (4)" in survival.markdown([a])
+
+
+def test_the_hysteresis_is_rest_minus_saltating():
+    # from rest every run dies below 0.014 and lives from 0.014 (theta_50 in the gap: 0.0135);
+    # the saltating states live from 0.011 (0.0105): the saltating state lives to the cap
+    # 0.003 lower than a resting bed ignites, a positive gap. The outcomes separate, so
+    # every resample gives the same gap: its interval is the gap itself (to round-off).
+    from saltation.analysis import statistics_report
+
+    rows = [_row(t, s, "alive" if t >= 0.014 else "died", 10.0 if t >= 0.014 else 0.4,
+                 q=0.002 * (t >= 0.014), q_err=1e-4 * (t >= 0.014))
+            for t in (0.012, 0.013, 0.014, 0.015) for s in (1, 2, 3)]
+    rows += [_row(t, s, "alive" if t >= 0.011 else "died", 5.0 if t >= 0.011 else 2.0,
+                  q=0.001 * (t >= 0.011), q_err=1e-4 * (t >= 0.011), start="saltating",
+                  cap=5.0)
+             for t in (0.009, 0.010, 0.011, 0.012) for s in (1, 2, 3)]
+    num = statistics_report.numbers(rows)
+    assert num["groups"]["normal/rest"]["share_fit"]["theta_50"] == pytest.approx(0.0135,
+                                                                                  abs=1e-12)
+    assert num["groups"]["normal/saltating"]["share_fit"]["theta_50"] == pytest.approx(
+        0.0105, abs=1e-12)
+    h = num["hysteresis"]["normal"]
+    assert h["gap"] == pytest.approx(0.003, abs=1e-12)
+    assert h["low"] == pytest.approx(0.003, abs=1e-12) and h["high"] == pytest.approx(
+        0.003, abs=1e-12)
+    assert "theta_50 of the saltating state = 0.0030" in statistics_report.page(rows, num)
+
+
+@pytest.fixture(scope="module")
+def finished_run(bed_file, tmp_path_factory):
+    """A real run's result (0.02 s at theta = 0.1 from rest), whose attributes the record
+    tests then edit into the cases they need."""
+    from saltation.simulation import check_run, run
+
+    out = tmp_path_factory.mktemp("record") / "run.h5"
+    run(check_run(bed_file, "plain", 0.02, 1, out, theta=0.1, dump=False,
+                  checkpoint_interval=0), quiet=True)
+    return out
+
+
+def _as_if(run_h5, out, **attrs):
+    """A copy of the result ``run_h5`` at ``out`` with some attributes changed."""
+    import shutil
+
+    import h5py
+
+    shutil.copy(run_h5, out)
+    with h5py.File(out, "a") as h5:
+        h5.attrs.update(attrs)
+    return out
+
+
+def test_the_record_of_a_run_that_died_and_of_one_alive_at_the_cap(finished_run, tmp_path):
+    from saltation.analysis.results import summarise
+
+    # died: last active at 0.37 s, stopped once transport had stayed dead (at 0.57 s), far
+    # before its cap of 10 s: the lifetime is the settle time, not the time simulated, and
+    # its flux is none (whatever the series held before it died)
+    died = _as_if(finished_run, tmp_path / "died.h5", settled=True, settle_time=0.37,
+                  duration_simulated=0.57, duration_requested=10.0)
+    r = survival.record(died, "rest")
+    assert (r["outcome"], r["lifetime"], r["cap"]) == ("died", 0.37, 10.0)
+    assert (r["q_sat"], r["q_sat_err"], r["duration_simulated"]) == (0.0, 0.0, 0.57)
+    assert (r["theta"], r["seed"], r["scene"], r["start"]) == (0.1, 1, "plain", "rest")
+    # the record says which model made it: the run's own stamp, the code's version now
+    from saltation.provenance import MODEL_VERSION
+
+    assert r["versions"]["model"] == MODEL_VERSION and "source" in r["versions"]
+    # alive at its end, a whole callback step short of the cap (within 1 %): censored at
+    # the cap, with the saturated flux of its series
+    alive = _as_if(finished_run, tmp_path / "alive.h5", settled=False,
+                   settle_time=float("nan"), duration_simulated=9.95, duration_requested=10.0)
+    r = survival.record(alive, "rest")
+    assert (r["outcome"], r["lifetime"], r["cap"]) == ("alive", 10.0, 10.0)
+    assert r["q_sat"] == summarise(alive)["q_sat"] and r["q_sat"] > 0
+    # alive but stopped 1.5 % short of the cap: no sample of a lifetime
+    early = _as_if(finished_run, tmp_path / "early.h5", settled=False,
+                   settle_time=float("nan"), duration_simulated=9.85, duration_requested=10.0)
+    with pytest.raises(ValueError, match="stopped at 9.850 s with transport alive"):
+        survival.record(early, "rest")

@@ -161,6 +161,50 @@ def test_grain_surface_of_a_hexagonal_packing_matches_fine_slabs(slabs_per_diame
         assert abs(coarse - fine) < 0.02 * D, (bottom, coarse, fine)
 
 
+def _hexagonal_surface_exact(rows_y):
+    """The grain surface of full rows of touching discs of diameter D at the heights
+    rows_y (m), independently of grain_surface.py: the solid fraction's running mean over
+    one D is s(y) = (Phi(y + D/2) - Phi(y - D/2)) / D, with Phi the rows' solid area below
+    y per unit width (a disc's area below a line in closed form, r^2 acos(-h/r) +
+    h sqrt(r^2 - h^2)); its maximum by a bounded search, its half-maximum crossing above
+    the top row by root finding, both to 1e-12 D."""
+    from scipy import optimize
+
+    r = D / 2
+    rows_y = np.asarray(rows_y)
+
+    def s(y):
+        def area_below(h):  # per disc, over the D of width one disc takes in a row
+            h = np.clip(h - rows_y, -r, r)
+            return np.sum(r * r * np.arccos(-h / r) + h * np.sqrt(r * r - h * h)) / D
+        return (area_below(y + r) - area_below(y - r)) / D
+
+    grid = np.linspace(0.0, rows_y[-1] + D, 1001)
+    k = int(np.argmax([s(v) for v in grid]))
+    peak = optimize.minimize_scalar(lambda v: -s(v), bounds=(grid[max(k - 1, 0)], grid[k + 1]),
+                                    method="bounded", options={"xatol": 1e-12 * D})
+    half = -peak.fun / 2
+    return optimize.brentq(lambda v: s(v) - half, rows_y[-1], rows_y[-1] + D, xtol=1e-12 * D)
+
+
+def test_grain_surface_of_a_hexagonal_packing_matches_the_exact_rule():
+    # Four rows of a hexagonal packing (row spacing sqrt(3)/2 D) against the rule computed
+    # in closed form (_hexagonal_surface_exact), not against the function itself: on slabs
+    # of D/64 within 1e-4 D (measured 7e-6 D: phi uniform within a slab is the only
+    # approximation), on D/2 ... D/4 within the issue's 0.02 D (measured 0.012 D at D/2).
+    # A half-maximum threshold of 0.48 instead of 0.5 is 0.018 D off.
+    columns, spacing = 50, math.sqrt(3) / 2 * D
+    for bottom in np.linspace(0.0, D, 7):
+        rows_y = bottom + 0.5 * D + spacing * np.arange(4)
+        exact = _hexagonal_surface_exact(rows_y)
+        y = np.repeat(rows_y, columns)
+        r = np.full(y.size, D / 2)
+        assert abs(_surface(y, r, columns * D, D / 64) - exact) < 1e-4 * D, bottom
+        for slabs_per_diameter in (2, 3, 4):
+            coarse = _surface(y, r, columns * D, D / slabs_per_diameter)
+            assert abs(coarse - exact) < 0.02 * D, (bottom, slabs_per_diameter)
+
+
 def test_max_overlap_finds_the_worst_pair_across_the_periodic_edge():
     width = 20 * D
     x = np.array([[0.1 * D, D, 0], [width - 0.3 * D, D, 0], [10 * D, D, 0], [10.9 * D, D, 0.0]])
@@ -271,13 +315,14 @@ def test_cube_roots_against_libm():
 # --- the force kernel alone ------------------------------------------------------------
 
 
-def _kernel(x, v, radius, mass, types, re_visc, u=2.0, weight=10.0, nslab=8, dy=D):
+def _kernel(x, v, radius, mass, types, re_visc, u=2.0, weight=10.0, nslab=8, dy=D,
+            stress_speed_sq=0.0):
     f = np.full((len(mass), 3), 7.0)  # garbage the kernel must overwrite
     binned = np.zeros(nslab)
     ut, ub, yl = np.zeros(nslab), np.full(nslab, u), np.zeros(nslab)  # u = u everywhere
     out = wind_kernels.apply_fluid_forces(x, v, radius, mass, types, 1, f, re_visc, RHO, fluid_forces.CHENG,
                                   0.0, ut, ub, yl, -1.0, Y0, -1.0, KAPPA, dy, binned, weight,
-                                  7.5 * D, np.empty((4, len(mass))))
+                                  7.5 * D, np.empty((4, len(mass))), stress_speed_sq)
     return f, binned, out
 
 
@@ -302,6 +347,35 @@ def test_force_kernel_bins_filters_and_sums_the_mass_flux():
     # the mass flux of the mobile grains, unequal masses
     assert px == pytest.approx(sum(mass[i] * v[i, 0] for i in (0, 1, 2, 4)), rel=1e-12)
     assert vmax == pytest.approx(3.0, rel=1e-12)
+
+
+def test_grain_stress_moving_bins_only_the_faster_grains_drag():
+    """grain_stress = moving: the drag of a grain slower than settle_speed is left out of
+    the grain stress (the binned force) but still acts on it. Exact: the same sums with
+    and without the rule."""
+    x = np.array([[1 * D, 0.5 * D, 0], [2 * D, 0.6 * D, 0], [3 * D, 2.5 * D, 0]])
+    v = np.array([[0.01, 0.0, 0], [0.06, 0.0, 0], [1.5, 0.2, 0]])  # 0.01, 0.06, 1.51 m/s
+    radius = np.full(3, 0.5 * D)
+    mass = 2650 * math.pi * D**3 / 6 * np.ones(3)
+    args = (x, v, radius, mass, np.ones(3, dtype=int), np.full(3, VISC))
+    f_all, b_all, _ = _kernel(*args)
+    f_mov, b_mov, _ = _kernel(*args, stress_speed_sq=0.05**2)
+    np.testing.assert_array_equal(f_all, f_mov)  # the forces on the grains are the same
+    assert b_mov[0] == pytest.approx(10.0 * f_all[1, 0], rel=1e-12)  # grain 0 left out
+    assert b_mov[2] == b_all[2] and b_all[0] == pytest.approx(10.0 * (f_all[0, 0] + f_all[1, 0]))
+
+
+def test_the_stress_and_the_flux_share_the_systems_thickness():
+    """system_thickness T: the cross-section A = L_x T D of both the grain stress and q~
+    (docs/model.md): doubling T halves both for the same grains."""
+    from saltation import parameters
+    from saltation.plugins.wind_fix import WindFix
+
+    fixes = [WindFix(parameters.resolve({"system_thickness": t}), u_star=0.3, dt=1e-6, lift=False,
+                     lid_y=75 * D, record_flux_every=10, flux_scale=1.0) for t in (1.0, 2.0)]
+    assert fixes[1].area == pytest.approx(2 * fixes[0].area, rel=1e-15)
+    assert fixes[1].flux_norm == pytest.approx(0.5 * fixes[0].flux_norm, rel=1e-15)
+    assert fixes[0].area == pytest.approx(250 * D * D, rel=1e-15)  # L_x D at T = 1
 
 
 def test_force_kernel_reports_a_non_finite_grain_and_zeroes_its_force():

@@ -7,7 +7,6 @@ import shutil
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import h5py
@@ -28,7 +27,11 @@ def snakemake(*args, cwd=ROOT, check=True):
 def planned_jobs(*args, cwd):
     """{rule: count} of a dry run."""
     r = snakemake("-n", *args, cwd=cwd)
-    text = r.stdout + r.stderr
+    return job_counts(r.stdout + r.stderr)
+
+
+def job_counts(text):
+    """{rule: count} of the output of a dry run."""
     block = text[text.index("Job stats:"):]
     counts = {}
     for line in block.splitlines()[3:]:
@@ -39,6 +42,16 @@ def planned_jobs(*args, cwd):
     return counts
 
 
+@pytest.fixture(scope="module")
+def default_dry_run(tmp_path_factory):
+    """The output of one dry run of the default study with its shell commands (Snakemake
+    takes seconds to start: the tests that read the same plan share it)."""
+    work = tmp_path_factory.mktemp("default")
+    r = snakemake("-n", "--printshellcmds", "--directory", work, cwd=work)
+    return r.stdout + r.stderr
+
+
+@pytest.mark.slow
 def test_lint_is_clean():
     r = snakemake("--lint")
     assert "Lints for" not in r.stdout + r.stderr
@@ -46,10 +59,13 @@ def test_lint_is_clean():
 
 
 @pytest.mark.parametrize("name", ["default", pytest.param("paper", marks=pytest.mark.slow)])
-def test_dry_run_lists_every_job(name, tmp_path):
+def test_dry_run_lists_every_job(name, tmp_path, request):
     cfg = yaml.safe_load((ROOT / "config" / f"{name}.yaml").read_text())
-    jobs = planned_jobs("--configfile", ROOT / "config" / f"{name}.yaml", "--directory",
-                        tmp_path, cwd=tmp_path)
+    if name == "default":  # the study Snakemake runs when given no config
+        jobs = job_counts(request.getfixturevalue("default_dry_run"))
+    else:
+        jobs = planned_jobs("--configfile", ROOT / "config" / f"{name}.yaml", "--directory",
+                            tmp_path, cwd=tmp_path)
     n_runs = len(cfg["thetas"]) * len(cfg["scenes"]) * len(cfg["seeds"])
     assert jobs["bed"] == len(cfg["seeds"])
     assert jobs["run"] == n_runs
@@ -58,12 +74,12 @@ def test_dry_run_lists_every_job(name, tmp_path):
     assert jobs["figures"] == 1 and jobs["aggregate"] == 1
 
 
-def test_jobs_name_no_path_of_the_checkout_and_follow_the_defaults(tmp_path, monkeypatch):
+def test_jobs_name_no_path_of_the_checkout_and_follow_the_defaults(default_dry_run,
+                                                                   monkeypatch):
     """The commands (whose params Snakemake compares to decide reruns) name no
     interpreter path, so another checkout continues a study instead of redoing it; a
     changed parameter default changes the runs' fingerprint, so they are redone."""
-    r = snakemake("-n", "--printshellcmds", "--directory", tmp_path, cwd=tmp_path)
-    text = r.stdout + r.stderr
+    text = default_dry_run
     assert "python -m saltation.cli run" in text
     assert sys.executable not in text and str(Path(sys.executable).parent) not in text
     from saltation import parameters
@@ -87,57 +103,39 @@ def test_a_bad_config_is_one_clear_error_before_any_job(tmp_path):
     assert not (tmp_path / "results").exists()
 
 
-def _recorded_runs(workdir):
-    """Runs Snakemake has recorded as finished: metadata written, no incomplete marker."""
-    import base64
-
-    snake = workdir / ".snakemake"
-    out = []
-    folder = snake / "metadata"
-    if folder.is_dir():
-        for f in folder.iterdir():
-            try:
-                path = base64.urlsafe_b64decode(f.name).decode()
-            except ValueError:
-                continue
-            if path.startswith("results/runs/") and path.endswith(".h5") and \
-                    not (snake / "incomplete" / f.name).exists():
-                out.append(path)
-    return out
+def test_a_study_folder_that_takes_no_files_is_one_clear_error(tmp_path, unwritable):
+    r = snakemake("-n", "--directory", unwritable, cwd=tmp_path, check=False)
+    text = r.stdout + r.stderr
+    assert r.returncode != 0
+    assert f"cannot create the folder {unwritable}/results" in text, text
+    assert "Traceback" not in text, text  # refused by the config check, not by a crash
+    assert not (unwritable / "results").exists() and not (unwritable / ".snakemake").exists()
 
 
 @pytest.mark.slow
 def test_tiny_sweep_killed_resumed_and_extended(tmp_path):
-    """About 1.5 minutes: kill the sweep while a run is running and has written a
-    checkpoint, after its first run has finished; resume; add a theta."""
+    """About 1.5 minutes: once its first run has finished, the sweep is killed (all of it,
+    SIGKILL) right after the first checkpoint of a run under way; resume; add a theta. The
+    kill comes from the test hook of saltation/checkpoint.py, at a known point however
+    fast the machine is."""
+    from saltation.checkpoint import KILL_AFTER_CHECKPOINT
+
     cfg = ROOT / "config" / "tiny.yaml"
     args = ["--configfile", cfg, "--directory", tmp_path, "--cores", "1",
             "--workflow-profile", ROOT / "workflow" / "profiles" / "default"]
-    proc = subprocess.Popen([*SNAKE, *map(str, args)], cwd=tmp_path, start_new_session=True,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     runs = tmp_path / "results" / "runs" / "plain"
-    deadline = time.time() + 300
-
-    def running():
-        """A LAMMPS run under way: its LAMMPS log is there, its result not yet."""
-        return [p for p in (tmp_path / "results").rglob("*.lammps.log")
-                if not p.with_suffix("").with_suffix(".h5").exists()]
-
-    def checkpointed():
-        """Runs under way that have written a checkpoint (config/tiny.yaml: every 0.02 s)."""
-        return [p for p in running()
-                if list(p.parent.glob(p.name.split(".")[0] + ".checkpoint/step*.npz"))]
-
-    # kill it while the job after the first finished run is running, once it has written
-    # a checkpoint
-    while not (_recorded_runs(tmp_path) and checkpointed()) and time.time() < deadline \
-            and proc.poll() is None:
-        time.sleep(0.02)
-    killed = checkpointed()
-    os.killpg(proc.pid, signal.SIGKILL)
-    proc.wait()
-    assert killed, "the sweep should have been killed while a run was running"
-    killed_h5 = killed[0].with_suffix("").with_suffix(".h5")
+    # the bed and the first run, to their end
+    snakemake(runs.relative_to(tmp_path) / "theta0.005" / "seed1.h5", *args, cwd=tmp_path)
+    # the rest of the sweep, in a session of its own: the next job to write a checkpoint
+    # (config/tiny.yaml: every 0.02 s) kills its process group, Snakemake with it
+    killed_sweep = subprocess.run([*SNAKE, *map(str, args)], cwd=tmp_path,
+                                  start_new_session=True, stdout=subprocess.DEVNULL,
+                                  stderr=subprocess.DEVNULL,
+                                  env=dict(os.environ, **{KILL_AFTER_CHECKPOINT: "group"}))
+    assert killed_sweep.returncode == -signal.SIGKILL, "the sweep should have been killed"
+    killed = [f for f in (tmp_path / "results").rglob("*.checkpoint") if list(f.glob("*.npz"))]
+    assert len(killed) == 1, "one run should have been killed after its first checkpoint"
+    killed_h5 = killed[0].with_name(killed[0].name.removesuffix(".checkpoint") + ".h5")
     done = {p: p.stat().st_mtime for p in runs.glob("theta*/seed1.h5")}
     assert len(done) == 1, "the sweep should have been killed after its first run"
     finished = next(iter(done)).parent.name[len("theta"):]
@@ -155,7 +153,8 @@ def test_tiny_sweep_killed_resumed_and_extended(tmp_path):
     for p, mtime in done.items():
         assert p.stat().st_mtime == mtime, f"{p} was recomputed"
     with h5py.File(killed_h5) as h5:  # the killed job went on from its checkpoint
-        assert h5.attrs["resumed_at"].size == 1 and h5.attrs["resumed_at"][0] > 0
+        # from its first checkpoint (config/tiny.yaml: 0.02 s, to a whole callback step)
+        assert h5.attrs["resumed_at"].tolist() == pytest.approx([0.02], abs=1e-4)
     rows = (tmp_path / "results" / "summary.csv").read_text().splitlines()
     assert len(rows) == 1 + 3  # two thetas from rest, one continuation step
     assert rows[0].startswith("theta,u_star,scene,seed,start,q_sat,q_sat_err,")
@@ -178,7 +177,7 @@ def test_tiny_sweep_killed_resumed_and_extended(tmp_path):
     more = planned_jobs(*args, cwd=tmp_path)
     assert more.get("run") == 1 and more.get("profile") == 1
     assert "bed" not in more and "continuation" not in more and "strong_wind" not in more
-    assert finished in ("0.005", "0.1")
+    assert finished == "0.005"
 
 
 @pytest.mark.slow

@@ -25,6 +25,10 @@ rule statistics:
         readme="docs/statistics/README.md",
         numbers="docs/statistics/numbers.json",
         **{name: f"docs/statistics/{name}.png" for name in FIGURES},
+    params:
+        # records of different model versions are refused unless pooled on purpose:
+        # make statistics-report POOL_MODELS=1 (snakemake --config pool_models=true)
+        pool_models=config.get("pool_models", False),
     log:
         "results/logs/statistics.log",
     conda:

@@ -3,12 +3,14 @@ import os
 import sys
 from pathlib import Path
 
-from saltation.parameters import BED_PARAMETERS
+from saltation.parameters import BED_PARAMETERS, check_writable
 from saltation.parameters import resolve as resolve_parameters
 from saltation.study_config import fingerprint as run_fingerprint
 from saltation.study_config import RECORD_PATH, record_files, theta_label, validate
 
 validate(config)
+# the study folder (--directory) must take the results: one error now, not a job's traceback
+check_writable("results/summary.csv", "study's summary")
 
 # The command line of this Python environment. The interpreter's folder goes first on the
 # jobs' PATH, so that the command itself names no path: a study made by one checkout is

@@ -1,0 +1,193 @@
+"""The onset's sensitivity to each model choice (issue 24): docs/sensitivity.csv,
+docs/sensitivity.md and docs/figures/sensitivity_tornado.png from the records of the
+adaptive onset searches (studies/sensitivity/NAME/records/, config/sensitivity/NAME.yaml)
+and, for the defaults, of the statistics study from rest (studies/statistics/normal_rest).
+
+Per setting: theta_50 from rest with its 95 % profile-likelihood interval
+(survival.profile_interval), the runs and their CPU time, and the survivors' flux q~ at the
+theta run nearest theta_50 + 0.002 (the mean of the runs alive at the cap, with its
+standard error). The shift of theta_50 from the defaults gets an interval from the two
+intervals' half-widths on each side added in quadrature (independent samples).
+
+    python -m saltation.analysis.sensitivity_report config/sensitivity/*.yaml
+    make sensitivity-report
+"""
+from __future__ import annotations
+
+import argparse
+import math
+from pathlib import Path
+
+import numpy as np
+
+from saltation.analysis import onset_search, survival
+from saltation.atomic import write_text
+from saltation.parameters import check_writable, exits_on_bad_input
+
+DEFAULTS_FOLDER = Path("studies/statistics/normal_rest")
+COLUMNS = ("factor", "value", "start", "theta_50", "lo", "hi", "runs", "q_above",
+           "q_above_err", "q_above_theta", "cpu_h", "search")
+ABOVE = 0.002  # the survivors' flux is taken this far above theta_50 (issue 24)
+
+
+def factor_of(config: dict) -> tuple[str, str]:
+    """(factor, value) of a one-factor config: its one parameter besides contact_model."""
+    params = {k: v for k, v in config.get("parameters", {}).items() if k != "contact_model"}
+    if len(params) != 1:
+        raise ValueError(f"a sensitivity config changes one parameter from the defaults, "
+                         f"this one {sorted(params) or 'none'}")
+    (name, value), = params.items()
+    return name, f"{value:g}" if isinstance(value, float) else str(value)
+
+
+def summarise(rows: list[dict], factor: str, value: str, search: str = "") -> dict:
+    """The row of docs/sensitivity.csv for the runs from rest (plain scene) ``rows``."""
+    rows = [r for r in rows if r["start"] == "rest" and r.get("scene", "plain") == "plain"]
+    theta = np.array([r["theta"] for r in rows], dtype=float)
+    alive = np.array([r["outcome"] == "alive" for r in rows], dtype=bool)
+    fit = survival.profile_interval(theta, alive) if rows else {
+        "theta_50": math.nan, "low": math.nan, "high": math.nan}
+    q = q_err = q_theta = math.nan
+    if math.isfinite(fit["theta_50"]):
+        levels = np.unique(theta)
+        q_theta = float(levels[np.argmin(np.abs(levels - (fit["theta_50"] + ABOVE)))])
+        qs = np.array([r["q_sat"] for r in rows if r["theta"] == q_theta
+                       and r["outcome"] == "alive"])
+        if qs.size:
+            q = float(qs.mean())
+            q_err = float(qs.std(ddof=1) / math.sqrt(qs.size)) if qs.size > 1 else math.nan
+    cpu = sum(r["wall_time"] for r in rows if math.isfinite(r.get("wall_time", math.nan)))
+    return {"factor": factor, "value": value, "start": "rest", "theta_50": fit["theta_50"],
+            "lo": fit["low"], "hi": fit["high"], "runs": len(rows), "q_above": q,
+            "q_above_err": q_err, "q_above_theta": q_theta, "cpu_h": cpu / 3600,
+            "search": search}
+
+
+def shift(row: dict, ref: dict) -> tuple[float, float, float]:
+    """theta_50 of ``row`` minus the defaults' (``ref``), with a 95 % interval."""
+    d = row["theta_50"] - ref["theta_50"]
+    below = math.hypot(row["theta_50"] - row["lo"], ref["hi"] - ref["theta_50"])
+    above = math.hypot(row["hi"] - row["theta_50"], ref["theta_50"] - ref["lo"])
+    return d, d - below, d + above
+
+
+def table(configs, defaults_folder=DEFAULTS_FOLDER) -> list[dict]:
+    """The defaults' row first, then one per config whose study has records."""
+    from saltation.study_config import load_and_validate
+
+    out = [summarise(survival.read_records([defaults_folder]), "defaults", "-",
+                     "fixed grid (the statistics study)")]
+    for path in configs:
+        config = load_and_validate(path)
+        folder = onset_search.study_folder(path)
+        if not (folder / "records").is_dir():
+            continue
+        factor, value = factor_of(config)
+        why = onset_search.next_runs(config, onset_search.read_outcomes(folder))[1]
+        out.append(summarise(survival.read_records([folder / "records"]), factor, value,
+                             why))
+    return out
+
+
+def _fmt(x, spec):
+    return "" if isinstance(x, float) and not math.isfinite(x) else format(x, spec)
+
+
+def csv_text(rows) -> str:
+    specs = {"theta_50": ".5f", "lo": ".5f", "hi": ".5f", "q_above": ".5f",
+             "q_above_err": ".5f", "q_above_theta": "g", "cpu_h": ".2f"}
+    lines = [",".join(COLUMNS)]
+    for r in rows:
+        cells = [_fmt(r[c], specs[c]) if c in specs else str(r[c]) for c in COLUMNS]
+        lines.append(",".join(c if "," not in c else f'"{c}"' for c in cells))
+    return "\n".join(lines) + "\n"
+
+
+def markdown(rows) -> str:
+    ref = rows[0]
+    lines = ["# The onset's sensitivity to each model choice",
+             "",
+             "Generated by `make sensitivity-report` (analysis/sensitivity_report.py) from the "
+             "records of `make sensitivity` (config/sensitivity/, one adaptive onset search "
+             "per factor value: docs/model.md, \"The adaptive onset search\"). theta_50 is "
+             "where half of the starts from rest still transport at the 10 s cap; the "
+             "interval is the 95 % profile-likelihood one; the shift's interval adds the two "
+             "half-widths in quadrature. q~ above: the survivors' flux at the theta run "
+             "nearest theta_50 + 0.002. A search still running says what it does next.",
+             "",
+             "| factor | value | runs | theta_50 | 95 % interval | shift from the defaults "
+             "| q~ above (at theta) | CPU h | search |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        d, lo, hi = shift(r, ref) if r is not ref else (0.0, math.nan, math.nan)
+        moved = ("" if r is ref or not math.isfinite(lo) else
+                 " (moved)" if lo > 0 or hi < 0 else "")
+        sh = "" if r is ref else f"{d:+.4f} ({lo:+.4f} to {hi:+.4f}){moved}"
+        q = (f"{_fmt(r['q_above'], '.4f')} +- {_fmt(r['q_above_err'], '.4f')} "
+             f"({_fmt(r['q_above_theta'], 'g')})" if math.isfinite(r["q_above"]) else "")
+        lines.append(f"| {r['factor']} | {r['value']} | {r['runs']} | "
+                     f"{_fmt(r['theta_50'], '.4f')} | {_fmt(r['lo'], '.4f')} - "
+                     f"{_fmt(r['hi'], '.4f')} | {sh} | {q} | {r['cpu_h']:.1f} | "
+                     f"{r['search']} |")
+    spent = sum(r["cpu_h"] for r in rows[1:])
+    lines += ["", f"CPU time of the searches so far: {spent:.1f} core-hours "
+              f"({sum(r['runs'] for r in rows[1:])} runs).", ""]
+    return "\n".join(lines)
+
+
+def tornado(rows, out) -> None:
+    """The shift of theta_50 from the defaults per factor value, with its interval."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from saltation.analysis.figures import _save
+
+    ref = rows[0]
+    items = [(f"{r['factor']} = {r['value']} ({r['runs']} runs)", *shift(r, ref))
+             for r in rows[1:] if math.isfinite(r["theta_50"])]
+    items.sort(key=lambda it: abs(it[1]))
+    fig, ax = plt.subplots(figsize=(7, 0.45 * max(len(items), 3) + 1.6))
+    y = np.arange(len(items))
+    for i, (label, d, lo, hi) in enumerate(items):
+        ax.barh(i, d, height=0.6, color="tab:blue" if d < 0 else "tab:red", alpha=0.6)
+        ax.errorbar(d, i, xerr=[[d - lo], [hi - d]], color="k", capsize=3)
+    ax.axvline(0, color="k", lw=0.8)
+    ax.axvspan(ref["lo"] - ref["theta_50"], ref["hi"] - ref["theta_50"], color="0.85",
+               zorder=0, label="the defaults' 95 % interval")
+    ax.set_yticks(y, [it[0] for it in items])
+    ax.set_xlabel("shift of theta_50 from the defaults' "
+                  f"{ref['theta_50']:.4f} (Shields number)")
+    ax.set_title("What moves the onset from rest (10 s cap, 250 D box)")
+    ax.legend(loc="lower right", fontsize=8)
+    fig.tight_layout()
+    _save(fig, out)
+
+
+def build(configs, csv_out, md_out, fig_out, defaults_folder=DEFAULTS_FOLDER) -> list[dict]:
+    rows = table(configs, defaults_folder)
+    write_text(csv_out, csv_text(rows))
+    write_text(md_out, markdown(rows))
+    tornado(rows, fig_out)
+    return rows
+
+
+@exits_on_bad_input
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("configs", nargs="+", help="config/sensitivity/*.yaml")
+    ap.add_argument("--docs", default="docs", help="where sensitivity.csv/.md and "
+                    "figures/sensitivity_tornado.png go")
+    args = ap.parse_args(argv)
+    docs = Path(args.docs)
+    for path in (docs / "sensitivity.md", docs / "figures" / "sensitivity_tornado.png"):
+        check_writable(path, "sensitivity report's file")  # before any work
+    build(args.configs, docs / "sensitivity.csv", docs / "sensitivity.md",
+          docs / "figures" / "sensitivity_tornado.png")
+    print((docs / "sensitivity.md").read_text())
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

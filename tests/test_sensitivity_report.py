@@ -1,0 +1,47 @@
+"""The sensitivity table (analysis/sensitivity_report.py) on records whose answer is known."""
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from saltation.analysis import sensitivity_report as sr
+
+
+def _rows(outcomes, q=0.003):
+    return [{"start": "rest", "scene": "plain", "theta": t, "seed": s,
+             "outcome": "alive" if a else "died", "q_sat": q + 1e-4 * s if a else 0.0,
+             "wall_time": 3600.0} for (t, s), a in outcomes.items()]
+
+
+def test_a_config_names_its_one_factor():
+    assert sr.factor_of({"parameters": {"contact_model": "normal", "contact_time": 1e-4}}) \
+        == ("contact_time", "0.0001")
+    assert sr.factor_of({"parameters": {"grain_stress": "moving"}}) == ("grain_stress",
+                                                                          "moving")
+    with pytest.raises(ValueError, match="one parameter"):
+        sr.factor_of({"parameters": {"restitution": 0.2, "friction": 0.1}})
+
+
+def test_the_row_takes_theta_50_and_the_survivors_flux_two_steps_above():
+    # dead up to 0.013, alive from 0.015 on, half alive at 0.014: theta_50 = 0.014 by
+    # symmetry (to the scan's step, 2.5e-5); the survivors' flux is that of the theta run
+    # nearest 0.016 (seeds 1-4 alive: mean 0.003 + 2.5e-4, standard error of 4 values)
+    outcomes = {(t, s): t > 0.014 or (t == 0.014 and s <= 2)
+                for t in (0.012, 0.013, 0.014, 0.015, 0.016, 0.018) for s in (1, 2, 3, 4)}
+    row = sr.summarise(_rows(outcomes), "x", "1")
+    assert row["theta_50"] == pytest.approx(0.014, abs=2.5e-5)
+    assert row["lo"] < 0.014 < row["hi"]
+    assert row["q_above_theta"] == 0.016
+    assert row["q_above"] == pytest.approx(0.00325, rel=1e-12)
+    assert row["q_above_err"] == pytest.approx(1e-4 * math.sqrt(5 / 3) / 2, rel=1e-9)
+    assert row["runs"] == 24 and row["cpu_h"] == pytest.approx(24.0)
+
+
+def test_the_shift_adds_the_half_widths_in_quadrature():
+    ref = {"theta_50": 0.0145, "lo": 0.0141, "hi": 0.0148}
+    row = {"theta_50": 0.0165, "lo": 0.0150, "hi": 0.0175}
+    d, lo, hi = sr.shift(row, ref)
+    assert d == pytest.approx(0.002, abs=1e-12)
+    assert d - lo == pytest.approx(math.hypot(0.0015, 0.0003), rel=1e-9)
+    assert hi - d == pytest.approx(math.hypot(0.0010, 0.0004), rel=1e-9)
