@@ -269,10 +269,14 @@ class WindFix:
         else:
             re_visc = self.p["air_viscosity"] / (self.rho_a * 2.0 * radius)
         weight = 0.0 if repeat else float(self.n_cb)
+        moving = self.stress_speed_sq > 0.0  # grain_stress = moving: binned below
         px, vmax, bad, lid = wind_kernels.apply_fluid_forces(
             x, v, radius, mass, types, 1, f, re_visc, self.rho_a, self.law, self.lift_ratio,
             self.ut, self.ub, self.yl, self.origin, self.y0, self.h0, self.kappa, self.dy,
-            self.binned, weight, self.lid_y, self._work, self.stress_speed_sq)
+            self.binned, 0.0 if moving else weight, self.lid_y, self._work)
+        if moving and bad < 0:
+            wind_kernels.bin_moving_drag(x, v, types, 1, f, self.dy, self.binned, weight,
+                                         self.stress_speed_sq)
         if bad >= 0:
             self.error = (step, f"grain {int(tag[bad])} has a non-finite position or velocity "
                                 f"(x={x[bad, 0]:.4g} m, y={x[bad, 1]:.4g} m, v={v[bad, 0]:.4g},"

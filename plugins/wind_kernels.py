@@ -15,11 +15,10 @@ from saltation.wind_profile import wind_at
 @jit
 def apply_fluid_forces(x, v, radius, mass, types, mobile_type, f, re_visc, rho_a, law,
                        lift_ratio, ut, ub, yl, origin, y0, h0, kappa, dy, binned_force,
-                       weight, lid_y, work, stress_speed_sq=0.0):
+                       weight, lid_y, work):
     """Write drag (and lift if lift_ratio > 0) into f for every mobile grain.
 
-    Adds weight * F_x into binned_force by slab of the grain centre, for the grains whose
-    squared speed is at least ``stress_speed_sq`` (m^2/s^2; 0: every grain). ``work``: a
+    Adds weight * F_x into binned_force by slab of the grain centre. ``work``: a
     (4, >= n) scratch array (the wind and its shear at each grain, |v_r|^2, its cube
     root). Returns (sum m v_x (kg m/s), fastest speed (m/s), index of a non-finite grain
     or -1, 1 if a grain touches the lid else 0).
@@ -81,15 +80,36 @@ def apply_fluid_forces(x, v, radius, mass, types, mobile_type, f, re_visc, rho_a
             k = 0
         elif k >= nslab:
             k = nslab - 1
-        s = vx * vx + vy * vy
-        if s >= stress_speed_sq:
-            binned_force[k] += weight * fx
+        binned_force[k] += weight * fx
         px += mass[i] * vx
+        s = vx * vx + vy * vy
         if s > vmax:
             vmax = s
         if yi + radius[i] >= lid_y:
             lid = 1
     return px, math.sqrt(vmax), bad, lid
+
+
+@jit
+def bin_moving_drag(x, v, types, mobile_type, f, dy, binned_force, weight, speed_sq):
+    """grain_stress = moving: add weight * F_x into binned_force by slab of the grain centre
+    for the mobile grains whose squared speed is at least ``speed_sq`` (m^2/s^2), from the
+    forces ``f`` that apply_fluid_forces wrote (called with weight 0 for the binning, so
+    the default rule's kernel stays as it is)."""
+    nslab = binned_force.shape[0]
+    for i in range(f.shape[0]):
+        if types[i] != mobile_type:
+            continue
+        vx = v[i, 0]
+        vy = v[i, 1]
+        if vx * vx + vy * vy < speed_sq:
+            continue
+        k = int(x[i, 1] / dy)
+        if k < 0:
+            k = 0
+        elif k >= nslab:
+            k = nslab - 1
+        binned_force[k] += weight * f[i, 0]
 
 
 @jit

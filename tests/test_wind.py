@@ -317,12 +317,17 @@ def test_cube_roots_against_libm():
 
 def _kernel(x, v, radius, mass, types, re_visc, u=2.0, weight=10.0, nslab=8, dy=D,
             stress_speed_sq=0.0):
+    """The wind fix's two calls: the force kernel, and for grain_stress = moving
+    (stress_speed_sq > 0) the binning of the moving grains' drag."""
     f = np.full((len(mass), 3), 7.0)  # garbage the kernel must overwrite
     binned = np.zeros(nslab)
     ut, ub, yl = np.zeros(nslab), np.full(nslab, u), np.zeros(nslab)  # u = u everywhere
+    moving = stress_speed_sq > 0
     out = wind_kernels.apply_fluid_forces(x, v, radius, mass, types, 1, f, re_visc, RHO, fluid_forces.CHENG,
-                                  0.0, ut, ub, yl, -1.0, Y0, -1.0, KAPPA, dy, binned, weight,
-                                  7.5 * D, np.empty((4, len(mass))), stress_speed_sq)
+                                  0.0, ut, ub, yl, -1.0, Y0, -1.0, KAPPA, dy, binned,
+                                  0.0 if moving else weight, 7.5 * D, np.empty((4, len(mass))))
+    if moving:
+        wind_kernels.bin_moving_drag(x, v, types, 1, f, dy, binned, weight, stress_speed_sq)
     return f, binned, out
 
 
