@@ -80,17 +80,21 @@ SENSITIVITY ?= contact_time_2.0e-5 grain_stress_moving contact_time_1.0e-4 conta
 	drag_law_schiller_naumann system_thickness_0.125 system_thickness_0.25 \
 	system_thickness_0.5 system_thickness_2.0 diameter_spread_0.0 diameter_spread_0.3 \
 	n_grains_1000 n_released_0 n_released_40
+# and then the saltating state's searches of config/sensitivity_saltating/ (item 4: the
+# defaults' saltating state made as the others', at theta = 0.03)
+SENSITIVITY_SALTATING ?= defaults restitution_0.2 restitution_0.6 grain_stress_moving
 sensitivity: setup
-	printf '%s\n' $(SENSITIVITY) | xargs -P $(CORES) -I{} \
-		$(BIN)/python -m saltation.analysis.onset_search run config/sensitivity/{}.yaml
+	( printf 'config/sensitivity/%s.yaml\n' $(SENSITIVITY); \
+	  printf 'config/sensitivity_saltating/%s.yaml\n' $(SENSITIVITY_SALTATING) ) | \
+		xargs -P $(CORES) -I{} $(BIN)/python -m saltation.analysis.onset_search run {}
 	$(MAKE) sensitivity-status sensitivity-report
 
 sensitivity-status: setup
-	@$(BIN)/python -m saltation.analysis.onset_search status config/sensitivity/*.yaml
+	@$(BIN)/python -m saltation.analysis.onset_search status config/sensitivity*/*.yaml
 
 # docs/sensitivity.md, docs/sensitivity.csv and the tornado figure from the records so far
 sensitivity-report: setup
-	$(BIN)/python -m saltation.analysis.sensitivity_report config/sensitivity/*.yaml
+	$(BIN)/python -m saltation.analysis.sensitivity_report config/sensitivity*/*.yaml
 
 statistics-status: setup
 	@$(BIN)/python -m saltation.analysis.statistics_report --status config/statistics/*.yaml

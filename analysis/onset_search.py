@@ -1,11 +1,13 @@
-"""The adaptive onset search: runs from rest placed where they decide theta_50.
+"""The adaptive onset search: runs placed where they decide theta_50.
 
-theta_50 is where half of the starts from rest are still transporting at the cap (the
-logistic fit of survival.fit_share). A fixed grid spends most of its runs far from it,
-where every start dies or every start lives. The search instead:
+theta_50 is where half of the starts are still transporting at the cap (the logistic fit
+of survival.profile_interval): starts from rest, or, with a `lifetime` block in the
+config, the saturated state of each seed's run at lifetime/from_theta continued at lower
+theta. A fixed grid spends most of its runs far from it, where every start dies or every
+start lives. The search instead:
 
-1. runs the config's ``thetas`` x ``seeds`` (the coarse pass: a few seeds on a coarse grid
-   across the band);
+1. runs the config's ``thetas`` (or ``lifetime/thetas``) x ``seeds`` (the coarse pass: a
+   few seeds on a coarse grid across the band);
 2. while the outcomes do not bracket a share of 1/2, adds the coarse seeds one coarse step
    beyond the side that lacks it (all alive: lower; all dead: higher);
 3. then, round by round, puts ``batch`` new runs on the two points of the fine grid
@@ -73,6 +75,19 @@ def settings(config: dict) -> dict:
     return DEFAULTS | dict(config.get("search") or {})
 
 
+def start_of(config: dict) -> str:
+    """What a search config searches: "rest" (its thetas are runs from rest) or
+    "saltating" (with a `lifetime` block: its lifetime thetas continue each seed's
+    saturated state at lifetime/from_theta)."""
+    return "saltating" if config.get("lifetime") else "rest"
+
+
+def coarse_thetas(config: dict) -> list[float]:
+    """The thetas of the coarse pass: the config's, or its lifetime block's."""
+    return list(config["lifetime"]["thetas"] if start_of(config) == "saltating"
+                else config["thetas"])
+
+
 def _key(theta: float) -> float:
     return round(float(theta), 9)
 
@@ -106,7 +121,7 @@ def next_runs(config: dict, outcomes: dict) -> tuple[list[tuple[float, int]], st
     when the search is done. ``outcomes``: {(theta, seed): alive at the cap} so far."""
     s = settings(config)
     outcomes = {(_key(t), int(sd)): bool(a) for (t, sd), a in outcomes.items()}
-    coarse = [(_key(t), int(sd)) for t in config["thetas"] for sd in config["seeds"]]
+    coarse = [(_key(t), int(sd)) for t in coarse_thetas(config) for sd in config["seeds"]]
     missing = [c for c in coarse if c not in outcomes]
     if missing:
         return missing, f"the coarse pass ({len(coarse) - len(missing)} of {len(coarse)} done)"
@@ -118,7 +133,8 @@ def next_runs(config: dict, outcomes: dict) -> tuple[list[tuple[float, int]], st
     alive = np.array(list(outcomes.values()))
     shares = {float(t): alive[theta == t].mean() for t in np.unique(theta)}
     if not min(shares.values()) < 0.5 < max(shares.values()):
-        step = min(np.diff(sorted(_key(t) for t in config["thetas"])), default=s["fine_step"])
+        step = min(np.diff(sorted(_key(t) for t in coarse_thetas(config))),
+                   default=s["fine_step"])
         if min(shares.values()) >= 0.5:  # everything lives: look lower
             t_new, side = _key(min(shares) - step), "lower"
         else:  # everything dies: look higher
@@ -148,10 +164,11 @@ def next_runs(config: dict, outcomes: dict) -> tuple[list[tuple[float, int]], st
                   f"{len(runs)} runs at {points[0]:g} and {points[1]:g}")
 
 
-def read_outcomes(folder) -> dict:
-    """{(theta, seed): alive} of the records from rest (plain scene) in a study folder."""
+def read_outcomes(folder, start: str = "rest") -> dict:
+    """{(theta, seed): alive} of a study folder's records of runs from ``start`` (rest, or
+    saltating: the lifetime runs), plain scene."""
     out = {}
-    for f in sorted(Path(folder).glob("records/rest/plain/theta*/seed*.json")):
+    for f in sorted(Path(folder).glob(f"records/{start}/plain/theta*/seed*.json")):
         r = json.loads(f.read_text())
         out[(_key(r["theta"]), int(r["seed"]))] = r["outcome"] == "alive"
     return out
@@ -159,7 +176,7 @@ def read_outcomes(folder) -> dict:
 
 def plan(config: dict, folder=".") -> list[tuple[float, int]]:
     """The runs the search asks for next, given the records in ``folder``."""
-    return next_runs(config, read_outcomes(folder))[0]
+    return next_runs(config, read_outcomes(folder, start_of(config)))[0]
 
 
 def study_folder(config_path) -> Path:
@@ -179,7 +196,7 @@ def run(config_path, cores: int = 1, folder=None, snakemake=None) -> int:
     snakemake = snakemake or str(Path(sys.executable).with_name("snakemake"))
     rounds = 0
     while True:
-        outcomes = read_outcomes(folder)
+        outcomes = read_outcomes(folder, start_of(config))
         todo, why = next_runs(config, outcomes)
         print(f"[{folder.name}] {len(outcomes)} runs: {why}", flush=True)
         if not todo:
@@ -191,7 +208,7 @@ def run(config_path, cores: int = 1, folder=None, snakemake=None) -> int:
                                "--cores", str(cores), "--quiet", "rules"])
         if done.returncode:
             return done.returncode
-        if read_outcomes(folder).keys() == outcomes.keys():
+        if read_outcomes(folder, start_of(config)).keys() == outcomes.keys():
             print(f"[{folder.name}] the round made no new record: stopping (see "
                   f"{folder}/results/logs/)", file=sys.stderr)
             return 1
@@ -204,10 +221,11 @@ def status(config_paths) -> str:
     lines = ["| study | runs | theta_50 | 95 % interval | next |", "|---|---|---|---|---|"]
     for path in config_paths:
         config = load_and_validate(path)
-        outcomes = read_outcomes(study_folder(path))
+        outcomes = read_outcomes(study_folder(path), start_of(config))
         fit = estimate(outcomes)
         todo, why = next_runs(config, outcomes)
-        lines.append(f"| {Path(path).stem} | {len(outcomes)} | {fit['theta_50']:.5f} | "
+        lines.append(f"| {Path(path).parent.name}/{Path(path).stem} | {len(outcomes)} | "
+                     f"{fit['theta_50']:.5f} | "
                      f"{fit['theta_50_low']:.5f} - {fit['theta_50_high']:.5f} | {why} |")
     return "\n".join(lines) + "\n"
 

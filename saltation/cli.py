@@ -100,7 +100,8 @@ def main(argv=None) -> int:
             from saltation.analysis.onset_search import settings
 
             s = settings(config)
-            runs = [f"an adaptive onset search from rest: a coarse pass of {runs[0]}, then "
+            what = "from rest" if len(runs) == 1 else "of the saltating state"
+            runs = [f"an adaptive onset search {what}: a coarse pass of {runs[-1]}, then "
                     f"rounds of {s['batch']} until theta_50's 95 % interval is at most "
                     f"{s['target_width']:g} wide, {s['min_runs']} - {s['max_runs']} runs"]
         print(f"{args.config}: a valid study config ({', '.join(runs)})")

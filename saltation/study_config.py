@@ -162,12 +162,15 @@ def _check_search(config: dict) -> None:
     if config["scenes"] != ["plain"]:
         raise ConfigError("config error at scenes: an onset search runs the plain scene "
                           f"only (scenes: [plain]), got {config['scenes']}")
-    if config["records"] != ["rest"]:
-        raise ConfigError("config error at records: an onset search records its runs from "
-                          f"rest (records: [rest]), got {config['records']}")
-    if config.get("lifetime") or config.get("continuation"):
-        raise ConfigError("config error at search: an onset search has no lifetime or "
-                          "continuation runs; make those a study of their own")
+    start = "saltating" if config.get("lifetime") else "rest"
+    if config["records"] != [start]:
+        block = "with" if start == "saltating" else "without"
+        raise ConfigError(f"config error at records: an onset search {block} a lifetime "
+                          f"block records its runs from {start} (records: [{start}]), got "
+                          f"{config['records']}")
+    if config.get("continuation"):
+        raise ConfigError("config error at search: an onset search has no continuation "
+                          "runs; make those a study of their own")
     s = settings(config)
     if s["min_runs"] > s["max_runs"]:
         raise ConfigError(f"config error at search/min_runs: {s['min_runs']} is more than "
@@ -243,10 +246,11 @@ def record_files(config: dict, folder=".") -> list[str]:
     records already in ``folder`` (analysis/onset_search.py): the records present and
     the round it asks for."""
     if config.get("search") is not None:
-        from saltation.analysis.onset_search import plan, read_outcomes
+        from saltation.analysis.onset_search import plan, read_outcomes, start_of
 
-        runs = list(read_outcomes(folder)) + plan(config, folder)
-        return [RECORD_PATH.format(start="rest", scene="plain", theta=theta_label(t),
+        start = start_of(config)
+        runs = list(read_outcomes(folder, start)) + plan(config, folder)
+        return [RECORD_PATH.format(start=start, scene="plain", theta=theta_label(t),
                                    seed=int(seed)) for t, seed in runs]
     plans = []
     if "rest" in config["records"]:

@@ -145,7 +145,9 @@ def test_the_replay_looks_runs_up_and_stops_where_the_grid_ends():
 @pytest.mark.parametrize("extra, message", [
     ("scenes: [lift]\n", "plain scene only"),
     ("records: [rest, saltating]\n", "records its runs from rest"),
-    ("lifetime: {from_theta: 0.012, thetas: [0.011], duration: 1.0}\n", "no lifetime"),
+    ("lifetime: {from_theta: 0.012, thetas: [0.011], duration: 1.0}\n",
+     "records its runs from saltating"),
+    ("continuation: {from_theta: 0.012, thetas: [0.011]}\n", "no continuation"),
     ("search: {min_runs: 90}\n", "more than max_runs"),
     ("search: {batch: 0}\n", "search/batch"),
 ])
@@ -163,3 +165,19 @@ def test_a_search_config_it_cannot_run_is_refused_in_one_line(tmp_path, capsys, 
     assert main(["check", str(path)]) == 2
     err = capsys.readouterr().err.strip()
     assert message in err and len(err.splitlines()) == 1, err
+
+
+def test_a_search_of_the_saltating_state_plans_lifetime_records(tmp_path):
+    # with a lifetime block the coarse pass is the lifetime thetas x seeds, its records
+    # those of the saltating starts; records from rest in the folder do not count
+    config = validate({"thetas": [0.03], "seeds": [1, 2], "duration": 2.0, "dump": False,
+                       "records": ["saltating"], "search": {"max_runs": 8, "min_runs": 4},
+                       "lifetime": {"from_theta": 0.03, "thetas": [0.012, 0.014],
+                                    "duration": 10.0}})
+    rest = tmp_path / "records/rest/plain/theta0.012/seed1.json"
+    rest.parent.mkdir(parents=True)
+    rest.write_text(json.dumps({"theta": 0.012, "seed": 1, "outcome": "alive"}))
+    first = record_files(config, tmp_path)
+    assert sorted(first) == sorted(f"records/saltating/plain/theta{t}/seed{s}.json"
+                                   for t in ("0.012", "0.014") for s in (1, 2))
+    assert onset_search.read_outcomes(tmp_path, "saltating") == {}
