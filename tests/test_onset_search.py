@@ -81,6 +81,7 @@ def test_the_search_reaches_the_target_within_its_budget_and_covers_the_truth():
     assert done >= 4 and covered >= 4
 
 
+@pytest.mark.slow  # 200 fits: about 8 s idle
 def test_the_profile_interval_covers_the_truth_about_95_percent_of_the_time():
     # 200 fixed grids of 6 theta x 8 seeds from the logistic law: the profile-likelihood
     # interval should cover the true theta_50 in 95 % of them; 200 samples give a standard
