@@ -102,6 +102,9 @@ rule figures:
 # a bed made again for a new run would redo every run of that bed). A record is never
 # redone: delete it (or records/) to redo its run.
 rule record_rest:
+    # a record as soon as its run is done: a study stopped mid-way keeps every finished
+    # run as a record to commit, not as a result file it may lose
+    priority: 10
     input:
         "results/runs/{scene}/theta{theta}/seed{seed}.h5",
     output:
@@ -115,6 +118,9 @@ rule record_rest:
 
 
 rule record_saltating:
+    # a record as soon as its run is done: a study stopped mid-way keeps every finished
+    # run as a record to commit, not as a result file it may lose
+    priority: 10
     input:
         "results/lifetime/{scene}/theta{theta}/seed{seed}.h5",
         # the run whose final state it continues: it must have been saltating at its end
