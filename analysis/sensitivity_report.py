@@ -103,6 +103,29 @@ def table(configs, defaults_folder=DEFAULTS_FOLDER) -> list[dict]:
     return out
 
 
+def rigid_limit(rows, default_t_c: float = 3e-5) -> dict | None:
+    """theta_50 from rest against the contact time t_c (the defaults' row at
+    ``default_t_c``, s), extrapolated to t_c -> 0 by a straight line fitted with weights
+    1/sigma^2 (sigma: the interval's half-width / 1.96), with the extrapolation's 95 %
+    interval. None with fewer than three contact times measured."""
+    pts = [(default_t_c if r["factor"] == "defaults" else float(r["value"]), r)
+           for r in rows if r["start"] == "rest" and r["factor"] in ("defaults", "contact_time")
+           and math.isfinite(r["theta_50"]) and math.isfinite(r["hi"] - r["lo"])]
+    if len(pts) < 3:
+        return None
+    t = np.array([p[0] for p in pts])
+    y = np.array([p[1]["theta_50"] for p in pts])
+    sig = np.array([max((p[1]["hi"] - p[1]["lo"]) / 2 / 1.96, 1e-6) for p in pts])
+    A = np.vstack([np.ones_like(t), t]).T / sig[:, None]
+    cov = np.linalg.inv(A.T @ A)
+    coef = cov @ (A.T @ (y / sig))
+    chi2 = float(np.sum(((A @ coef) - y / sig) ** 2))
+    err = 1.96 * math.sqrt(cov[0, 0])
+    return {"theta_50": float(coef[0]), "lo": float(coef[0] - err), "hi": float(coef[0] + err),
+            "slope": float(coef[1]), "chi2": chi2, "dof": len(pts) - 2,
+            "t_c": [float(x) for x in t]}
+
+
 def reference(rows, row) -> dict | None:
     """The defaults' row of the same start as ``row`` (None: not measured yet)."""
     return next((r for r in rows if r["start"] == row["start"]
@@ -150,6 +173,20 @@ def markdown(rows) -> str:
                      f"{_fmt(r['theta_50'], '.4f')} | {_fmt(r['lo'], '.4f')} - "
                      f"{_fmt(r['hi'], '.4f')} | {sh} | {q} | {r['cpu_h']:.1f} | "
                      f"{r['search']} |")
+    rigid = rigid_limit(rows)
+    ref = rows[0]
+    if rigid is None:
+        lines += ["", "The rigid limit (theta_50 extrapolated to t_c -> 0): needs theta_50 "
+                  "at three contact times at least (so far "
+                  f"{sum(r['factor'] == 'contact_time' for r in rows) + 1})."]
+    else:
+        inside = rigid["lo"] <= ref["theta_50"] <= rigid["hi"]
+        lines += ["", f"The rigid limit: a straight line in t_c through theta_50 at t_c = "
+                  f"{', '.join(f'{x:g}' for x in sorted(rigid['t_c']))} s (weighted; chi2 "
+                  f"{rigid['chi2']:.1f} for {rigid['dof']} degrees of freedom) gives "
+                  f"theta_50 = {rigid['theta_50']:.4f} ({rigid['lo']:.4f} - "
+                  f"{rigid['hi']:.4f}) at t_c -> 0: the defaults' {ref['theta_50']:.4f} lies "
+                  + ("inside" if inside else "outside") + " that interval."]
     searches = rows[1:]  # the first is the statistics study's
     spent = sum(r["cpu_h"] for r in searches)
     lines += ["", f"CPU time of the searches so far: {spent:.1f} core-hours "

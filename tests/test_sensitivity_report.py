@@ -45,3 +45,19 @@ def test_the_shift_adds_the_half_widths_in_quadrature():
     assert d == pytest.approx(0.002, abs=1e-12)
     assert d - lo == pytest.approx(math.hypot(0.0015, 0.0003), rel=1e-9)
     assert hi - d == pytest.approx(math.hypot(0.0010, 0.0004), rel=1e-9)
+
+
+def test_the_rigid_limit_is_the_weighted_line_through_the_contact_times():
+    # theta_50 = 0.012 + 100 t_c exactly at three contact times: the line gives 0.012 at
+    # t_c -> 0 to rounding; two contact times are not enough for a limit with an error
+    def row(factor, value, t50, half):
+        return {"start": "rest", "factor": factor, "value": value, "theta_50": t50,
+                "lo": t50 - half, "hi": t50 + half}
+    rows = [row("defaults", "-", 0.012 + 100 * 3e-5, 4e-4),
+            row("contact_time", "2e-05", 0.012 + 100 * 2e-5, 6e-4)]
+    assert sr.rigid_limit(rows) is None
+    rows.append(row("contact_time", "0.0001", 0.012 + 100 * 1e-4, 1e-3))
+    lim = sr.rigid_limit(rows)
+    assert lim["theta_50"] == pytest.approx(0.012, abs=1e-12)
+    assert lim["slope"] == pytest.approx(100, rel=1e-9) and lim["chi2"] < 1e-12
+    assert lim["lo"] < 0.012 < lim["hi"] and lim["dof"] == 1
