@@ -4,7 +4,7 @@ VENV    := .venv
 BIN     := $(VENV)/bin
 CORES   ?= 2
 
-.PHONY: sensitivity sensitivity-status sensitivity-report
+.PHONY: sensitivity sensitivity-status sensitivity-report finite-size
 .PHONY: setup test test-fast test-slurm study onset variants seeds variants-table claim7 statistics statistics-report statistics-status report bench bench-flux-0.02 clean help
 
 help:
@@ -22,6 +22,7 @@ help:
 	@echo "make sensitivity  the onset's sensitivity to each model choice (config/sensitivity/; adaptive searches, resumable, records committed)"
 	@echo "make sensitivity-status  where each search of config/sensitivity/ stands"
 	@echo "make sensitivity-report  docs/sensitivity.md, .csv and the tornado figure from the records so far"
+	@echo "make finite-size  the onset searches at box widths 125, 500 and 1000 D (config/finite_size/; after the sensitivity study's first step)"
 	@echo "make report  the browsable Snakemake report of the last study: results/report.html"
 	@echo "make bench   the benchmarks of docs/benchmarks/ (about 2 h on 2 cores; the flux accuracy one is most of it)"
 	@echo "make bench-flux-0.02  the 1 % flux comparison at theta = 0.02 (60-100 seeds of 10 s per setting, about 16 core-hours; resumes from its committed records)"
@@ -95,6 +96,15 @@ sensitivity-status: setup
 # docs/sensitivity.md, docs/sensitivity.csv and the tornado figure from the records so far
 sensitivity-report: setup
 	$(BIN)/python -m saltation.analysis.sensitivity_report config/sensitivity*/*.yaml
+
+# finite-size scaling (issue 25): the onset searches of config/finite_size/ (box widths
+# 125, 500 and 1000 D, from rest and of the saltating state), two at once; to be run with
+# the defaults the sensitivity study leaves (issue 24, item 2)
+FINITE_SIZE ?= rest_L125 rest_L500 saltating_L125 saltating_L500 rest_L1000
+finite-size: setup
+	printf 'config/finite_size/%s.yaml\n' $(FINITE_SIZE) | \
+		xargs -P $(CORES) -I{} $(BIN)/python -m saltation.analysis.onset_search run {}
+	@$(BIN)/python -m saltation.analysis.onset_search status config/finite_size/*.yaml
 
 statistics-status: setup
 	@$(BIN)/python -m saltation.analysis.statistics_report --status config/statistics/*.yaml
