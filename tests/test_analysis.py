@@ -192,7 +192,7 @@ def test_measured_flux_laws_at_a_worked_point():
     from saltation.analysis import field
 
     p = parameters.resolve({"diameter": 2.5e-4})  # Bagnold's reference size: no size factor
-    laws = {r["name"]: r for r in field.read_laws()}
+    laws = {r["name"]: r for r in field.read_table()}
     ut = field.threshold(p)
     # u*_t = 0.082 sqrt((2650 - 1.174)/1.174 * 9.81 * 2.5e-4) = 0.193 m/s
     assert ut == pytest.approx(0.082 * math.sqrt(2648.826 / 1.174 * 9.81 * 2.5e-4), rel=1e-12)
