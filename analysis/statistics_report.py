@@ -9,19 +9,36 @@ generated page with them and the figures (analysis/survival_figures.py).
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import math
 from pathlib import Path
 
+import numpy as np
+
 from saltation.analysis import survival, survival_figures
+from saltation.analysis import survival_models as models
 from saltation.analysis.aggregate import jump_test
-from saltation.analysis.field import FIELD_THRESHOLDS, field_thresholds
+from saltation.analysis.field import FIELD_THRESHOLDS, field_thresholds, threshold
 from saltation.atomic import write_text
 from saltation.parameters import check_writable, exits_on_bad_input
 
-FIGURES = ["share_vs_theta", "survival_curves", "lifetimes_vs_theta", "flux_of_survivors"]
+FIGURES = ["share_vs_theta", "survival_curves", "lifetimes_vs_theta", "flux_of_survivors",
+           "theta50_vs_cap", "decay_rates"]
 FULL_SEEDS = 60  # the letter's runs per point, for the cost of the full version
-DIVERGENCE_SIMS = 50  # null samples of the divergence test (p-values to 1/51; ~30 s a law)
+DIVERGENCE_SIMS = 50  # null samples of survival.divergence_test (kept for its callers)
+# samples of each power simulation (Monte Carlo errors of the power about 0.03): the
+# divergence test's at each design below (also its p-value at the design run), the
+# hysteresis test's; and of the calibration of the lifetime-model choice
+POWER_SIMS = 200
+DECAY_SIMS = 100
+# the designs at which the divergence test's power is simulated besides the one run:
+# (cap in s, runs per theta) at the thetas run
+POWER_DESIGNS = ((30.0, 20), (100.0, 20), (100.0, 40))
+STUDY_CONFIGS = Path("config/statistics")  # where the saltating states' making is read
+ONSET_SUMMARY = Path("docs/onset_summary.csv")  # the one-seed study's runs (claim 4)
+POWER_CACHE = "power_cache.json"  # beside numbers.json: the power simulations made
+POWER_CACHE_VERSION = 1  # raise it when survival_models.divergence_power changes
 
 
 def _groups(rows):
@@ -81,11 +98,325 @@ def lift_branch(rows) -> dict:
     return {"table": survival.per_theta(lift), "theta_50": fits}
 
 
-def numbers(rows, field_path=FIELD_THRESHOLDS) -> dict:
+def _select(rows, law, start):
+    return [r for r in rows if r["law"] == law and r["start"] == start]
+
+
+def _arrays(sel):
+    """theta, lifetime, died, cap of rows, as arrays."""
+    return (np.array([r["theta"] for r in sel], dtype=float),
+            np.array([r["lifetime"] for r in sel], dtype=float),
+            np.array([r["outcome"] == "died" for r in sel], dtype=bool),
+            np.array([r["cap"] for r in sel], dtype=float))
+
+
+def _decay_sets(rows, law):
+    """The runs whose decay is fitted, per kind: the ignited starts from rest (known to
+    live past the ignition time, their entry) and the saltating states (entry 0)."""
+    rest = [r for r in _select(rows, law, "rest") if models.ignited(r)]
+    return {"ignited": (rest, models.IGNITION_TIME),
+            "saltating": (_select(rows, law, "saltating"), 0.0)}
+
+
+def ignition_and_decay(rows) -> dict:
+    """Ignition and decay apart (issue 23): the ignition outcome of every start from rest
+    (survival_models.ignited), its share per theta and where half the starts ignite (the
+    logistic theta_ign,50 with its profile-likelihood interval; also for two other
+    ignition times, how much the rule moves it); where half of the ignited starts live to
+    the cap; the decay of the ignited starts and of the saltating states per theta (a
+    delay, then a constant hazard, with a Weibull shape beside), which of the two lifetime
+    models the runs support, and the ratio of the two decay rates per law."""
+    out = {"ignition_time": models.IGNITION_TIME, "gap": models.ignition_gap(rows),
+           "table": models.ignition_table(rows), "fits": {}, "decay": [], "choice": {},
+           "rate_ratio": {}}
+    for law in sorted({r["law"] for r in rows if r["start"] == "rest"}):
+        rest = _select(rows, law, "rest")
+        theta = np.array([r["theta"] for r in rest])
+        f = {"theta_ign_50": survival.profile_interval(
+            theta, [models.ignited(r) for r in rest])}
+        for t_ign in (0.5, 1.0):
+            f[f"theta_ign_50_at_{t_ign:g}s"] = survival.profile_interval(
+                theta, [models.ignited(r, t_ign) for r in rest])["theta_50"]
+        ign = [r for r in rest if models.ignited(r)]
+        f["ignited_alive"] = survival.profile_interval([r["theta"] for r in ign],
+                                                       [r["outcome"] == "alive" for r in ign])
+        out["fits"][law] = f
+    for law in sorted({r["law"] for r in rows}):
+        per = {}
+        for kind, (sel, entry) in _decay_sets(rows, law).items():
+            samples = []
+            for theta in sorted({r["theta"] for r in sel}):
+                _, t, died, caps = _arrays([r for r in sel if r["theta"] == theta])
+                row = {"law": law, "kind": kind, "theta": theta,
+                       **models.delay_hazard(t, died, entry),
+                       "weibull_k": models.weibull_fit(t, died, entry)["k"]
+                       if died.sum() >= 2 else math.nan}
+                out["decay"].append(row)
+                per.setdefault(kind, {})[theta] = row
+                if died.sum() >= 2:
+                    samples.append((t, died, caps, entry))
+            if len(samples) >= 2:
+                out["choice"][f"{law}/{kind}"] = models.decay_model_choice(
+                    samples, sims=DECAY_SIMS)
+        shared = sorted(set(per.get("ignited", {})) & set(per.get("saltating", {})))
+        if shared:
+            pairs = [[(per[k][v]["deaths"], per[k][v]["exposure"]) for v in shared]
+                     for k in ("ignited", "saltating")]
+            out["rate_ratio"][law] = models.rate_ratio(*pairs) | {
+                "thetas_from": shared[0], "thetas_to": shared[-1]}
+    return out
+
+
+def cap_dependence(rows) -> dict:
+    """theta_50 against the cap: per (law, start), and for the ignited starts, where half
+    the runs still carry transport after T s (survival_models.theta50_vs_cap)."""
+    out = {}
+    for law, start in _groups(rows):
+        sel = _select(rows, law, start)
+        groups = {start: sel}
+        if start == "rest":
+            groups["ignited"] = [r for r in sel if models.ignited(r)]
+        for name, g in groups.items():
+            theta, life, _, caps = _arrays(g)
+            out[f"{law}/{name}"] = models.theta50_vs_cap(theta, life, caps)
+    return out
+
+
+def hysteresis_tests(rows, cpu=None, design=None) -> dict:
+    """The hysteresis as a likelihood-ratio test with a start term (survival_models.
+    start_term_test: theta_50 of the saltating state minus that from rest, delta), its
+    power at the design run against the delta found (by simulation and by the expected
+    data) and the runs per theta it needs for 90 %; and the control that takes the
+    difference between the laws apart from how their saltating states were made (the
+    normal law's saltating state made as the letter law's, at the same theta): the runs it
+    needs, their cost and its power against the difference of the two laws' deltas."""
+    out = {}
+    for law in sorted({r["law"] for r in rows}):
+        sel = _select(rows, law, "rest") + _select(rows, law, "saltating")
+        starts = {r["start"] for r in sel}
+        if starts != {"rest", "saltating"}:
+            continue
+        theta = [r["theta"] for r in sel]
+        test = models.start_term_test(theta, [r["outcome"] == "alive" for r in sel],
+                                      [r["start"] == "saltating" for r in sel])
+        points = sorted({(r["theta"], r["start"] == "saltating") for r in sel})
+        plan = [(v, s, sum(1 for r in sel if (r["theta"], r["start"] == "saltating")
+                           == (v, s))) for v, s in points]
+        if math.isfinite(test["width"]) and test["width"] > 1e-5:
+            test["power"] = models.start_term_power(test["theta_50"], test["width"],
+                                                    test["delta"], plan, sims=POWER_SIMS)
+        test["resolved"] = test["p_value"] < models.ALPHA
+        out[law] = test
+    if {"normal", "letter"} <= set(out) and design:
+        out["control"] = _hysteresis_control(rows, out, cpu or {}, design)
+    return out
+
+
+def _hysteresis_control(rows, tests, cpu, design) -> dict:
+    """The normal law's saltating state made as the letter law's (its from_theta and
+    duration), continued at the thetas where the normal law's saltating states have mixed
+    outcomes, one run per seed; its cost at the CPU time per run measured there (and the
+    start runs at the CPU time per simulated second of the normal law's live runs at its
+    highest theta from rest, a lower bound at the higher theta); its power to tell the
+    two saltating states apart if they differ by the difference of the two laws' deltas
+    (expected data, survival_models.start_term_power)."""
+    made = design.get("letter")
+    salt = _select(rows, "normal", "saltating")
+    seeds = len({r["seed"] for r in salt})
+    mixed = _mixed([t for t in survival.per_theta(salt)])
+    if made is None or not mixed:
+        return {}
+    thetas = sorted({r["theta"] for r in salt if mixed[0] <= r["theta"] <= mixed[1]})
+    per_run = [np.mean([r["wall_time"] for r in salt if r["theta"] == v
+                        and math.isfinite(r["wall_time"])]) for v in thetas]
+    rest = [r for r in _select(rows, "normal", "rest") if r["outcome"] == "alive"
+            and math.isfinite(r["wall_time"])]
+    top = max(r["theta"] for r in rest) if rest else math.nan
+    per_second = (np.mean([r["wall_time"] / r["lifetime"] for r in rest if r["theta"] == top])
+                  if rest else math.nan)
+    shift = tests["letter"]["delta"] - tests["normal"]["delta"]
+    n = tests["normal"]
+    power = models.start_term_power(n["theta_50"] + n["delta"], n["width"], shift,
+                                    [(v, s, seeds) for v in thetas for s in (0, 1)], sims=0)
+    return {"from_theta": made["from_theta"], "duration": made["duration"],
+            "thetas_from": thetas[0], "thetas_to": thetas[-1], "thetas": len(thetas),
+            "seeds": seeds, "runs": len(thetas) * seeds, "start_runs": seeds,
+            "cpu_hours": (sum(per_run) * seeds + seeds * made["duration"] * per_second) / 3600,
+            "shift": shift, "expected_power": power["expected_power"],
+            "runs_for_90": power["runs_for_target"]}
+
+
+def _mixed(table) -> list:
+    """[lowest, highest] theta of a per-theta table where some runs lived to the cap and
+    some did not (or [] if none)."""
+    v = [t["theta"] for t in table if 0 < t["alive"] < t["runs"]]
+    return [min(v), max(v)] if v else []
+
+
+def claim4(edges, path=None) -> dict:
+    """Claim 4's q_s = q_0 + A (theta - theta_c) theta^(1/2) refitted to the one-seed
+    study's saturated fluxes from rest (docs/onset_summary.csv, a copy of
+    studies/onset/results/summary.csv) with theta_c at each of the statistics' edges
+    (``edges``: {name: theta}) instead of the one-seed bracket's middle; with each point's
+    deviation from the curve (%). {} without that table."""
+    from saltation.analysis.aggregate import fit_flux
+    from saltation.analysis.results import read_summary
+
+    path = Path(path or ONSET_SUMMARY)
+    if not path.exists():
+        return {}
+    runs = [r for r in read_summary(path) if r["scene"] == "plain" and r["start"] == "rest"
+            and r["sustained"]]
+    theta = np.array([r["theta"] for r in runs])
+    q = np.array([r["q_sat"] for r in runs])
+    out = {}
+    for name, tc in edges.items():
+        f = fit_flux(theta, q, [r["q_sat_err"] for r in runs], tc)
+        model = f["q0"] + f["A"] * (theta - tc) * np.sqrt(theta)
+        out[name] = f | {"points": [{"theta": float(t), "q": float(v),
+                                     "off": float(100 * (v / m - 1))}
+                                    for t, v, m in zip(theta, q, model)]}
+    return out
+
+
+def _power_key(fit, theta, caps, observed) -> str:
+    """What a divergence-power result depends on: the fitted laws, the design, the samples
+    (the cache's key; the same key gives the same numbers, the seeds are fixed)."""
+    laws = {k: fit[k] for k in ("t0", "theta_c", "p", "k")} | {"exponential": {
+        k: fit["exponential"][k] for k in ("a", "b", "k")}}
+    text = json.dumps({"laws": laws, "theta": np.round(theta, 9).tolist(),
+                       "caps": np.round(caps, 6).tolist(), "sims": POWER_SIMS,
+                       "observed": observed, "version": POWER_CACHE_VERSION}, sort_keys=True)
+    return hashlib.sha1(text.encode()).hexdigest()
+
+
+def divergence_powers(theta, caps, fit, cache=None) -> dict:
+    """The divergence test of claim 3 with its power (survival_models.divergence_power):
+    at the design run (which also gives the test's p-value, from that design's null
+    samples) and at POWER_DESIGNS, each power against the one critical value of all the
+    designs' null samples together (survival_models.pooled_power; each design's own is
+    kept beside it); the first design with a power of 90 % or more (None if none).
+    ``cache``: a dict of simulations already made (by _power_key), filled in."""
+    cache = {} if cache is None else cache
+    thetas = sorted(set(np.asarray(theta).tolist()))
+    designs = [("run", np.asarray(theta, float), np.asarray(caps, float), fit["delta_aic"])]
+    designs += [(f"{cap:g} s, {runs} runs", *models.design(thetas, runs, cap), None)
+                for cap, runs in POWER_DESIGNS]
+    made = []
+    for name, th, cp, observed in designs:
+        key = _power_key(fit, th, cp, observed)
+        if key not in cache:
+            cache[key] = models.divergence_power(fit, th, cp, sims=POWER_SIMS,
+                                                 observed=observed)
+        made.append((name, cache[key]))
+    pooled = models.pooled_power([v for _, d in made for v in d["null"]],
+                                 [d["alt"] for _, d in made])
+    out = {"designs": [], "critical": pooled["critical"],
+           "null_samples": pooled["null_samples"]}
+    for (name, d), p in zip(made, pooled["powers"]):
+        out["designs"].append({"design": name, "cap": d["cap"], "runs": d["runs"],
+                               "sims": d["sims"], "power": p["power"],
+                               "power_err": p["power_err"], "power_own": d["power"],
+                               "critical_own": d["critical"]}
+                              | ({"p_value": d["p_value"]} if "p_value" in d else {}))
+    out["p_value"] = out["designs"][0]["p_value"]
+    out["for_90"] = next((d for d in out["designs"] if d["power"] >= 0.9), None)
+    return out
+
+
+def claim1(table, params=None) -> dict:
+    """Claim 1 read from the survivors' flux: per (law, start) the continuous onsets that fit
+    it (survival_models.onset_shape, on the theta with two live runs or more, from the
+    highest theta below them where none lived), the survivors' flux as grains in flight
+    times their speed (m/s), and the flux over all runs at each theta (dead ones as
+    zero) with its standard error."""
+    out = {}
+    for law, start in sorted({(t["law"], t["start"]) for t in table}):
+        series = [t for t in table if (t["law"], t["start"]) == (law, start)]
+        live = [t for t in series if t["alive"] >= 2]
+        g = {}
+        if len(live) >= 3:
+            below = [t["theta"] for t in series if t["theta"] < live[0]["theta"]
+                     and t["alive"] == 0]
+            g["shape"] = models.onset_shape([t["theta"] for t in live],
+                                            [t["q_alive"] for t in live],
+                                            [t["q_alive_err"] for t in live],
+                                            max(below) if below else live[0]["theta"] - models.GRID)
+        if params:
+            g["flight"] = [{"theta": t["theta"], "alive": t["alive"], "q": t["q_alive"],
+                            "speed_sum": models.flight_speed_sum(t["q_alive"], params[law])}
+                           for t in series if t["alive"] > 0]
+        out[f"{law}/{start}"] = g
+    return out
+
+
+
+def mean_flux_all(rows) -> list[dict]:
+    """Per (law, start, theta): the mean saturated flux over every run, the runs that died
+    counted as zero, with its standard error over runs."""
+    out = []
+    for key in sorted({(r["law"], r["start"], r["theta"]) for r in rows}):
+        q = np.array([r["q_sat"] if r["outcome"] == "alive" else 0.0 for r in rows
+                      if (r["law"], r["start"], r["theta"]) == key])
+        out.append({"law": key[0], "start": key[1], "theta": key[2], "runs": int(q.size),
+                    "q_all": float(q.mean()),
+                    "q_all_err": float(q.std(ddof=1) / math.sqrt(q.size)) if q.size > 1
+                    else math.nan})
+    return out
+
+
+def perturb_benchmark(rows, kicked, params=None) -> list[dict]:
+    """What a restart of the perturb scene has to do, beside what the saltating state does:
+    a restart counts once transport lives one perturb period on its own; per theta of the
+    perturb scene, the share of saltating states of the same law that live that long."""
+    out = []
+    for t in kicked["table"]:
+        period = (params or {}).get(t["law"], {}).get("perturb_period", 1.0)
+        salt = [r for r in _select(rows, t["law"], "saltating") if r["theta"] == t["theta"]
+                and r["scene"] == "plain"]
+        if salt:
+            n = sum(r["lifetime"] > period for r in salt)
+            out.append({"law": t["law"], "theta": t["theta"], "period": period,
+                        "saltating_runs": len(salt), "saltating_past_period": n,
+                        "kicks": t["kicks"], "restarted": t["restarted"],
+                        "kicks_upper": t["share_high"]})
+    return out
+
+
+def field_comparison(field, hysteresis, edges, params=None) -> dict:
+    """The field's thresholds beside the simulated edges: the width of each site's band
+    (theta_ft - theta_it), the simulated start term (hysteresis) over those widths, and the
+    shear velocity of each simulated edge (``edges``: {name: theta}) over Bagnold's impact
+    threshold u*_t = 0.082 sqrt((s-1) g D)."""
+    widths = [f["theta_ft"] - f["theta_it"] for f in field]
+    out = {"width_low": min(widths), "width_high": max(widths), "laws": {}}
+    for law, h in hysteresis.items():
+        if law == "control":
+            continue
+        gap = [abs(h["delta"])] + [abs(x) for x in (h["low"], h["high"]) if math.isfinite(x)]
+        out["laws"][law] = {"delta": h["delta"], "over_width_low": abs(h["delta"]) / max(widths),
+                            "over_width_high": abs(h["delta"]) / min(widths),
+                            "upper_over_width_high": max(gap) / min(widths)}
+    if params:
+        out["edges"] = {}
+        for name, (law, theta) in edges.items():
+            p = params[law]
+            ut = threshold(p)
+            u = math.sqrt(theta * (p["grain_density"] / p["air_density"] - 1)
+                          * p["gravity"] * p["diameter"])
+            out["edges"][name] = {"theta": theta, "u_star": u, "u_star_t": ut,
+                                  "above": u / ut - 1}
+    return out
+
+
+def numbers(rows, field_path=FIELD_THRESHOLDS, params=None, design=None, cache=None) -> dict:
     """Everything the claims are built from, per (law, start), from the runs of the plain
-    scene; the perturb scene's restarts and the lift scene's branch apart."""
+    scene; the perturb scene's restarts and the lift scene's branch apart. ``params``: the
+    runs' parameters per law (for the flux in grains in flight and the shear velocities);
+    ``design``: how each law's saltating states were made ({law: {from_theta, duration}},
+    _saltating_design); ``cache``: power simulations already made (divergence_powers)."""
     kicked, lifted = restarts(rows), lift_branch(rows)
-    rows = [r for r in rows if r["scene"] == "plain"]
+    every, rows = rows, [r for r in rows if r["scene"] == "plain"]
     table = survival.per_theta(rows)
     out = {"groups": {}, "field": field_thresholds(field_path), "table": table,
            "restarts": kicked, "lift": lifted}
@@ -94,15 +425,21 @@ def numbers(rows, field_path=FIELD_THRESHOLDS) -> dict:
         theta = [r["theta"] for r in sel]
         alive = [r["outcome"] == "alive" for r in sel]
         g = {"runs": len(sel), "thetas": len(set(theta)),
-             "share_fit": survival.fit_share(theta, alive)}
+             "share_fit": survival.fit_share(theta, alive),
+             "profile": survival.profile_interval(theta, alive),
+             "mixed": _mixed([t for t in table if (t["law"], t["start"]) == (law, start)])}
         if start == "saltating":
             try:
                 g["lifetime_fit"] = survival.fit_divergence(
                     theta, [r["lifetime"] for r in sel], [not a for a in alive])
-                g["divergence_test"] = survival.divergence_test(
-                    theta, [r["lifetime"] for r in sel], [not a for a in alive],
-                    [r["cap"] for r in sel], sims=DIVERGENCE_SIMS,
-                    observed=g["lifetime_fit"])
+                # the test and its power from the same null samples (the quicker fits of
+                # survival_models, the same statistic as survival.divergence_test)
+                g["divergence_power"] = divergence_powers(
+                    theta, [r["cap"] for r in sel], g["lifetime_fit"], cache)
+                run = g["divergence_power"]["designs"][0]
+                g["divergence_test"] = {"delta_aic": g["lifetime_fit"]["delta_aic"],
+                                        "p_value": run["p_value"], "sims": run["sims"],
+                                        "null_delta_aic_95": run["critical_own"]}
             except ValueError as e:
                 g["lifetime_fit"] = {"error": str(e)}
         else:
@@ -135,6 +472,40 @@ def numbers(rows, field_path=FIELD_THRESHOLDS) -> dict:
                 math.isfinite(out["groups"][f"{law}/{s}"]["share_fit"]["theta_50"])
                 for s in ("rest", "saltating")):
             out["hysteresis"][law] = survival.share_gap(*samples)
+    cpu = {k: g["cpu_hours"] for k, g in out["groups"].items()}
+    out["ignition"] = ignition_and_decay(rows)
+    out["cap"] = cap_dependence(rows)
+    out["hysteresis_test"] = hysteresis_tests(rows, cpu, design)
+    out["claim1"] = claim1(table, params)
+    out["flux_all"] = mean_flux_all(rows)
+    out["perturb_benchmark"] = perturb_benchmark(rows, kicked, params)
+    edges = {f"{law}/{name}": (law, fit["theta_50"])
+             for law, f in out["ignition"]["fits"].items()
+             for name, fit in (("ignition", f["theta_ign_50"]),
+                               ("ignited_alive", f["ignited_alive"]))
+             if math.isfinite(fit["theta_50"])}
+    edges |= {k: (k.split("/")[0], g["profile"]["theta_50"]) for k, g in out["groups"].items()
+              if math.isfinite(g["profile"]["theta_50"])}
+    out["field_comparison"] = field_comparison(out["field"], out["hysteresis_test"], edges,
+                                               params)
+    out["claim4"] = claim4({k: v[1] for k, v in edges.items()
+                            if k.startswith("normal/") and k != "normal/rest"})
+    out["ignition_mixed"] = {law: _mixed([t | {"alive": t["ignited"]} for t in
+                                          out["ignition"]["table"] if t["law"] == law])
+                             for law in out["ignition"]["fits"]}
+    timed = [r["wall_time"] for r in every if math.isfinite(r["wall_time"])]
+    out["totals"] = {"runs": {s: sum(r["scene"] == s for r in every)
+                              for s in ("plain", "perturb", "lift")},
+                     "cpu_hours_plain": sum(g["cpu_hours"] for g in out["groups"].values()),
+                     "cpu_hours_by_law": {law: sum(g["cpu_hours"] for k, g in
+                                                   out["groups"].items() if k.startswith(law + "/"))
+                                          for law in sorted({r["law"] for r in rows})},
+                     "cpu_hours_other_scenes": sum(r["wall_time"] for r in every if r["scene"]
+                                                   != "plain" and math.isfinite(r["wall_time"]))
+                     / 3600, "runs_timed": len(timed)}
+    out["design"] = {"saltating_made": design or {}, "ignition_time": models.IGNITION_TIME,
+                     "power_sims": POWER_SIMS, "decay_sims": DECAY_SIMS,
+                     "power_designs": [list(d) for d in POWER_DESIGNS], "caps": list(models.CAPS)}
     return out
 
 
@@ -148,6 +519,250 @@ def _interval(fit, name, fmt):
     def f(x):
         return format(x, fmt) if math.isfinite(x) else "-"
     return f"{v:{fmt}} ({f(lo)} - {f(hi)})"
+
+
+def _ci(v, lo, hi, fmt, unit=""):
+    """v (lo - hi) with open ends written as such."""
+    def f(x):
+        if x is None or (isinstance(x, float) and math.isnan(x)):
+            return "-"
+        return "open" if math.isinf(x) else format(x, fmt)
+    return f"{f(v)}{unit} ({f(lo)} - {f(hi)})"
+
+
+def _profile(fit, fmt=".4f"):
+    """theta_50 of survival.profile_interval with its interval, open ends marked."""
+    if not math.isfinite(fit["theta_50"]):
+        return "-"
+    lo = ("below " if fit["open_low"] else "") + format(fit["low"], fmt)
+    hi = format(fit["high"], fmt) + (" or above" if fit["open_high"] else "")
+    return f"{fit['theta_50']:{fmt}} ({lo} - {hi})"
+
+
+def _ignition_page(num) -> list[str]:
+    """The page's sections on ignition and decay, the cap, the tests and their power."""
+    ig = num["ignition"]
+    t_ign = ig["ignition_time"]
+    lines = ["## Ignition and decay apart", "",
+             f"A start from rest **ignited** when its transport outlives {t_ign:g} s after "
+             "wind-on (its lifetime, the settle time t_s of docs/model.md, exceeds it, or it "
+             "is alive at the cap; column `ignited` of docs/onset_statistics.csv). The death "
+             "times from rest fall into two groups with nothing between: "
+             + "; ".join(f"{law} law: {g['failed']} within {g['last_failed']:.2f} s, "
+                         f"{g['ignited_deaths']} after {g['first_ignited_death']:.2f} s"
+                         for law, g in ig["gap"].items())
+             + f" (any ignition time between sorts every run the same).", "",
+             "| law | theta | runs | ignited (95 % Wilson) | failed ignitions: mean death "
+             "time (s) | ignited, then died: mean death time (s) | alive at the cap |",
+             "|---|---|---|---|---|---|---|"]
+    for t in ig["table"]:
+        failed = "-" if not t["failed"] else f"{t['failed']}: {t['failed_mean']:.2f}"
+        late = "-" if not t["ignited_deaths"] else (
+            f"{t['ignited_deaths']}: {t['ignited_death_mean']:.2f}"
+            + ("" if math.isnan(t["ignited_death_err"]) else f" +- {t['ignited_death_err']:.2f}"))
+        lines.append(f"| {t['law']} | {t['theta']:g} | {t['runs']} | {t['ignited']}/{t['runs']}"
+                     f" ({t['share_low']:.2f} - {t['share_high']:.2f}) | {failed} | {late} | "
+                     f"{t['alive']}/{t['runs']} |")
+    lines.append("")
+    for law, f in ig["fits"].items():
+        salt = num["groups"].get(f"{law}/saltating", {}).get("profile")
+        lines.append(
+            f"* {law} law: half the starts ignite at theta_ign,50 = {_profile(f['theta_ign_50'])}"
+            f" (with an ignition time of 0.5 s: {f['theta_ign_50_at_0.5s']:.4f}; 1 s: "
+            f"{f['theta_ign_50_at_1s']:.4f}); half of the ignited starts live to the cap at "
+            f"{_profile(f['ignited_alive'])}"
+            + (f", the saltating state at {_profile(salt)}" if salt else "") + ".")
+    lines += ["", "theta_50: logistic maximum-likelihood fit with its profile-likelihood "
+              "interval (survival.profile_interval).", "",
+              "### The decay: a delay, then a constant hazard", "",
+              "For the ignited starts (time from wind-on, each known to live past the "
+              "ignition time) and the saltating states (time from the continuation): the "
+              "delay d (the first death), the decay rate r after it (deaths over the time "
+              "lived after d, exact 95 % Poisson interval) and the mean lifetime d + 1/r; "
+              "beside it the shape k of a Weibull fitted at that theta (k = 1: memoryless).",
+              "", "| law | kind | theta | runs | deaths | delay d (s) | decay rate r (1/s, 95 %) "
+              "| mean lifetime d + 1/r (s) | Weibull k |", "|---|---|---|---|---|---|---|---|---|"]
+    for t in ig["decay"]:
+        lines.append(f"| {t['law']} | {t['kind']} | {t['theta']:g} | {t['runs']} | "
+                     f"{t['deaths']} | {t['delay']:.2f} | "
+                     f"{_ci(t['rate'], t['rate_low'], t['rate_high'], '.3f')} | "
+                     + ("-" if not math.isfinite(t["mean"]) else f"{t['mean']:.1f}") + " | "
+                     + ("-" if math.isnan(t["weibull_k"]) else f"{t['weibull_k']:.2f}") + " |")
+    lines += ["", "Which lifetime model the runs support (thetas with two deaths or more; "
+              "delta: -log L of a Weibull per theta minus that of the delay and constant "
+              "hazard, both two parameters per theta; p-values from "
+              f"{num['design']['decay_sims']} samples of each fitted model, fitted again; "
+              "one shape: the likelihood ratio of a Weibull shape per theta against one "
+              "common shape):", "",
+              "| law / kind | thetas | delta | p (Weibull world) | p (delay world) | common "
+              "Weibull k | one shape for all theta: p |", "|---|---|---|---|---|---|---|"]
+    for key, c in ig["choice"].items():
+        s = c["shape"]
+        lines.append(f"| {key} | {c['thetas']} | {c['delta']:.1f} | {c['p_weibull']:.2f} | "
+                     f"{c['p_delay']:.2f} | {s['k_common']:.2f} | {s['p_value']:.2g} |")
+    lines += ["", "A small p (Weibull world): the delay fits better than a Weibull world gives "
+              "by chance; a small p (delay world): the Weibull fits better than a delay world "
+              "gives.", ""]
+    for law, r in ig["rate_ratio"].items():
+        lines.append(f"* {law} law: decay rate of the saltating state over that of the ignited "
+                     f"starts, one ratio at theta = {r['thetas_from']:g} - {r['thetas_to']:g}: "
+                     f"{_ci(r['ratio'], r['low'], r['high'], '.2f')}, p = {r['p_value']:.2g} "
+                     "(likelihood ratio against equal rates, the deaths per theta binomial "
+                     "given the time lived).")
+    lines += ["", "## theta_50 against the cap", "",
+              "theta_50(T) is where half the runs still carry transport after T s: for a "
+              "memoryless decay of mean lifetime tau(theta) after a delay d, where "
+              "d + tau ln 2 = T (tau about T / ln 2 for short delays). It tends to a limit as "
+              "T grows only if the mean lifetime diverges at a finite theta_c (then to "
+              "theta_c); if it grows without diverging, theta_50(T) grows without bound "
+              "(for a exp(theta / b), as b ln T). A theta_50 at one cap is a lifetime, not a "
+              "threshold.", "",
+              "| law / runs | " + " | ".join(f"T = {x['cap']:g} s" for x in
+                                              next(iter(num["cap"].values()), [])) + " |",
+              "|---|" + "---|" * len(next(iter(num["cap"].values()), []))]
+    for key, series in num["cap"].items():
+        lines.append(f"| {key} | " + " | ".join(_profile(x) for x in series) + " |")
+    lines += ["", "rest: every start from rest; ignited: the starts that ignited; saltating: "
+              "the saltating states. 95 % profile-likelihood intervals.", ""]
+    lines += _tests_page(num)
+    return lines
+
+
+def _tests_page(num) -> list[str]:
+    """The tests with their power: the hysteresis, the divergence, the onset's shape."""
+    lines = ["## Each test with its power", "", "**The hysteresis** (theta_50 of the "
+             "saltating state minus that of the starts from rest, delta, with a common "
+             "logistic width; likelihood ratio against delta = 0):", "",
+             "| law | delta (95 %) | p | verdict | power at the design run (simulated; "
+             "expected) | runs per point for 90 % |", "|---|---|---|---|---|---|"]
+    tests = num["hysteresis_test"]
+    for law, h in tests.items():
+        if law == "control":
+            continue
+        pw = h.get("power")
+        lines.append(f"| {law} | {_ci(h['delta'], h['low'], h['high'], '+.4f')} | "
+                     f"{h['p_value']:.2f} | "
+                     + ("resolved" if h["resolved"] else "unresolved") + " | "
+                     + (f"{pw['power']:.2f} +- {pw['power_err']:.2f}; {pw['expected_power']:.2f}"
+                        f" | {pw['runs_for_target']}" if pw else "- | -") + " |")
+    c = tests.get("control")
+    lines += ["", "Power against the delta found, by simulation "
+              f"({num['design']['power_sims']} samples; +- its Monte Carlo error) and from "
+              "the expected data (the noncentrality, which grows with the runs, gives the "
+              "runs per point for 90 %).", ""]
+    if c:
+        lines += [f"The control: the two laws' deltas differ by {c['shift']:+.4f}, but their "
+                  "saltating states were made differently ("
+                  + ", ".join(f"{law} law {d['duration']:g} s at {d['from_theta']:g}" for law, d
+                              in num["design"]["saltating_made"].items())
+                  + "). The normal law's saltating state made as the letter law's "
+                  f"({c['duration']:g} s at {c['from_theta']:g}), continued at theta = "
+                  f"{c['thetas_from']:g} - {c['thetas_to']:g} ({c['thetas']} theta x "
+                  f"{c['seeds']} seeds = {c['runs']} runs, and {c['start_runs']} start runs) "
+                  f"costs about {c['cpu_hours']:.1f} core-hours at the CPU time measured per "
+                  "run there; against the normal law's own saltating state it would detect a "
+                  f"shift of {abs(c['shift']):.4f} with power {c['expected_power']:.2f} "
+                  f"(expected data; 90 % at {c['runs_for_90']} runs per theta each). Not run.",
+                  ""]
+    lines += ["**The divergence of claim 3** (Akaike's delta of the power law over the "
+              "exponential growth, against its distribution under the fitted exponential "
+              "law; power: the share of samples of the fitted power law beyond that "
+              "distribution's 95th percentile):", "",
+              "| law | design | power (+- Monte Carlo error) | critical delta (all designs' "
+              "null samples) | this design's own: critical delta, power | samples |",
+              "|---|---|---|---|---|---|"]
+    for key, g in num["groups"].items():
+        d = g.get("divergence_power")
+        if not d:
+            continue
+        for x in d["designs"]:
+            name = ("as run" if x["design"] == "run" else x["design"])
+            lines.append(f"| {key.split('/')[0]} | {name} | {x['power']:.2f} +- "
+                         f"{x['power_err']:.2f} | {d['critical']:.1f} ({d['null_samples']}) | "
+                         f"{x['critical_own']:.1f}, {x['power_own']:.2f} | {x['sims']} + "
+                         f"{x['sims']} |")
+    for key, g in num["groups"].items():
+        d = g.get("divergence_power")
+        if d:
+            f = d["for_90"]
+            lines.append(f"\n{key}: p = {d['p_value']:.2f} at the design run (the share of "
+                         "samples of the exponential law whose delta is at least the "
+                         "observed one; not a probability that it diverges); 90 % power "
+                         + (f"first at {f['design']}" if f else "at none of the designs "
+                            "simulated") + ".")
+    lines += ["", "The power's Monte Carlo error is the spread of bootstrap resamples of both "
+              "sets of samples (the critical value's own error included). The fits assume one "
+              "Weibull shape for all theta, which the lifetime-model table above tests.", ""]
+    lines += ["**The onset's shape under the survivors' flux** (claim 1; theta with two live "
+              "runs or more; weighted least squares, theta_c free, or held at the highest "
+              "theta below where none lived when the fit puts it lower):", "",
+              "| law / start | from | linear q = A (theta - theta_c): theta_c, chi2/dof, p | "
+              "square root q = A (theta - theta_c)^(1/2): theta_c, chi2/dof, p | a jump "
+              "needed? |", "|---|---|---|---|---|"]
+    for key, c1 in num["claim1"].items():
+        s = c1.get("shape")
+        if not s:
+            continue
+
+        def form(f):
+            if f["held"]:
+                return (f"free {f['theta_c']:.4f}; held at {s['theta_below']:g}: "
+                        f"{f['chi2_held']:.1f}/{f['dof_held']}, p = {f['p_held']:.2g}")
+            return f"{f['theta_c']:.4f}, {f['chi2']:.1f}/{f['dof']}, p = {f['p_value']:.2g}"
+        lines.append(f"| {key} | {s['theta_below']:g} | {form(s['linear'])} | "
+                     f"{form(s['sqrt'])} | " + ("yes" if s["jump_needed"] else "no") + " |")
+    flights = [(k, c1["flight"]) for k, c1 in num["claim1"].items() if c1.get("flight")]
+    if flights:
+        lines += ["", "The survivors' flux as grains in flight: q~ is (1/A) sum m v_x in units, "
+                  "so sum v_x over the grains in flight, in m/s (number of grains times their "
+                  "mean horizontal speed):", "",
+                  "| law / start | theta (runs alive): q~, sum v_x in m/s |", "|---|---|"]
+        for k, fl in flights:
+            lines.append(f"| {k} | " + "; ".join(
+                f"{x['theta']:g} ({x['alive']}): {x['q']:.4f}, {x['speed_sum']:.1f}"
+                for x in fl) + " |")
+    lines += ["", "Mean flux over all runs (dead ones as zero, standard error over runs):", "",
+              "| law / start | theta: q~ |", "|---|---|"]
+    for key in sorted({(t["law"], t["start"]) for t in num["flux_all"]}):
+        lines.append(f"| {key[0]}/{key[1]} | " + "; ".join(
+            f"{t['theta']:g}: {t['q_all']:.4f}"
+            + ("" if math.isnan(t["q_all_err"]) else f" +- {t['q_all_err']:.4f}")
+            for t in num["flux_all"] if (t["law"], t["start"]) == key) + " |")
+    if num["perturb_benchmark"]:
+        lines += ["", "**What a restart of the perturb scene has to do**: live one perturb "
+                  "period on its own. Beside each perturb theta, how many of the saltating "
+                  "states lived that long:", "",
+                  "| law | theta | period (s) | saltating states alive after it | restarts "
+                  "(95 % upper bound) |", "|---|---|---|---|---|"]
+        for t in num["perturb_benchmark"]:
+            lines.append(f"| {t['law']} | {t['theta']:g} | {t['period']:g} | "
+                         f"{t['saltating_past_period']}/{t['saltating_runs']} | "
+                         + (f"{t['restarted']}/{t['kicks']} ({t['kicks_upper']:.2f})"
+                            if t["kicks"] else "no perturbation onto a bed at rest") + " |")
+    fc = num["field_comparison"]
+    lines += ["", "**Against the field**: the sites' bands theta_ft - theta_it are "
+              f"{fc['width_low']:.4f} - {fc['width_high']:.4f} wide; "
+              + "; ".join(f"the {law} law's delta is {abs(f['delta']):.4f}, "
+                          f"{f['over_width_low']:.2f} - {f['over_width_high']:.2f} of them"
+                          for law, f in fc["laws"].items()) + "."]
+    if fc.get("edges"):
+        lines += ["", "| edge | theta | u* (m/s) | over Bagnold's u*_t - 1 |", "|---|---|---|---|"]
+        for name, e in fc["edges"].items():
+            lines.append(f"| {name} | {e['theta']:.4f} | {e['u_star']:.3f} | "
+                         f"{e['above']:+.2f} (u*_t = {e['u_star_t']:.3f}) |")
+    if num.get("claim4"):
+        lines += ["", "**Claim 4 with the statistics' edges**: q_s = q_0 + A (theta - theta_c) "
+                  "theta^(1/2) fitted to the one-seed study's fluxes from rest "
+                  "(docs/onset_summary.csv) with theta_c at an edge of the statistics:", "",
+                  "| theta_c from | theta_c | q_0 | A | reduced chi2 | off the curve (%) |",
+                  "|---|---|---|---|---|---|"]
+        for name, f in num["claim4"].items():
+            lines.append(f"| {name} | {f['theta_c']:.4f} | {f['q0']:.4f} +- {f['q0_err']:.4f} | "
+                         f"{f['A']:.2f} +- {f['A_err']:.2f} | {f['chi2_red']:.1f} | "
+                         + ", ".join(f"{x['theta']:g}: {x['off']:+.1f}" for x in f["points"])
+                         + " |")
+    lines.append("")
+    return lines
 
 
 def page(rows, num) -> str:
@@ -164,24 +779,28 @@ def page(rows, num) -> str:
              "longest time seen). Where every run died, the mean death time is the mean "
              "lifetime.", "",
              "## Per contact law and start", "",
-             "| law / start | runs | theta | theta_50: half alive at the cap (95 %) | "
+             "| law / start | runs | theta | theta_50: half alive at the cap (95 %, "
+             "bootstrap) | the same, 95 % profile likelihood | "
              "logistic width | lifetime fit: theta_c (95 %) | p (95 %) | t0 (s, 95 %) | "
              "Weibull shape k (95 %) | CPU (h) | the same at 60 seeds (h) |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for key, g in num["groups"].items():
         s, f = g["share_fit"], g["lifetime_fit"]
         fit = ("(" + f["error"] + ")", "-", "-", "-") if "error" in f else (
             _interval(f, "theta_c", ".4g"), _interval(f, "p", ".3g"), _interval(f, "t0", ".3g"),
             _interval(f, "k", ".2f"))
         lines.append(f"| {key} | {g['runs']} | {g['thetas']} | {_interval(s, 'theta_50', '.4f')}"
-                     f" | {_interval(s, 'width', '.4f')} | {fit[0]} | {fit[1]} | {fit[2]} | "
+                     f" | {_profile(g['profile'])} | {_interval(s, 'width', '.4f')} | {fit[0]} | "
+                     f"{fit[1]} | {fit[2]} | "
                      f"{fit[3]} | "
                      f"{g['cpu_hours']:.2f} ({g['runs_timed']} runs timed) | "
                      + (f"{g['cpu_hours_full']:.1f} ({g['thetas_timed']} theta)"
                         if math.isfinite(g["cpu_hours_full"]) else "-") + " |")
     lines += ["", "theta_50: a logistic curve fitted to the outcomes (alive at the cap or not) "
               "by maximum likelihood, 95 % interval from 200 bootstrap resamples of the runs "
-              "per theta. Lifetime fit: t_s = t0 [theta/(theta_c - theta)]^p is the mean "
+              "per theta, and beside it the profile-likelihood interval "
+              "(survival.profile_interval, honest for few runs per theta; the one "
+              "docs/results.md quotes). Lifetime fit: t_s = t0 [theta/(theta_c - theta)]^p is the mean "
               "lifetime; the lifetimes at each theta are Weibull of one shape k (k = 1: "
               "exponential, memoryless), censored at the cap; maximum likelihood, intervals "
               "from 200 bootstrap resamples of the runs per theta. The cost at 60 seeds: 60 "
@@ -217,7 +836,8 @@ def page(rows, num) -> str:
         lines += [f"Hysteresis ({law} law): theta_50 from rest minus theta_50 of the saltating "
                   f"state = {h['gap']:.4f} (95 %: {h['low']:.4f} - {h['high']:.4f}; runs of "
                   "both resampled at each theta): the band where the saltating state lives "
-                  "to the cap more often than a resting bed ignites.", ""]
+                  "to the cap more often than a resting bed ignites (significant or not: "
+                  "see the likelihood-ratio test with its power below).", ""]
     jumps = [(k, g["jump"]) for k, g in num["groups"].items() if g.get("jump")]
     if jumps:
         lines += ["## Claim 1: the flux of the first surviving runs", "",
@@ -269,6 +889,7 @@ def page(rows, num) -> str:
                          f"live to the cap: {_interval(f, 'theta_50', '.4f')}.")
         lines += ["", "Started from rest as the plain runs (same beds and released grains), "
                   "with the lift force on (lift_ratio C_d; docs/model.md).", ""]
+    lines += _ignition_page(num)
     lines += ["## Field thresholds (data/field_thresholds.csv)", "",
               "| site | d50 (mm) | theta_it (impact, cessation) | theta_ft (fluid, initiation) "
               "| theta_it / theta_ft |", "|---|---|---|---|---|"]
@@ -299,28 +920,90 @@ def _plain(x):
     return x
 
 
+def _record_parameters(records) -> dict:
+    """The parameters of the first plain-scene record of each contact law (the physical
+    constants the flux in grains and the shear velocities need)."""
+    out = {}
+    for p in map(Path, records):
+        for f in (sorted(p.rglob("*.json")) if p.is_dir() else [p]):
+            r = json.loads(f.read_text())
+            if r.get("scene", "plain") == "plain" and r["law"] not in out:
+                out[r["law"]] = r["parameters"]
+    return out
+
+
+def _saltating_design(folder=STUDY_CONFIGS) -> dict:
+    """How each law's saltating states were made, from the statistics study configs with a
+    lifetime block: {law: {from_theta, duration (s, the start run)}}."""
+    import yaml
+
+    out = {}
+    for path in sorted(Path(folder).glob("*.yaml")):
+        c = yaml.safe_load(path.read_text()) or {}
+        if isinstance(c, dict) and "lifetime" in c:
+            law = (c.get("parameters") or {}).get("contact_model", "normal")
+            out[law] = {"from_theta": float(c["lifetime"]["from_theta"]),
+                        "duration": float(c["duration"])}
+    return out
+
+
+
+
 def build(records, field_csv, csv_out, readme_out, numbers_out, figures: dict,
           pool_models: bool = False) -> dict:
     """The CSV, the page, numbers.json and the figures from the records (``pool_models``:
-    pool records of different model versions, survival.read_records)."""
+    pool records of different model versions, survival.read_records). The divergence
+    test's power simulations (about a minute) are kept in power_cache.json beside
+    numbers.json, keyed by the fitted laws and the design, and made again only when those
+    change (the same key gives the same numbers: the seeds are fixed)."""
     every = survival.read_records(records, pool_models=pool_models)
     if not every:
         raise SystemExit("no per-run records found: run a statistics study first "
                          "(make statistics)")
     rows = [r for r in every if r["scene"] == "plain"]
-    write_text(csv_out, survival.csv_text(rows))
-    num = numbers(every, field_csv)
+    for r in rows:
+        r["ignited"] = models.ignited(r)
+    write_text(csv_out, survival.csv_text(rows, extra=("ignited",)))
+    cache_path = Path(numbers_out).with_name(POWER_CACHE)
+    try:
+        cache = json.loads(cache_path.read_text())
+    except (OSError, ValueError):
+        cache = {}
+    used = {}
+    num = numbers(every, field_csv, params=_record_parameters(records),
+                  design=_saltating_design(), cache=_Recorder(cache, used))
+    write_text(cache_path, json.dumps(_plain(used), indent=1, sort_keys=True) + "\n")
     write_text(numbers_out, json.dumps(_plain(num), indent=1) + "\n")
     write_text(readme_out, page(rows, num))
     shares = {tuple(k.split("/")): g["share_fit"] for k, g in num["groups"].items()}
     fits = {tuple(k.split("/")): g["lifetime_fit"] for k, g in num["groups"].items()
             if "error" not in g["lifetime_fit"]}
     survival_figures.share_vs_theta(rows, figures["share_vs_theta"], num["field"], shares,
-                                    num["restarts"]["table"], num["lift"]["table"])
+                                    num["restarts"]["table"], num["lift"]["table"],
+                                    num["ignition"])
     survival_figures.survival_curves(rows, figures["survival_curves"])
     survival_figures.lifetimes_vs_theta(rows, figures["lifetimes_vs_theta"], fits)
-    survival_figures.flux_of_survivors(rows, figures["flux_of_survivors"])
+    survival_figures.flux_of_survivors(rows, figures["flux_of_survivors"], num["claim1"],
+                                       num["flux_all"])
+    survival_figures.theta50_vs_cap(num["cap"], figures["theta50_vs_cap"], fits, rows)
+    survival_figures.decay_rates(num["ignition"]["decay"], figures["decay_rates"], rows)
     return num
+
+
+class _Recorder(dict):
+    """The power cache as divergence_powers uses it: the results found or made, each also
+    put in ``used`` (what is written back: only what this build needed)."""
+
+    def __init__(self, known, used):
+        super().__init__(known)
+        self.used = used
+
+    def __contains__(self, key):
+        return dict.__contains__(self, key)
+
+    def __getitem__(self, key):
+        self.used[key] = dict.__getitem__(self, key)
+        return self.used[key]
 
 
 def status(configs, studies=Path("studies/statistics")) -> str:

@@ -576,12 +576,20 @@ def share_gap(a, b, bootstrap: int = 200, seed: int = 0):
     return {"gap": float(gap), "low": float(lo), "high": float(hi), "n_boot": int(boots.size)}
 
 
-def csv_text(rows: list[dict]) -> str:
-    """docs/onset_statistics.csv: one line per run, COLUMNS and the model version."""
-    cols = COLUMNS + ("model",)
+def csv_text(rows: list[dict], extra: tuple = ()) -> str:
+    """docs/onset_statistics.csv: one line per run, COLUMNS, the model version and the
+    ``extra`` columns of the rows (such as ``ignited``: a flag is written 1 or 0, a value
+    None as an empty field)."""
+    cols = COLUMNS + ("model",) + tuple(extra)
+
+    def cell(v):
+        if v is None:
+            return ""
+        if isinstance(v, (bool, np.bool_)):
+            return str(int(v))
+        return format(v, ".6g") if isinstance(v, float) else str(v)
     lines = [",".join(cols)]
-    lines += [",".join(format(r[c], ".6g") if isinstance(r[c], float) else str(r[c])
-                       for c in cols) for r in rows]
+    lines += [",".join(cell(r[c]) for c in cols) for r in rows]
     return "\n".join(lines) + "\n"
 
 
@@ -621,8 +629,11 @@ def main(argv=None) -> int:
     for path, what in ((args.out, "table of runs"), (args.table, "per-theta table")):
         if path:
             check_writable(path, what)
-    rows = [r for r in read_records(args.records) if r["scene"] == "plain"]
-    write_text(args.out, csv_text(rows))
+    from saltation.analysis.survival_models import ignited
+
+    rows = [r | {"ignited": ignited(r)} for r in read_records(args.records)
+            if r["scene"] == "plain"]
+    write_text(args.out, csv_text(rows, extra=("ignited",)))
     table = markdown(per_theta(rows))
     if args.table:
         write_text(args.table, table)
