@@ -162,16 +162,17 @@ def markdown(rows) -> str:
              "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         ref = reference(rows, r)
-        same = ref is None or ref is r
+        same = ref is None or ref is r or not math.isfinite(r["theta_50"])
         d, lo, hi = shift(r, ref) if not same else (0.0, math.nan, math.nan)
         moved = ("" if same or not math.isfinite(lo) else
                  " (moved)" if lo > 0 or hi < 0 else "")
         sh = "" if same else f"{d:+.4f} ({lo:+.4f} to {hi:+.4f}){moved}"
         q = (f"{_fmt(r['q_above'], '.4f')} +- {_fmt(r['q_above_err'], '.4f')} "
              f"({_fmt(r['q_above_theta'], 'g')})" if math.isfinite(r["q_above"]) else "")
+        span = (f"{_fmt(r['lo'], '.4f')} - {_fmt(r['hi'], '.4f')}"
+                if math.isfinite(r["theta_50"]) else "")
         lines.append(f"| {r['start']} | {r['factor']} | {r['value']} | {r['runs']} | "
-                     f"{_fmt(r['theta_50'], '.4f')} | {_fmt(r['lo'], '.4f')} - "
-                     f"{_fmt(r['hi'], '.4f')} | {sh} | {q} | {r['cpu_h']:.1f} | "
+                     f"{_fmt(r['theta_50'], '.4f')} | {span} | {sh} | {q} | {r['cpu_h']:.1f} | "
                      f"{r['search']} |")
     rigid = rigid_limit(rows)
     ref = rows[0]
