@@ -8,8 +8,9 @@ start lives. The search instead:
 
 1. runs the config's ``thetas`` (or ``lifetime/thetas``) x ``seeds`` (the coarse pass: a
    few seeds on a coarse grid across the band);
-2. while the outcomes do not bracket a share of 1/2, adds the coarse seeds one coarse step
-   beyond the side that lacks it (all alive: lower; all dead: higher);
+2. while the outcomes do not bracket a share of 1/2, adds the coarse seeds beyond the side
+   that lacks it (all alive: lower; all dead: higher), one coarse step, then two, four...
+   (halving towards 0 where a step would reach it);
 3. then, round by round, puts ``batch`` new runs on the two points of the fine grid
    (``fine_step``) that bracket the running theta_50, half on each, each with the
    smallest seed not yet run at that theta,
@@ -133,16 +134,23 @@ def next_runs(config: dict, outcomes: dict) -> tuple[list[tuple[float, int]], st
     alive = np.array(list(outcomes.values()))
     shares = {float(t): alive[theta == t].mean() for t in np.unique(theta)}
     if not min(shares.values()) < 0.5 < max(shares.values()):
-        step = min(np.diff(sorted(_key(t) for t in coarse_thetas(config))),
-                   default=s["fine_step"])
+        grid = sorted(_key(t) for t in coarse_thetas(config))
+        step = min(np.diff(grid), default=s["fine_step"])
+        # the step doubles with every theta already added on that side: a band far from
+        # the coarse grid is reached in a few rounds, not one coarse step per round
         if min(shares.values()) >= 0.5:  # everything lives: look lower
-            t_new, side = _key(min(shares) - step), "lower"
+            k = sum(t < grid[0] for t in shares)
+            t_new, side = min(shares) - step * 2**k, "lower"
+            if t_new <= 0:
+                t_new = min(shares) / 2  # halve towards 0
         else:  # everything dies: look higher
-            t_new, side = _key(max(shares) + step), "higher"
-        if t_new <= 0:
-            return [], "no share of 1/2 above theta = 0: every start lives"
+            k = sum(t > grid[-1] for t in shares)
+            t_new, side = max(shares) + step * 2**k, "higher"
+        t_new = _key(t_new)
+        if t_new < 1e-4:
+            return [], "every start lives down to theta = 1e-4: no onset to find"
         return ([(t_new, int(sd)) for sd in config["seeds"]][:left],
-                f"the outcomes do not bracket 1/2 yet: one coarse step {side}, at {t_new:g}")
+                f"the outcomes do not bracket 1/2 yet: {side}, at {t_new:g}")
     fit = estimate(outcomes)
     width = interval_width(fit)
     if width <= s["target_width"] and n >= s["min_runs"]:

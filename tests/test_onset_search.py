@@ -45,6 +45,14 @@ def test_the_coarse_pass_comes_first_and_then_the_bracket():
     assert todo == [(0.022, s) for s in (1, 2, 3, 4)] and "higher" in why
     lives = {k: True for k in dead}
     assert onset_search.next_runs(CONFIG, lives)[0] == [(0.008, s) for s in (1, 2, 3, 4)]
+    # still all alive at 0.008: the next step is twice as long (0.004), then it would pass
+    # 0: halved towards it (0.002)
+    lives.update({(0.008, s): True for s in (1, 2, 3, 4)})
+    assert onset_search.next_runs(CONFIG, lives)[0] == [(0.004, s) for s in (1, 2, 3, 4)]
+    lives.update({(0.004, s): True for s in (1, 2, 3, 4)})
+    assert onset_search.next_runs(CONFIG, lives)[0] == [(0.002, s) for s in (1, 2, 3, 4)]
+    dead.update({(0.022, s): False for s in (1, 2, 3, 4)})
+    assert onset_search.next_runs(CONFIG, dead)[0] == [(0.026, s) for s in (1, 2, 3, 4)]
 
 
 def test_later_rounds_bracket_theta_50_on_the_fine_grid_with_new_seeds():
