@@ -28,8 +28,8 @@ class GrainProfiles(AnalysisBase):
     After ``run()``, ``results`` holds (per slab, at ``results.heights``, the slab
     centres relative to h0):
       * ``concentration``: solid (area) fraction of the discs, exact per disc;
-      * ``flux_density``: sum m v_x / (L_x D dy) over grains centred in the slab, with D
-        the depth of the 2D box (one mean diameter, as in the flux q): kg/(m^2 s); its
+      * ``flux_density``: sum m v_x / (L_x T dy) over grains centred in the slab, with T
+        the depth of the 2D box (system_thickness D, as in the flux q): kg/(m^2 s); its
         integral over height is q (kg/(m s));
       * ``n_frames``.
     """
@@ -146,14 +146,14 @@ def analyse_run(h5_path, out, profile_top=40.0, profile_bottom=-5.0, slab=0.5):
         edges = np.arange(profile_bottom, profile_top + 0.5 * slab, slab) * D
         times = np.array([ts.time for ts in u.trajectory])
         first = int(np.searchsorted(times, t_from))
-        prof = GrainProfiles(u, edges, float(a["box_width"]) * D, D, bed_level=levels)
+        thickness = D * float(a.get("system_thickness", 1.0))  # the wind fix's T (m)
+        prof = GrainProfiles(u, edges, float(a["box_width"]) * D, thickness, bed_level=levels)
         prof.run(start=min(first, len(times) - 1))
         fr = read_dump(dump, dt)
         groups.update(grain_heights=prof.results.heights,
                       concentration=prof.results.concentration,
                       flux_density=prof.results.flux_density, q_dump_time=fr.time,
-                      q_dump=flux(fr, D * float(a.get("system_thickness", 1.0)),
-                                  float(a["flux_scale"])))
+                      q_dump=flux(fr, thickness, float(a["flux_scale"])))
         n_frames = int(prof.results.n_frames)
     groups.update(wind_heights=w["heights"], u=w["u"], tau_heights=w["tau_heights"],
                   tau_g=w["tau_g"], f_heights=w["f_heights"], f=w["f"])

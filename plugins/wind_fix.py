@@ -58,7 +58,7 @@ class Records:
                  "clipped_fraction": "1", "u_5D": "m/s"},
     }
     NOTES = {
-        "flux": "q~ = sum m v_x / (L_x D) / flux_scale, with the half-step velocity seen by "
+        "flux": "q~ = sum m v_x / (L_x T) / flux_scale, with the half-step velocity seen by "
                 "the wind fix",
         "wind": "u at slab edges; tau_g (relaxed grain stress) at slab lower edges",
     }
