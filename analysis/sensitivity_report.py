@@ -155,7 +155,10 @@ def markdown(rows) -> str:
              "where half of the starts from rest still transport at the 10 s cap; the "
              "interval is the 95 % profile-likelihood one; the shift's interval adds the two "
              "half-widths in quadrature. q~ above: the survivors' flux at the theta run "
-             "nearest theta_50 + 0.002. A search still running says what it does next.",
+             "nearest theta_50 + 0.002. A search still running says what it does next. "
+             "A search that stops once its interval is narrow covers the truth less often "
+             "than 95 % (88 +- 5 % in synthetic worlds of the normal law's width: "
+             "docs/benchmarks/search_coverage.md).",
              "",
              "| start | factor | value | runs | theta_50 | 95 % interval | shift from the "
              "defaults | q~ above (at theta) | CPU h | search |",
