@@ -4,7 +4,7 @@ VENV    := .venv
 BIN     := $(VENV)/bin
 CORES   ?= 2
 
-.PHONY: sensitivity sensitivity-status sensitivity-report finite-size
+.PHONY: sensitivity sensitivity-status sensitivity-report finite-size finite-size-report
 .PHONY: setup test test-fast test-slurm study onset variants seeds variants-table claim7 statistics statistics-report statistics-status report bench bench-flux-0.02 clean help
 
 help:
@@ -23,6 +23,7 @@ help:
 	@echo "make sensitivity-status  where each search of config/sensitivity/ stands"
 	@echo "make sensitivity-report  docs/sensitivity.md, .csv and the tornado figure from the records so far"
 	@echo "make finite-size  the onset searches at box widths 125, 500 and 1000 D (config/finite_size/; after the sensitivity study's first step)"
+	@echo "make finite-size-report  docs/finite_size.md, .csv and figure from the records so far"
 	@echo "make report  the browsable Snakemake report of the last study: results/report.html"
 	@echo "make bench   the benchmarks of docs/benchmarks/ (about 2 h on 2 cores; the flux accuracy one is most of it)"
 	@echo "make bench-flux-0.02  the 1 % flux comparison at theta = 0.02 (60-100 seeds of 10 s per setting, about 16 core-hours; resumes from its committed records)"
@@ -105,6 +106,11 @@ finite-size: setup
 	printf 'config/finite_size/%s.yaml\n' $(FINITE_SIZE) | \
 		xargs -P $(CORES) -I{} $(BIN)/python -m saltation.analysis.onset_search run {}
 	@$(BIN)/python -m saltation.analysis.onset_search status config/finite_size/*.yaml
+	$(MAKE) finite-size-report
+
+# docs/finite_size.md, .csv and figure from the records so far (and the 250 D references)
+finite-size-report: setup
+	$(BIN)/python -m saltation.analysis.finite_size config/finite_size/*.yaml
 
 statistics-status: setup
 	@$(BIN)/python -m saltation.analysis.statistics_report --status config/statistics/*.yaml

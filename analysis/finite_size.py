@@ -1,0 +1,200 @@
+"""Finite-size scaling of the onset (issue 25): docs/finite_size.md, docs/finite_size.csv and
+docs/figures/finite_size.png from the onset searches at other box widths
+(config/finite_size/*.yaml, studies/finite_size/NAME/records/) and the 250 D references
+(from rest: the statistics study studies/statistics/normal_rest; the saltating state:
+config/sensitivity_saltating/defaults.yaml).
+
+Per box width L (in D) and start: theta_50 with its 95 % profile-likelihood interval and
+the logistic width w (survival.profile_interval), the share ignited (starts from rest,
+survival_models.ignited), and at every theta run the decay rate r of transport after its
+delay (survival_models.delay_hazard, ignited starts and saltating states; 1/s, exact 95 %
+interval). What scaling tells: a sharp transition has a theta_50 that converges and a w
+that shrinks as L grows, and above it a decay rate that falls with L (roughly
+exponentially for a stable saltating phase); below it the rate does not depend on L.
+
+    python -m saltation.analysis.finite_size config/finite_size/*.yaml
+    make finite-size-report
+"""
+from __future__ import annotations
+
+import argparse
+import math
+from pathlib import Path
+
+import numpy as np
+
+from saltation.analysis import onset_search, survival, survival_models
+from saltation.atomic import write_text
+from saltation.parameters import check_writable, exits_on_bad_input
+
+REFERENCES = {"rest": Path("studies/statistics/normal_rest"),
+              "saltating": Path("studies/sensitivity_saltating/defaults/records")}
+DEFAULT_WIDTH = 250.0  # D, the defaults' box_width
+
+
+def width_of(config: dict) -> float:
+    """The box width (D) a config runs (the defaults' where it sets none)."""
+    return float(config.get("parameters", {}).get("box_width", DEFAULT_WIDTH))
+
+
+def point(rows: list[dict], width: float, start: str) -> dict:
+    """theta_50, its interval and the logistic width of one box width and start."""
+    rows = [r for r in rows if r["start"] == start and r.get("scene", "plain") == "plain"]
+    theta = np.array([r["theta"] for r in rows], dtype=float)
+    alive = np.array([r["outcome"] == "alive" for r in rows], dtype=bool)
+    fit = survival.profile_interval(theta, alive) if rows else {
+        "theta_50": math.nan, "low": math.nan, "high": math.nan, "width": math.nan}
+    out = {"L": width, "start": start, "runs": len(rows), "theta_50": fit["theta_50"],
+           "lo": fit["low"], "hi": fit["high"], "w": fit["width"],
+           "cpu_h": sum(r["wall_time"] for r in rows
+                        if math.isfinite(r.get("wall_time", math.nan))) / 3600}
+    if start == "rest" and rows:
+        ign = np.array([bool(survival_models.ignited(r)) for r in rows])
+        out["share_ignited"] = float(ign.mean())
+    return out
+
+
+def decay_rates(rows: list[dict], width: float, start: str) -> list[dict]:
+    """The decay rate after the delay at every theta run, of the ignited starts from rest
+    (their lifetimes counted from wind-on, entering at the ignition time) or of the
+    saltating states."""
+    out = []
+    rows = [r for r in rows if r["start"] == start and r.get("scene", "plain") == "plain"]
+    for theta in sorted({r["theta"] for r in rows}):
+        sel = [r for r in rows if r["theta"] == theta
+               and (start != "rest" or survival_models.ignited(r))]
+        if not sel:
+            continue
+        entry = survival_models.IGNITION_TIME if start == "rest" else 0.0
+        fit = survival_models.delay_hazard([r["lifetime"] for r in sel],
+                                           [r["outcome"] == "died" for r in sel], entry)
+        out.append({"L": width, "start": start, "theta": theta, "runs": fit["runs"],
+                    "deaths": fit["deaths"], "rate": fit["rate"], "rate_lo": fit["rate_low"],
+                    "rate_hi": fit["rate_high"]})
+    return out
+
+
+def collect(configs, references=REFERENCES) -> tuple[list[dict], list[dict]]:
+    """(points, decay rows) of every config whose study has records, and the references."""
+    from saltation.study_config import load_and_validate
+
+    sources = [(DEFAULT_WIDTH, start, folder) for start, folder in references.items()
+               if folder.exists()]
+    for path in configs:
+        config = load_and_validate(path)
+        folder = onset_search.study_folder(path) / "records"
+        if folder.is_dir():
+            sources.append((width_of(config), onset_search.start_of(config), folder))
+    points, rates = [], []
+    for width, start, folder in sorted(sources, key=lambda s: (s[1], s[0])):
+        rows = survival.read_records([folder])
+        points.append(point(rows, width, start))
+        rates += decay_rates(rows, width, start)
+    return points, rates
+
+
+def _f(x, spec=".4f"):
+    return "" if not (isinstance(x, (int, float)) and math.isfinite(x)) else format(x, spec)
+
+
+def markdown(points, rates) -> str:
+    lines = ["# The onset against the box width (finite-size scaling)", "",
+             "Generated by `make finite-size-report` (analysis/finite_size.py) from the "
+             "records of `make finite-size` (config/finite_size/) and the 250 D references. "
+             "theta_50: half of the starts alive at the 10 s cap, with its 95 % "
+             "profile-likelihood interval and the logistic width w; the decay rate r "
+             "(1/s) of transport after its delay, with its exact 95 % interval.", "",
+             "| start | L (D) | runs | theta_50 | 95 % interval | w | share ignited | CPU h |",
+             "|---|---|---|---|---|---|---|---|"]
+    for p in points:
+        lines.append(f"| {p['start']} | {p['L']:g} | {p['runs']} | {_f(p['theta_50'])} | "
+                     f"{_f(p['lo'])} - {_f(p['hi'])} | {_f(p['w'], '.5f')} | "
+                     f"{_f(p.get('share_ignited', math.nan), '.2f')} | {p['cpu_h']:.1f} |")
+    lines += ["", "Decay rates at the theta run at more than one width:", "",
+              "| start | theta | " + " | ".join(f"L = {w:g} D" for w in
+                                                 sorted({r['L'] for r in rates})) + " |",
+              "|---|---|" + "---|" * len({r['L'] for r in rates})]
+    widths = sorted({r["L"] for r in rates})
+    for start in ("rest", "saltating"):
+        for theta in sorted({r["theta"] for r in rates if r["start"] == start}):
+            at = {r["L"]: r for r in rates if r["start"] == start and r["theta"] == theta}
+            if len(at) < 2:
+                continue
+            cells = [f"{_f(at[w]['rate'], '.3g')} ({_f(at[w]['rate_lo'], '.2g')} - "
+                     f"{_f(at[w]['rate_hi'], '.2g')}; {at[w]['runs']})" if w in at else ""
+                     for w in widths]
+            lines.append(f"| {start} | {theta:g} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def csv_text(points) -> str:
+    cols = ("start", "L", "runs", "theta_50", "lo", "hi", "w", "share_ignited", "cpu_h")
+    lines = [",".join(cols)]
+    for p in points:
+        lines.append(",".join(str(p.get(c, "")) if not isinstance(p.get(c), float)
+                              else _f(p[c], ".6g") for c in cols))
+    return "\n".join(lines) + "\n"
+
+
+def figure(points, rates, out) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from saltation.analysis.figures import _save
+
+    fig, (a, b, c) = plt.subplots(1, 3, figsize=(12, 3.8))
+    for start, marker in (("rest", "o"), ("saltating", "s")):
+        ps = [p for p in points if p["start"] == start and math.isfinite(p["theta_50"])]
+        if not ps:
+            continue
+        L = [p["L"] for p in ps]
+        a.errorbar(L, [p["theta_50"] for p in ps],
+                   yerr=[[p["theta_50"] - p["lo"] for p in ps],
+                         [p["hi"] - p["theta_50"] for p in ps]],
+                   marker=marker, capsize=3, label=f"from {start}" if start == "rest"
+                   else "saltating state")
+        b.plot(L, [p["w"] for p in ps], marker=marker, label=start)
+        for theta in sorted({r["theta"] for r in rates if r["start"] == start}):
+            rs = [r for r in rates if r["start"] == start and r["theta"] == theta
+                  and math.isfinite(r["rate"]) and r["rate"] > 0]
+            if len(rs) > 1:
+                c.plot([r["L"] for r in rs], [r["rate"] for r in rs], marker=marker,
+                       label=f"{start}, theta {theta:g}")
+    for ax in (a, b, c):
+        ax.set_xscale("log")
+        ax.set_xlabel("box width L (D)")
+    a.set_ylabel("theta_50 (10 s cap)")
+    b.set_ylabel("logistic width w")
+    c.set_ylabel("decay rate after the delay (1/s)")
+    c.set_yscale("log")
+    for ax in (a, b, c):
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=7)
+    fig.suptitle("The onset against the box width")
+    fig.tight_layout()
+    _save(fig, out)
+
+
+@exits_on_bad_input
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("configs", nargs="*", help="config/finite_size/*.yaml")
+    ap.add_argument("--docs", default="docs")
+    args = ap.parse_args(argv)
+    docs = Path(args.docs)
+    outs = (docs / "finite_size.md", docs / "finite_size.csv",
+            docs / "figures" / "finite_size.png")
+    for path in outs:
+        check_writable(path, "finite-size report's file")
+    points, rates = collect(args.configs)
+    write_text(outs[0], markdown(points, rates))
+    write_text(outs[1], csv_text(points))
+    figure(points, rates, outs[2])
+    print(outs[0].read_text())
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
