@@ -96,6 +96,8 @@ def record(h5_path, start: str, start_h5=None) -> dict:
         versions = json.loads(a["versions"])
         cap = float(a["duration_requested"])
         wall = float(a["wall_time"])
+        wind = wind_summary(h5["wind/time"][:], h5["wind/clipped_fraction"][:],
+                            h5["wind/tau_bed_ratio"][:], h5["wind/u_5D"][:])
         kicks = None
         if row["scene"] == "perturb":
             kicks = perturbation_outcomes(
@@ -112,8 +114,25 @@ def record(h5_path, start: str, start_h5=None) -> dict:
             "lifetime": row["settle_time"] if died else cap, "cap": cap,
             "q_sat": row["q_sat"], "q_sat_err": row["q_sat_err"], "scene": row["scene"],
             "duration_simulated": row["duration"], "wall_time": wall,
-            "parameters": config, "versions": versions,
+            "parameters": config, "versions": versions, "wind": wind,
             **({"perturbations": kicks} if kicks is not None else {})}
+
+
+def wind_summary(t, clipped, tau_bed, u_5d, first: float = 1.0) -> dict:
+    """The wind diagnostics a record keeps (pure; a run's wind series): the mean share of
+    clipped slabs (the grain stress at or above rho_a u*^2, where the wind is cut to zero),
+    the grain stress at the bed over rho_a u*^2 and the wind 5 D above the bed (m/s), over
+    the ``first`` s after the start and over the rest of the run. Whether a state carried
+    over from a higher theta clips the wind at a lower one shows in the first second."""
+    t = np.asarray(t, dtype=float)
+    out = {"first_s": first}
+    for name, series in (("clipped_fraction", clipped), ("tau_bed_ratio", tau_bed),
+                         ("u_5D", u_5d)):
+        x = np.asarray(series, dtype=float)
+        early, late = x[t < t[0] + first] if t.size else x, x[t >= t[0] + first] if t.size else x
+        out[name + "_first"] = float(early.mean()) if early.size else math.nan
+        out[name + "_rest"] = float(late.mean()) if late.size else math.nan
+    return out
 
 
 def perturbation_outcomes(t, q, kicks, period: float, threshold: float, t_end: float,

@@ -462,3 +462,14 @@ def test_the_record_of_a_run_that_died_and_of_one_alive_at_the_cap(finished_run,
                    settle_time=float("nan"), duration_simulated=9.85, duration_requested=10.0)
     with pytest.raises(ValueError, match="stopped at 9.850 s with transport alive"):
         survival.record(early, "rest")
+
+
+def test_a_record_keeps_the_wind_diagnostics_of_its_first_second_and_the_rest():
+    # a state whose wind is clipped in every slab for its first second and never after:
+    # the two means say so exactly (the check of a saltating state carried to a lower theta)
+    t = np.arange(0, 3.0, 0.25)
+    clipped = np.where(t < 1.0, 1.0, 0.0)
+    w = survival.wind_summary(t, clipped, 0.5 + 0 * t, 2.0 + t)
+    assert (w["clipped_fraction_first"], w["clipped_fraction_rest"]) == (1.0, 0.0)
+    assert w["tau_bed_ratio_first"] == 0.5 and w["first_s"] == 1.0
+    assert w["u_5D_first"] == pytest.approx(2.375) and w["u_5D_rest"] == pytest.approx(3.875)
