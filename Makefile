@@ -4,7 +4,7 @@ VENV    := .venv
 BIN     := $(VENV)/bin
 CORES   ?= 2
 
-.PHONY: sensitivity sensitivity-status sensitivity-report finite-size finite-size-report
+.PHONY: sensitivity sensitivity-status sensitivity-report finite-size finite-size-report flux-law
 .PHONY: setup test test-fast test-slurm study onset variants seeds variants-table claim7 statistics statistics-report statistics-status report bench bench-flux-0.02 clean help
 
 help:
@@ -24,6 +24,7 @@ help:
 	@echo "make sensitivity-report  docs/sensitivity.md, .csv and the tornado figure from the records so far"
 	@echo "make finite-size  the onset searches at box widths 125, 500 and 1000 D (config/finite_size/; after the sensitivity study's first step)"
 	@echo "make finite-size-report  docs/finite_size.md, .csv and figure from the records so far"
+	@echo "make flux-law  the saturated flux with seeds at ten theta and the bed-depletion check (config/flux_law/; after the sensitivity study's first step)"
 	@echo "make report  the browsable Snakemake report of the last study: results/report.html"
 	@echo "make bench   the benchmarks of docs/benchmarks/ (about 2 h on 2 cores; the flux accuracy one is most of it)"
 	@echo "make bench-flux-0.02  the 1 % flux comparison at theta = 0.02 (60-100 seeds of 10 s per setting, about 16 core-hours; resumes from its committed records)"
@@ -111,6 +112,16 @@ finite-size: setup
 # docs/finite_size.md, .csv and figure from the records so far (and the 250 D references)
 finite-size-report: setup
 	$(BIN)/python -m saltation.analysis.finite_size config/finite_size/*.yaml
+
+# the flux law (issue 26): the saturated flux at ten theta and the bed-depletion check
+# (config/flux_law/), flux records in studies/flux_law/NAME/records/; after issue 24's
+# first step
+FLUX_LAW ?= saturated depletion_N1000 depletion_N2000
+flux-law: setup
+	status=0; for s in $(FLUX_LAW); do \
+		$(BIN)/snakemake records --directory studies/flux_law/$$s \
+			--configfile config/flux_law/$$s.yaml --workflow-profile workflow/profiles/default \
+			|| status=1; done; exit $$status
 
 statistics-status: setup
 	@$(BIN)/python -m saltation.analysis.statistics_report --status config/statistics/*.yaml

@@ -72,9 +72,10 @@ def median_lifetime(lifetimes, died, confidence: float = 0.95) -> tuple[float, f
 
 def record(h5_path, start: str, start_h5=None) -> dict:
     """The per-run record of a run's HDF5 file (a row of docs/onset_statistics.csv and
-    what it was made with): ``start`` is "rest" (a run from rest) or "saltating" (a
+    what it was made with): ``start`` is "rest" (a run from rest), "saltating" (a
     lifetime run, whose saturated start state is the final state of the run ``start_h5``:
-    that run must have been alive at its end). A run died (lifetime = its settle time, the
+    that run must have been alive at its end) or "flux" (a run from rest as a sample of
+    the saturated flux: it may have stopped once its flux was known to flux_precision). A run died (lifetime = its settle time, the
     last time transport was active) or was alive at the cap (lifetime = the cap, the
     requested duration)."""
     import h5py
@@ -105,13 +106,17 @@ def record(h5_path, start: str, start_h5=None) -> dict:
                 config["perturb_period"], config["settle_flux_threshold"], row["duration"],
                 bool(row["settled"]))
     died = bool(row["settled"])
-    if not died and row["duration"] < 0.99 * cap:  # (a run ends on a whole callback step)
+    # a flux sample (start "flux") may stop once its flux is known to flux_precision; a
+    # lifetime sample must reach its cap
+    if start != "flux" and not died and row["duration"] < 0.99 * cap:  # (whole callbacks)
         raise ValueError(f"{h5_path} stopped at {row['duration']:.3f} s with transport alive, "
                          f"before its cap of {cap:g} s: it is no sample of a lifetime (run the "
                          "statistics studies with flux_precision = 0, the default)")
     return {"law": config["contact_model"], "start": start, "theta": row["theta"],
             "seed": row["seed"], "outcome": "died" if died else "alive",
-            "lifetime": row["settle_time"] if died else cap, "cap": cap,
+            # a flux sample stopped early lived at least as long as it ran
+            "lifetime": row["settle_time"] if died else (row["duration"] if start == "flux"
+                                                         else cap), "cap": cap,
             "q_sat": row["q_sat"], "q_sat_err": row["q_sat_err"], "scene": row["scene"],
             "duration_simulated": row["duration"], "wall_time": wall,
             "parameters": config, "versions": versions, "wind": wind,

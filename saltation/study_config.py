@@ -70,10 +70,12 @@ def schema() -> dict:
                 }},
             "records": {
                 "type": "array", "uniqueItems": True, "default": ["rest", "saltating"],
-                "items": {"enum": ["rest", "saltating"]},
+                "items": {"enum": ["rest", "saltating", "flux"]},
                 "description": "which runs leave a per-run record (records/, small JSON "
                                "meant to be committed; target `records`): the runs from "
-                               "rest and/or the lifetime runs of the saltating state"},
+                               "rest and/or the lifetime runs of the saltating state, or "
+                               "(flux) the runs from rest as samples of the saturated flux, "
+                               "which may stop early once it is known to flux_precision"},
             "search": _search_schema(),
             "report": {"type": "boolean", "default": True,
                        "description": "annotate the figures for `snakemake --report`"},
@@ -203,6 +205,11 @@ def validate(config: dict) -> dict:
         _check_start(config, "lifetime", "the saturated states are its runs")
     if config.get("search") is not None:
         _check_search(config)
+    lifetimes = [r for r in config["records"] if r in ("rest", "saltating")]
+    if lifetimes and parameters.resolve(config["parameters"])["flux_precision"] > 0:
+        raise ConfigError(f"config error at records: {lifetimes} records are samples of a "
+                          "lifetime and need runs to their cap (flux_precision = 0); a study "
+                          "of the saturated flux that stops at a precision records [flux]")
     strong = config.get("strong_wind")
     if strong is not None:
         strong.setdefault("u_star", 1.4)
@@ -255,6 +262,8 @@ def record_files(config: dict, folder=".") -> list[str]:
     plans = []
     if "rest" in config["records"]:
         plans += [("rest", sc, t) for sc in config["scenes"] for t in config["thetas"]]
+    if "flux" in config["records"]:
+        plans += [("flux", sc, t) for sc in config["scenes"] for t in config["thetas"]]
     if "saltating" in config["records"] and config.get("lifetime"):
         plans += [("saltating", config["lifetime"]["scene"], t)
                   for t in config["lifetime"]["thetas"]]

@@ -190,3 +190,12 @@ def test_a_search_of_the_saltating_state_plans_lifetime_records(tmp_path):
     assert sorted(first) == sorted(f"records/saltating/plain/theta{t}/seed{s}.json"
                                    for t in ("0.012", "0.014") for s in (1, 2))
     assert onset_search.read_outcomes(tmp_path, "saltating") == {}
+
+
+def test_a_flux_study_plans_flux_records_of_its_runs_from_rest(tmp_path):
+    # records: [flux] (the flux-law studies): one record per run from rest, under flux/
+    config = validate({"thetas": [0.05, 0.1], "seeds": [1, 2], "duration": 30.0,
+                       "dump": False, "records": ["flux"],
+                       "parameters": {"flux_precision": 0.03}})
+    assert sorted(record_files(config, tmp_path)) == sorted(
+        f"records/flux/plain/theta{t}/seed{s}.json" for t in ("0.05", "0.1") for s in (1, 2))

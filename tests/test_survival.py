@@ -462,6 +462,11 @@ def test_the_record_of_a_run_that_died_and_of_one_alive_at_the_cap(finished_run,
                    settle_time=float("nan"), duration_simulated=9.85, duration_requested=10.0)
     with pytest.raises(ValueError, match="stopped at 9.850 s with transport alive"):
         survival.record(early, "rest")
+    # as a sample of the saturated flux (records: [flux]) the early stop is the precision
+    # stop: accepted, alive, and it lived as long as it ran
+    r = survival.record(early, "flux")
+    assert (r["start"], r["outcome"], r["lifetime"]) == ("flux", "alive", 9.85)
+    assert r["q_sat"] == summarise(early)["q_sat"]
 
 
 def test_a_record_keeps_the_wind_diagnostics_of_its_first_second_and_the_rest():

@@ -117,6 +117,22 @@ rule record_rest:
         "../scripts/record.py"
 
 
+rule record_flux:
+    # a run from rest as a sample of the saturated flux (the flux-law studies): it may stop
+    # once the flux is known to flux_precision
+    priority: 10
+    input:
+        "results/runs/{scene}/theta{theta}/seed{seed}.h5",
+    output:
+        RECORD_PATH.format(start="flux", scene="{scene}", theta="{theta}", seed="{seed}"),
+    log:
+        "results/logs/record_flux_{scene}_theta{theta}_seed{seed}.log",
+    conda:
+        "../envs/saltation.yaml"
+    script:
+        "../scripts/record.py"
+
+
 rule record_saltating:
     # a record as soon as its run is done: a study stopped mid-way keeps every finished
     # run as a record to commit, not as a result file it may lose

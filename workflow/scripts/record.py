@@ -1,5 +1,6 @@
 """The per-run record of one run (analysis/survival.py): rule record_rest (a run from
-rest) or record_saltating (a lifetime run)."""
+rest), record_saltating (a lifetime run) or record_flux (a run from rest as a sample of
+the saturated flux)."""
 import sys
 
 sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (set by Snakemake)
