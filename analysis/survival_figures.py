@@ -334,7 +334,8 @@ def theta50_vs_cap(cap, out, fits=None, rows=None):
     longest = max((x["cap"] for s in cap.values() for x in s), default=None)
     if longest:
         ax.axvspan(longest * 1.2, 1000, color="0.93", lw=0, label="beyond the longest cap run")
-    ax.legend(fontsize=6, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
+    if ax.get_legend_handles_labels()[0]:  # (a study with no fit yet has nothing to list)
+        ax.legend(fontsize=6, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
     ax.set_title(r"$\theta_{50}$ depends on the cap: a lifetime, not a threshold", fontsize=10)
     if rows:
         _caption(fig, rows)
