@@ -39,11 +39,7 @@ def width_of(config: dict) -> float:
 
 def point(rows: list[dict], width: float, start: str) -> dict:
     """theta_50, its interval and the logistic width of one box width and start."""
-    rows = [r for r in rows if r["start"] == start and r.get("scene", "plain") == "plain"]
-    theta = np.array([r["theta"] for r in rows], dtype=float)
-    alive = np.array([r["outcome"] == "alive" for r in rows], dtype=bool)
-    fit = survival.profile_interval(theta, alive) if rows else {
-        "theta_50": math.nan, "low": math.nan, "high": math.nan, "width": math.nan}
+    rows, fit = survival.edge_of_records(rows, start)
     out = {"L": width, "start": start, "runs": len(rows), "theta_50": fit["theta_50"],
            "lo": fit["low"], "hi": fit["high"], "w": fit["width"],
            "cpu_h": sum(r["wall_time"] for r in rows

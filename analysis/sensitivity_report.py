@@ -46,11 +46,8 @@ def summarise(rows: list[dict], factor: str, value: str, search: str = "",
               start: str = "rest") -> dict:
     """The row of docs/sensitivity.csv for the runs from ``start`` (plain scene) of
     ``rows``."""
-    rows = [r for r in rows if r["start"] == start and r.get("scene", "plain") == "plain"]
+    rows, fit = survival.edge_of_records(rows, start)
     theta = np.array([r["theta"] for r in rows], dtype=float)
-    alive = np.array([r["outcome"] == "alive" for r in rows], dtype=bool)
-    fit = survival.profile_interval(theta, alive) if rows else {
-        "theta_50": math.nan, "low": math.nan, "high": math.nan}
     q = q_err = q_theta = math.nan
     if math.isfinite(fit["theta_50"]):
         levels = np.unique(theta)

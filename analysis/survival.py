@@ -580,6 +580,18 @@ def profile_interval(theta, alive, confidence: float = 0.95, step: float = 2.5e-
             "open_low": bool(inside[0] == 0), "open_high": bool(inside[-1] == grid.size - 1)}
 
 
+def edge_of_records(rows: list[dict], start: str) -> tuple[list[dict], dict]:
+    """The records of ``start`` in the plain scene and profile_interval of their outcomes
+    (all NaN where there are none): the theta_50 of one study's records."""
+    rows = [r for r in rows if r["start"] == start and r.get("scene", "plain") == "plain"]
+    if not rows:
+        return rows, {"theta_50": math.nan, "low": math.nan, "high": math.nan,
+                      "width": math.nan, "open_low": True, "open_high": True}
+    theta = np.array([r["theta"] for r in rows], dtype=float)
+    alive = np.array([r["outcome"] == "alive" for r in rows], dtype=bool)
+    return rows, profile_interval(theta, alive)
+
+
 def share_gap(a, b, bootstrap: int = 200, seed: int = 0):
     """theta_50 of sample ``a`` minus that of sample ``b`` (each (theta, alive), as for
     fit_share), with a 95 % interval from resampling the runs of both at each theta
