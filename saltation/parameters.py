@@ -168,7 +168,8 @@ PARAMETERS: tuple[Parameter, ...] = (
        "letter", minimum=0.0, maximum=1.0),
     _P("grain_stress", "all", "-", "which grains' drag counts as grain stress tau_g: all (every "
        "mobile grain, resting surface grains too) or moving (only grains faster than "
-       "settle_speed)", "the letter as written (all); moving: issue 24, docs/model.md",
+       "settle_speed)", "the letter as written (all); benchmarks/grain_stress_balance.py: under "
+       "moving the wind pushes a bed at rest with 6 - 12 rho_a u*^2 (docs/model.md)",
        choices=("all", "moving")),
     _P("system_thickness", 1.0, "D", "thickness T of the 2D system in the cross-section "
        "A = L_x T that turns the grains' drag into a stress and their momentum into q~",
