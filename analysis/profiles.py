@@ -118,17 +118,16 @@ def wind_profiles(h5, t_from):
             "n_records": int(sel.sum()), "h0_mean": ref, "origin_mean": origin}
 
 
-def analyse_run(h5_path, out, profile_top=40.0, profile_bottom=-5.0, slab=0.5):
-    """Per-run analysis: profiles in the steady state and the flux from the dump.
+def steady_profiles(h5_path, profile_top=40.0, profile_bottom=-5.0, slab=0.5):
+    """The profiles of a run in the steady state: (groups, attrs).
 
     The steady state is the second half of the simulated time (the rule of
-    ``results.saturated_flux``). Grain profiles span profile_bottom..profile_top
-    diameters around h0 in slabs of ``slab`` D. Writes ``out`` (HDF5, atomically).
-    """
+    ``results.saturated_flux``). Grain profiles (from the dump, when the run wrote one)
+    span profile_bottom..profile_top diameters around h0 in slabs of ``slab`` D; the wind,
+    the grain stress and the momentum transfer come from the HDF5 result."""
     import h5py
 
     from saltation.analysis.dump import flux, open_dump, read_dump
-    from saltation.output import write_h5
 
     with h5py.File(h5_path, "r") as h5:
         a = dict(h5.attrs)
@@ -163,4 +162,52 @@ def analyse_run(h5_path, out, profile_top=40.0, profile_bottom=-5.0, slab=0.5):
                  h0_mean=w["h0_mean"], origin_mean=w["origin_mean"], source=str(h5_path),
                  units=("heights m above h0; concentration area fraction; flux_density "
                         "kg/(m^2 s); u m/s; tau_g Pa; f N/m^3; q_dump dimensionless"))
+    return groups, attrs
+
+
+def analyse_run(h5_path, out, profile_top=40.0, profile_bottom=-5.0, slab=0.5):
+    """Per-run analysis: ``steady_profiles`` and the flux from the dump, written to ``out``
+    (HDF5, atomically)."""
+    from saltation.output import write_h5
+
+    groups, attrs = steady_profiles(h5_path, profile_top, profile_bottom, slab)
     write_h5(out, attrs, {"/": groups})
+
+
+def _rounded(x, digits=5):
+    """A list of floats with ``digits`` significant digits (records stay small)."""
+    return [float(f"{v:.{digits}g}") for v in np.asarray(x, dtype=float)]
+
+
+def record_profiles(h5_path) -> dict:
+    """``steady_profiles`` as the lists a flux record keeps (docs/model.md, "What a run
+    measures"): heights in D above the bed level h0; the grains' solid fraction and flux
+    density (empty without a dump), the wind over u*, the grain stress and the momentum
+    transfer over rho_a u*^2 (per D of height)."""
+    g, a = steady_profiles(h5_path)
+    D, stress = float(a["diameter"]), float(a["rho_a_u_star2"])
+    return {"steady_from_s": float(a["steady_from"]), "dump_frames": int(a["n_frames"]),
+            "grain_heights_D": _rounded(g["grain_heights"] / D),
+            "concentration": _rounded(g["concentration"]),
+            "flux_density_kg_m2_s": _rounded(g["flux_density"]),
+            "wind_heights_D": _rounded(g["wind_heights"] / D),
+            "u_over_u_star": _rounded(g["u"] / float(a["u_star"])),
+            "tau_heights_D": _rounded(g["tau_heights"] / D),
+            "tau_g_over_stress": _rounded(g["tau_g"] / stress),
+            "f_heights_D": _rounded(g["f_heights"] / D),
+            "f_D_over_stress": _rounded(g["f"] * D / stress)}
+
+
+def bed_series(t, h_grain, h0, diameter: float, every: float = 0.1) -> dict:
+    """The grain surface h_g and the bed level h0 (in D) about every ``every`` s (pure; a
+    run's wind series): whether a strong wind empties the bed shows in h_g against time."""
+    t = np.asarray(t, dtype=float)
+    if t.size == 0:
+        return {"time_s": [], "h_grain_D": [], "h0_D": []}
+    # the first update at or after each multiple of ``every`` (up to round-off in the sum)
+    targets = t[0] + every * np.arange(int(np.floor((t[-1] - t[0]) / every + 1e-6)) + 1)
+    picks = np.unique(np.searchsorted(t, targets - 1e-6 * every))
+    picks = picks[picks < t.size]
+    return {"time_s": _rounded(t[picks], 6),
+            "h_grain_D": _rounded(np.asarray(h_grain)[picks] / diameter),
+            "h0_D": _rounded(np.asarray(h0)[picks] / diameter)}

@@ -80,6 +80,7 @@ def record(h5_path, start: str, start_h5=None) -> dict:
     requested duration)."""
     import h5py
 
+    from saltation.analysis.profiles import bed_series, record_profiles
     from saltation.analysis.results import summarise
 
     if start_h5 is not None:
@@ -99,6 +100,10 @@ def record(h5_path, start: str, start_h5=None) -> dict:
         wall = float(a["wall_time"])
         wind = wind_summary(h5["wind/time"][:], h5["wind/clipped_fraction"][:],
                             h5["wind/tau_bed_ratio"][:], h5["wind/u_5D"][:])
+        bed = None
+        if start == "flux":
+            bed = bed_series(h5["wind/time"][:], h5["wind/h_grain"][:], h5["wind/h0"][:],
+                             float(a["diameter"]))
         kicks = None
         if row["scene"] == "perturb":
             kicks = perturbation_outcomes(
@@ -120,7 +125,9 @@ def record(h5_path, start: str, start_h5=None) -> dict:
             "q_sat": row["q_sat"], "q_sat_err": row["q_sat_err"], "scene": row["scene"],
             "duration_simulated": row["duration"], "wall_time": wall,
             "parameters": config, "versions": versions, "wind": wind,
-            **({"perturbations": kicks} if kicks is not None else {})}
+            **({"perturbations": kicks} if kicks is not None else {}),
+            # a flux sample keeps its steady-state profiles and its bed against time
+            **({"profiles": record_profiles(h5_path), "bed": bed} if bed is not None else {})}
 
 
 def wind_summary(t, clipped, tau_bed, u_5d, first: float = 1.0) -> dict:

@@ -467,6 +467,20 @@ def test_the_record_of_a_run_that_died_and_of_one_alive_at_the_cap(finished_run,
     r = survival.record(early, "flux")
     assert (r["start"], r["outcome"], r["lifetime"]) == ("flux", "alive", 9.85)
     assert r["q_sat"] == summarise(early)["q_sat"]
+    # and it keeps its steady-state profiles (claims 5 and 6 over seeds) and its bed against
+    # time (bed depletion), in JSON; a lifetime record keeps neither
+    import json
+
+    prof = json.loads(json.dumps(r))["profiles"]
+    n = len(prof["wind_heights_D"])
+    assert n > 10 and len(prof["u_over_u_star"]) == n and len(prof["tau_g_over_stress"]) == n - 1
+    assert prof["dump_frames"] == 0 and prof["concentration"] == []  # run without a dump
+    # the wind grows with height above the bed, to a log-law value of order 10 u* at 20 D
+    u = np.interp(20.0, prof["wind_heights_D"], prof["u_over_u_star"])
+    assert 5.0 < u < 25.0
+    assert len(r["bed"]["time_s"]) == len(r["bed"]["h_grain_D"]) > 0
+    assert 1.0 < r["bed"]["h_grain_D"][0] < 5.0  # the two-layer bed on its floor (in D)
+    assert "profiles" not in survival.record(alive, "rest")
 
 
 def test_a_record_keeps_the_wind_diagnostics_of_its_first_second_and_the_rest():
@@ -478,3 +492,17 @@ def test_a_record_keeps_the_wind_diagnostics_of_its_first_second_and_the_rest():
     assert (w["clipped_fraction_first"], w["clipped_fraction_rest"]) == (1.0, 0.0)
     assert w["tau_bed_ratio_first"] == 0.5 and w["first_s"] == 1.0
     assert w["u_5D_first"] == pytest.approx(2.375) and w["u_5D_rest"] == pytest.approx(3.875)
+
+
+def test_bed_series_samples_the_surface_every_tenth_of_a_second_in_diameters():
+    # wind updates every 0.01 s over 1 s, a surface falling by one D per second: eleven
+    # samples 0.1 s apart (the first and last update included), in D, exact
+    from saltation.analysis.profiles import bed_series
+
+    D = 2e-4
+    t = np.round(np.arange(0.0, 1.0 + 1e-9, 0.01), 10)
+    b = bed_series(t, (3.0 - t) * D, (3.1 - t) * D, D)
+    assert b["time_s"] == pytest.approx(np.arange(0.0, 1.01, 0.1), abs=1e-9)
+    assert b["h_grain_D"] == pytest.approx(3.0 - np.array(b["time_s"]), abs=1e-9)
+    assert b["h0_D"] == pytest.approx(3.1 - np.array(b["time_s"]), abs=1e-9)
+    assert bed_series([], [], [], D) == {"time_s": [], "h_grain_D": [], "h0_D": []}

@@ -9,7 +9,7 @@ thetas: [0.015, 0.02, 0.03, 0.05, 0.07, 0.1, 0.15, 0.2, 0.3, 0.45]
 scenes: [plain]
 seeds: [1, 2, 3, 4, 5, 6, 7, 8]
 duration: 20.0   # s, the cap: near the onset the flux is intermittent and slow to know
-dump: false
+dump: true   # the grain profiles of claims 5 and 6 (each flux record keeps them; dumps are not kept)
 records: [flux]
 parameters:
   contact_model: normal
