@@ -119,7 +119,7 @@ finite-size-report: setup
 FLUX_LAW ?= saturated depletion_N1000 depletion_N2000
 flux-law: setup
 	status=0; for s in $(FLUX_LAW); do \
-		$(BIN)/snakemake records --directory studies/flux_law/$$s \
+		$(BIN)/snakemake records --cores $(CORES) --directory studies/flux_law/$$s \
 			--configfile config/flux_law/$$s.yaml --workflow-profile workflow/profiles/default \
 			|| status=1; done; exit $$status
 
