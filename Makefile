@@ -4,7 +4,7 @@ VENV    := .venv
 BIN     := $(VENV)/bin
 CORES   ?= 2
 
-.PHONY: sensitivity sensitivity-status sensitivity-report finite-size finite-size-report flux-law field-site
+.PHONY: sensitivity sensitivity-status sensitivity-report finite-size finite-size-report flux-law flux-law-report field-site
 .PHONY: setup test test-fast test-slurm study onset variants seeds variants-table claim7 statistics statistics-report statistics-status report bench bench-flux-0.02 clean help
 
 help:
@@ -25,6 +25,7 @@ help:
 	@echo "make finite-size  the onset searches at box widths 125, 500 and 1000 D (config/finite_size/; after the sensitivity study's first step)"
 	@echo "make finite-size-report  docs/finite_size.md, .csv and figure from the records so far"
 	@echo "make flux-law  the saturated flux with seeds at ten theta and the bed-depletion check (config/flux_law/; after the sensitivity study's first step)"
+	@echo "make flux-law-report  docs/flux_law.md, .csv and figures (claims 4-7, the field site) from the flux records so far"
 	@echo "make field-site  the model at the Oceano field site's grain size (0.40 mm, real air): flux records and its impact threshold (config/field_site/)"
 	@echo "make report  the browsable Snakemake report of the last study: results/report.html"
 	@echo "make bench   the benchmarks of docs/benchmarks/ (about 2 h on 2 cores; the flux accuracy one is most of it)"
@@ -123,6 +124,10 @@ flux-law: setup
 		$(BIN)/snakemake records --cores $(CORES) --directory studies/flux_law/$$s \
 			--configfile config/flux_law/$$s.yaml --workflow-profile workflow/profiles/default \
 			|| status=1; done; exit $$status
+
+# docs/flux_law.md, .csv and figures from the flux records so far (claims 4-7)
+flux-law-report: setup
+	$(BIN)/python -m saltation.analysis.flux_law
 
 # the model at Oceano's grain size (issue 26, item 3, config/field_site/): flux records at
 # the site's winds and the saltating state's theta_50 there (the simulated impact threshold)

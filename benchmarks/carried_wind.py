@@ -37,6 +37,11 @@ def state(law: str, theta: float, seed: int):
     return out
 
 
+def _f(x, fmt):
+    """x formatted, or '-' where it is undefined (a run dead within the first second)."""
+    return "-" if x != x else format(x, fmt)
+
+
 def measure(law: str, start: float, theta: float, seed: int, duration: float) -> dict:
     result = WORK / f"carried_{law}_from{start}_to{theta}_seed{seed}_{duration}s.h5"
     if not result.exists():
@@ -67,17 +72,21 @@ def main(argv=None) -> int:
             m = measure(law, start, a.theta, seed, a.duration)
             ms.append(m)
             rows.append([law, start, seed,
-                         f"{100 * m['clipped_fraction_first']:.1f}",
-                         f"{100 * m['clipped_fraction_rest']:.1f}",
-                         f"{m['tau_bed_ratio_first']:.2f}", f"{m['tau_bed_ratio_rest']:.2f}",
-                         f"{m['u_5D_first'] / m['u_star']:.2f}",
-                         f"{m['u_5D_rest'] / m['u_star']:.2f}",
+                         _f(100 * m['clipped_fraction_first'], ".1f"),
+                         _f(100 * m['clipped_fraction_rest'], ".1f"),
+                         _f(m['tau_bed_ratio_first'], ".2f"), _f(m['tau_bed_ratio_rest'], ".2f"),
+                         _f(m['u_5D_first'] / m['u_star'], ".2f"),
+                         _f(m['u_5D_rest'] / m['u_star'], ".2f"),
                          "alive" if m["alive"] else f"died at {m['died']:.2f} s"])
             print(*rows[-1], file=sys.stderr)
-        summary.append([law, start, f"{100 * median([m['clipped_fraction_first'] for m in ms]):.1f}",
-                        f"{100 * median([m['clipped_fraction_rest'] for m in ms]):.1f}",
-                        f"{median([m['u_5D_first'] / m['u_star'] for m in ms]):.2f}",
-                        f"{median([m['u_5D_rest'] / m['u_star'] for m in ms]):.2f}",
+        def med(key, scale=1.0):
+            xs = [scale * m[key] / (m["u_star"] if key.startswith("u_") else 1.0) for m in ms]
+            xs = [x for x in xs if x == x]
+            return median(xs) if xs else float("nan")
+
+        summary.append([law, start, _f(med("clipped_fraction_first", 100), ".1f"),
+                        _f(med("clipped_fraction_rest", 100), ".1f"),
+                        _f(med("u_5D_first"), ".2f"), _f(med("u_5D_rest"), ".2f"),
                         f"{sum(m['alive'] for m in ms)}/{len(ms)}"])
     head = ["law", "state made at theta", "seed", "clipped slabs, first 1 s (%)",
             "clipped slabs, after (%)", "tau_g(bed) / rho_a u*^2, first 1 s", "after",
@@ -85,7 +94,7 @@ def main(argv=None) -> int:
     body = (f"Saltating states made 2 s from rest at the theta given, continued at theta = "
             f"{a.theta} for {a.duration:g} s (seeds {', '.join(map(str, a.seeds))}). "
             "Shares of clipped slabs are means over the wind updates of all slabs above the "
-            "bed.\n\n" + table(head, rows) + "\n\nMedians over the seeds:\n\n"
+            "bed; '-' where the run died within the first second.\n\n" + table(head, rows) + "\n\nMedians over the seeds:\n\n"
             + table(["law", "made at", "clipped, first 1 s (%)", "clipped, after (%)",
                      "u(5 D) / u*, first 1 s", "after", "alive"], summary) + "\n")
     write_doc(a.doc, f"A saltating state carried to theta = {a.theta}: does it clip the wind?",

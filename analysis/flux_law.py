@@ -1,0 +1,637 @@
+"""The flux law with statistics (issue 26, claims 4-7): docs/flux_law.md, docs/flux_law.csv
+and the figures docs/figures/flux_law*.png from the flux records of the flux-law studies
+(studies/flux_law/NAME/records/, config/flux_law/) and of the field-site study
+(studies/field_site/, config/field_site/).
+
+* The saturated flux per theta: the mean q~ of the seeds alive at their end with its
+  standard error from the seeds' scatter; the share alive.
+* Three laws fitted to those means by weighted least squares, each with its parameters'
+  95 % bootstrap intervals (the seeds resampled at each theta, the fit redone) and its
+  residuals: the letter's q = q_0 + A (theta - theta_c) theta^(1/2); the linear law
+  q = C (theta - theta_t) that Martin & Kok found in the field; the three-halves law
+  q = C theta^(1/2) (theta - theta_t) (Owen's form, the letter's with q_0 = 0). Which
+  describes the data best is said by the Akaike criterion AIC = chi^2 + 2 k (Gaussian
+  errors of known size, k parameters), over the whole range and over its two halves.
+* Bed depletion: the flux of beds of 1000 and 2000 grains over that of the default 500 at
+  the same theta, and the grain surface against time.
+* Claims 5 and 6 over the seeds: the momentum transfer f(y) and the solid fraction c(y) as
+  seed means with bands; the height of f's maximum above 1 D; the inflection of ln c (the
+  lowest height above 1 D where its curvature, smoothed over 1 D, changes sign and keeps
+  the new sign for 2 D, where c > 1e-4); the Bagnold focus from the crossings of the seeds'
+  wind profiles (u in m/s) for theta above the onset, with a bootstrap interval over seeds.
+* The field site: the simulated flux in g/(m s) against tau = rho_a u*^2 in Pa beside the
+  site's binned fluxes (data/field_fluxes.csv), with the simulated impact threshold (the
+  saltating state's theta_50 at that grain size) beside the site's tau_it.
+
+    python -m saltation.analysis.flux_law
+    make flux-law-report
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+from scipy import optimize
+
+from saltation.analysis import survival
+from saltation.analysis.aggregate import crossings
+from saltation.atomic import write_text
+from saltation.parameters import check_writable, exits_on_bad_input
+
+SATURATED = Path("studies/flux_law/saturated/records")
+DEPLETION = {1000: Path("studies/flux_law/depletion_N1000/records"),
+             2000: Path("studies/flux_law/depletion_N2000/records")}
+FIELD = Path("studies/field_site/oceano/records")
+FIELD_SALTATING = Path("studies/field_site/oceano_saltating/records")
+FIELD_SITE = "Oceano"
+DEFAULT_GRAINS = 500  # n_grains of the saturated study (the default bed)
+
+
+# --- records ------------------------------------------------------------------------------
+
+def read_flux_records(folder) -> list[dict]:
+    """The flux records under ``folder`` (validated as one sample by survival.read_records:
+    one model version, one set of parameters), each with its profiles, bed series and
+    parameters. [] if there is none."""
+    folder = Path(folder)
+    if not folder.exists():
+        return []
+    survival.read_records([folder])  # refuses mixed models or parameters, in one line
+    out = []
+    for f in sorted(folder.rglob("*.json")):
+        r = json.loads(f.read_text())
+        if r["start"] == "flux":
+            out.append(r)
+    return sorted(out, key=lambda r: (r["theta"], r["seed"]))
+
+
+def per_theta(records: list[dict]) -> list[dict]:
+    """Per theta: runs, alive, the mean q~ of the live runs and its standard error over them
+    (their block error where only one lives), the share alive."""
+    groups = defaultdict(list)
+    for r in records:
+        groups[float(r["theta"])].append(r)
+    out = []
+    for theta, rs in sorted(groups.items()):
+        live = [r for r in rs if r["outcome"] == "alive"]
+        q = np.array([r["q_sat"] for r in live], dtype=float)
+        if q.size > 1:
+            err = float(q.std(ddof=1) / math.sqrt(q.size))
+        elif q.size == 1:
+            err = float(live[0]["q_sat_err"])
+        else:
+            err = math.nan
+        out.append({"theta": theta, "runs": len(rs), "alive": len(live),
+                    "q": float(q.mean()) if q.size else math.nan, "q_err": err,
+                    "q_seeds": q.tolist(), "cpu_h": sum(r["wall_time"] for r in rs) / 3600})
+    return out
+
+
+# --- the laws -----------------------------------------------------------------------------
+
+def _letter(theta, q0, a, theta_c):
+    return q0 + a * (theta - theta_c) * np.sqrt(theta)
+
+
+def _linear(theta, c, theta_t):
+    return c * (theta - theta_t)
+
+
+def _three_halves(theta, c, theta_t):
+    return c * np.sqrt(theta) * (theta - theta_t)
+
+
+# name: (function, parameter names, a start for the fit)
+LAWS = {"letter": (_letter, ("q_0", "A", "theta_c"), (0.002, 1.5, 0.012)),
+        "linear": (_linear, ("C", "theta_t"), (0.2, 0.012)),
+        "three_halves": (_three_halves, ("C", "theta_t"), (1.5, 0.012))}
+FORMULAS = {"letter": "q_0 + A (theta - theta_c) theta^(1/2)",
+            "linear": "C (theta - theta_t)",
+            "three_halves": "C theta^(1/2) (theta - theta_t)"}
+
+
+def fit_law(name: str, theta, q, q_err) -> dict:
+    """Weighted least squares of one law: parameters, chi^2, AIC = chi^2 + 2 k, the
+    residuals (q - fit) / fit. Raises ValueError with fewer points than parameters + 1."""
+    f, names, start = LAWS[name]
+    theta, q, q_err = (np.asarray(a, dtype=float) for a in (theta, q, q_err))
+    if theta.size < len(names) + 1:
+        raise ValueError(f"the {name} law has {len(names)} parameters: it needs at least "
+                         f"{len(names) + 1} points, got {theta.size}")
+    beta, _ = optimize.curve_fit(f, theta, q, p0=start, sigma=q_err, absolute_sigma=True,
+                                 maxfev=20000)
+    model = f(theta, *beta)
+    chi2 = float(np.sum(((q - model) / q_err) ** 2))
+    return {"law": name, "params": dict(zip(names, map(float, beta))), "chi2": chi2,
+            "dof": int(theta.size - len(names)), "aic": chi2 + 2 * len(names),
+            "residuals": ((q - model) / model).tolist(), "theta": theta.tolist()}
+
+
+def bootstrap_fits(points: list[dict], name: str, n: int = 1000, seed: int = 0) -> dict:
+    """95 % percentile intervals of a law's parameters: the live seeds resampled with
+    replacement at each theta, the means refitted with the weights of the data (so that a
+    resample with repeated seeds does not get a zero error). Points with one live seed keep
+    their value."""
+    rng = np.random.default_rng(seed)
+    theta = np.array([p["theta"] for p in points])
+    err = np.array([p["q_err"] for p in points])
+    draws = defaultdict(list)
+    for _ in range(n):
+        q = np.array([np.mean(rng.choice(p["q_seeds"], size=len(p["q_seeds"])))
+                      for p in points])
+        try:
+            fit = fit_law(name, theta, q, err)
+        except (RuntimeError, ValueError):
+            continue
+        for k, v in fit["params"].items():
+            draws[k].append(v)
+    return {k: (float(np.percentile(v, 2.5)), float(np.percentile(v, 97.5)))
+            for k, v in draws.items()}
+
+
+def compare_laws(points: list[dict], ranges) -> list[dict]:
+    """Every law fitted over each theta range (lo, hi), with its AIC difference to the best
+    law of that range (0 for the best)."""
+    out = []
+    for lo, hi in ranges:
+        sel = [p for p in points if lo <= p["theta"] <= hi]
+        theta = [p["theta"] for p in sel]
+        q = [p["q"] for p in sel]
+        err = [p["q_err"] for p in sel]
+        fits = []
+        for name in LAWS:
+            try:
+                fits.append(fit_law(name, theta, q, err))
+            except (RuntimeError, ValueError):
+                continue
+        best = min((f["aic"] for f in fits), default=math.nan)
+        for f in fits:
+            out.append(f | {"range": (lo, hi), "n_points": len(sel),
+                            "delta_aic": f["aic"] - best})
+    return out
+
+
+# --- bed depletion ------------------------------------------------------------------------
+
+def depletion_table(reference: list[dict], deeper: dict[int, list[dict]], thetas) -> list[dict]:
+    """Per theta and bed size: the mean flux of the live runs with its error, its ratio to
+    the default bed's (errors in quadrature), and the grain surface (in D) at the start and
+    its lowest seed mean over the run."""
+    out = []
+    beds = {DEFAULT_GRAINS: reference, **deeper}
+    ref = {p["theta"]: p for p in per_theta(reference)}
+    for theta in thetas:
+        for n, records in sorted(beds.items()):
+            rs = [r for r in records if math.isclose(r["theta"], theta)]
+            if not rs:
+                continue
+            (p,) = per_theta(rs)
+            r0 = ref.get(theta)
+            ratio = ratio_err = math.nan
+            if r0 and r0["q"] > 0 and p["q"] > 0:
+                ratio = p["q"] / r0["q"]
+                ratio_err = ratio * math.hypot(p["q_err"] / p["q"], r0["q_err"] / r0["q"])
+            start, lowest = _surface(rs)
+            out.append({"theta": theta, "n_grains": n, "runs": p["runs"], "alive": p["alive"],
+                        "q": p["q"], "q_err": p["q_err"], "ratio": ratio,
+                        "ratio_err": ratio_err, "surface_start_D": start,
+                        "surface_lowest_D": lowest})
+    return out
+
+
+def _surface(records):
+    """The seed-mean grain surface (D) at the first sample and its lowest value, on the
+    common times of the records' bed series."""
+    series = [r["bed"] for r in records if r.get("bed") and r["bed"]["time_s"]]
+    if not series:
+        return math.nan, math.nan
+    n = min(len(s["h_grain_D"]) for s in series)
+    mean = np.mean([s["h_grain_D"][:n] for s in series], axis=0)
+    return float(mean[0]), float(mean.min())
+
+
+# --- claims 5 and 6 -----------------------------------------------------------------------
+
+def _smooth(y, width):
+    """Running mean over ``width`` samples (odd), the ends on what there is."""
+    k = max(int(width) | 1, 1)
+    pad = k // 2
+    padded = np.pad(np.asarray(y, dtype=float), pad, mode="edge")
+    return np.convolve(padded, np.ones(k) / k, mode="valid")
+
+
+def inflection_height(heights_d, concentration, floor=1e-4, above=1.0, hold=2.0):
+    """The lowest height (D) above ``above`` D where the curvature of ln c (smoothed over
+    1 D) changes sign and keeps the new sign for ``hold`` D, within the heights where
+    c > ``floor``; NaN if there is none. The first and last 2 D of that range, where the
+    smoothing runs off its ends, are not searched."""
+    y = np.asarray(heights_d, dtype=float)
+    c = np.asarray(concentration, dtype=float)
+    sel = (y > above) & (c > floor)
+    if sel.sum() < 8:
+        return math.nan
+    y, lc = y[sel], np.log(c[sel])
+    dy = float(np.median(np.diff(y)))
+    curv = _smooth(np.gradient(np.gradient(_smooth(lc, round(1.0 / dy)), dy), dy),
+                   round(1.0 / dy))
+    sign = np.sign(curv)
+    need = max(int(round(hold / dy)), 1)
+    edge = 2 * max(int(round(1.0 / dy)), 1)  # the smoothing's ends (edge-padded) say nothing
+    for k in range(edge + 1, sign.size - max(need, edge) + 1):
+        if sign[k] != 0 and sign[k] != sign[k - 1] and np.all(sign[k:k + need] == sign[k]) \
+                and np.all(sign[max(k - need, 0):k] == sign[k - 1]):
+            return float(y[k])
+    return math.nan
+
+
+def transfer_peak(heights_d, f, above=1.0):
+    """The height (D) of the momentum transfer's maximum above ``above`` D (NaN if f has
+    no interior maximum there: it falls all the way)."""
+    y, f = np.asarray(heights_d, dtype=float), np.asarray(f, dtype=float)
+    sel = y > above
+    if sel.sum() < 3:
+        return math.nan
+    k = int(np.argmax(f[sel]))
+    return float(y[sel][k]) if 0 < k < sel.sum() - 1 else math.nan
+
+
+def profile_bands(records, key, heights_key, grid):
+    """Per theta: the seed mean and standard deviation of one profile on ``grid`` (D)."""
+    groups = defaultdict(list)
+    for r in records:
+        prof = r.get("profiles") or {}
+        if prof.get(key):
+            groups[float(r["theta"])].append(np.interp(grid, prof[heights_key], prof[key],
+                                                       left=np.nan, right=np.nan))
+    return {th: (np.nanmean(v, axis=0), np.nanstd(v, axis=0, ddof=1) if len(v) > 1
+                 else np.zeros(len(grid)), len(v)) for th, v in sorted(groups.items())}
+
+
+def focus(records, theta_min: float, diameter: float, u_star_of, n_boot: int = 500,
+          seed: int = 0, from_d: float = 1.0) -> dict:
+    """The Bagnold focus (mm above the bed): the pairwise crossings of the seed-mean wind
+    profiles u(y) (m/s) for theta > theta_min, above ``from_d`` D; its 95 % interval from
+    the seeds resampled at each theta."""
+    grid = np.linspace(0.0, 40.0, 801)
+    by_theta = defaultdict(list)
+    for r in records:
+        if r["theta"] > theta_min and r["outcome"] == "alive" and r.get("profiles"):
+            p = r["profiles"]
+            by_theta[float(r["theta"])].append(
+                np.interp(grid, p["wind_heights_D"], p["u_over_u_star"]) * u_star_of(r))
+    if len(by_theta) < 2:
+        return {"height_mm": math.nan, "low_mm": math.nan, "high_mm": math.nan,
+                "n_pairs": 0, "thetas": sorted(by_theta)}
+
+    def height(groups):
+        c = crossings(grid, [np.mean(v, axis=0) for v in groups], from_d)
+        return float(np.mean(c)) if c else math.nan, c
+
+    groups = [by_theta[t] for t in sorted(by_theta)]
+    h, c = height(groups)
+    rng = np.random.default_rng(seed)
+    boots = [height([[g[i] for i in rng.integers(0, len(g), len(g))] for g in groups])[0]
+             for _ in range(n_boot)]
+    boots = np.array([b for b in boots if math.isfinite(b)])
+    mm = diameter * 1e3
+    lo, hi = (np.percentile(boots, [2.5, 97.5]) if boots.size else (math.nan, math.nan))
+    return {"height_mm": h * mm, "low_mm": float(lo) * mm, "high_mm": float(hi) * mm,
+            "n_pairs": len(c), "crossings_mm": [x * mm for x in c], "thetas": sorted(by_theta)}
+
+
+def profile_numbers(records: list[dict]) -> list[dict]:
+    """Per theta: seeds with profiles, the median (and range) over seeds of f's peak
+    height above 1 D and of the inflection height of ln c, and how many seeds show each."""
+    groups = defaultdict(list)
+    for r in records:
+        if r["outcome"] == "alive" and r.get("profiles"):
+            groups[float(r["theta"])].append(r["profiles"])
+    out = []
+    for theta, profs in sorted(groups.items()):
+        peaks = [transfer_peak(p["f_heights_D"], p["f_D_over_stress"]) for p in profs]
+        infl = [inflection_height(p["grain_heights_D"], p["concentration"]) for p in profs
+                if p["concentration"]]
+        row = {"theta": theta, "seeds": len(profs)}
+        for name, xs in (("peak", peaks), ("inflection", infl)):
+            xs = [x for x in xs if math.isfinite(x)]
+            row[f"{name}_seeds"] = len(xs)
+            row[f"{name}_D"] = float(np.median(xs)) if xs else math.nan
+            row[f"{name}_range_D"] = (min(xs), max(xs)) if xs else (math.nan, math.nan)
+        row["concentration_seeds"] = len(infl)
+        out.append(row)
+    return out
+
+
+# --- the field site -----------------------------------------------------------------------
+
+def field_points(records: list[dict]) -> list[dict]:
+    """Per theta of the field-site study: tau = rho_a u*^2 (Pa) and the mean flux of the
+    live seeds in g/(m s) (q~ times the flux scale rho_s sqrt((s-1) g d^3)) with its error."""
+    from saltation import parameters, physics
+
+    out = []
+    for p in per_theta(records):
+        r = next(r for r in records if r["theta"] == p["theta"])
+        par = parameters.resolve({k: v for k, v in r["parameters"].items()
+                                  if k in parameters.defaults()})
+        u = physics.u_star_from_theta(p["theta"], par)
+        scale = physics.flux_scale(par) * 1e3  # g/(m s) per unit q~
+        out.append(p | {"tau_Pa": par["air_density"] * u * u, "u_star": u,
+                        "Q_g_m_s": p["q"] * scale if p["alive"] else 0.0,
+                        "Q_err_g_m_s": p["q_err"] * scale if p["alive"] else math.nan})
+    return out
+
+
+# --- the report ---------------------------------------------------------------------------
+
+RANGES = ((0.0, 1.0), (0.0, 0.1), (0.05, 1.0))  # theta: all, the letter's range, strong wind
+DEPLETION_THETAS = (0.1, 0.3, 0.45)
+CSV_COLUMNS = ("study", "theta", "runs", "alive", "q", "q_err", "tau_Pa", "Q_g_m_s",
+               "Q_err_g_m_s", "cpu_h")
+
+
+def _fmt(x, digits=4):
+    return "-" if x is None or (isinstance(x, float) and not math.isfinite(x)) \
+        else f"{x:.{digits}g}"
+
+
+def collect(saturated=SATURATED, depletion=None, field=FIELD,
+            field_saltating=FIELD_SALTATING) -> dict:
+    """Everything the report says, from the records present (empty parts where a study has
+    no records yet)."""
+    depletion = DEPLETION if depletion is None else depletion
+    sat = read_flux_records(saturated)
+    points = [p for p in per_theta(sat) if p["alive"] > 0]
+    out = {"records": len(sat), "points": per_theta(sat), "cpu_h": {}}
+    out["cpu_h"]["saturated"] = sum(p["cpu_h"] for p in out["points"])
+    usable = [p for p in points if p["alive"] > 1 or math.isfinite(p["q_err"])]
+    out["comparison"] = compare_laws(usable, RANGES) if len(usable) >= 4 else []
+    out["bootstrap"] = ({name: bootstrap_fits(usable, name) for name in LAWS}
+                        if len(usable) >= 4 else {})
+    deep = {n: read_flux_records(f) for n, f in depletion.items()}
+    for n, rs in deep.items():
+        out["cpu_h"][f"depletion_N{n}"] = sum(r["wall_time"] for r in rs) / 3600
+    out["depletion"] = depletion_table(sat, deep, DEPLETION_THETAS)
+    out["depletion_records"] = {DEFAULT_GRAINS: [r for r in sat if r["theta"] in
+                                                 DEPLETION_THETAS], **deep}
+    out["profiles"] = profile_numbers(sat)
+    onset = min((p["theta"] for p in points), default=math.nan)
+    out["focus"] = (focus(sat, onset, sat[0]["parameters"]["diameter"], _u_star_of)
+                    if sat else {"height_mm": math.nan, "n_pairs": 0})
+    out["saturated_records"] = sat
+    fr = read_flux_records(field)
+    out["field"] = field_points(fr) if fr else []
+    out["cpu_h"]["field_site"] = sum(r["wall_time"] for r in fr) / 3600
+    out["field_threshold"] = _field_threshold(field_saltating)
+    return out
+
+
+def _u_star_of(record) -> float:
+    from saltation import parameters, physics
+
+    par = parameters.resolve({k: v for k, v in record["parameters"].items()
+                              if k in parameters.defaults()})
+    return physics.u_star_from_theta(record["theta"], par)
+
+
+def _field_threshold(folder) -> dict:
+    """The saltating state's theta_50 at the field site's grain size and its tau (Pa)."""
+    folder = Path(folder)
+    rows = survival.read_records([folder]) if folder.exists() else []
+    _, fit = survival.edge_of_records(rows, "saltating")
+    out = dict(fit) | {"runs": len(rows)}
+    if rows and math.isfinite(fit["theta_50"]):
+        record = json.loads(next(folder.rglob("*.json")).read_text())
+        from saltation import parameters
+
+        par = parameters.resolve({k: v for k, v in record["parameters"].items()
+                                  if k in parameters.defaults()})
+        to_tau = (par["grain_density"] - par["air_density"]) * par["gravity"] * par["diameter"]
+        out |= {"tau_Pa": fit["theta_50"] * to_tau, "tau_low_Pa": fit["low"] * to_tau,
+                "tau_high_Pa": fit["high"] * to_tau}
+    return out
+
+
+def markdown(r: dict) -> str:
+    from saltation.analysis import field as field_data
+
+    lines = ["# The flux law with statistics (claims 4-7)", "",
+             "Generated by `make flux-law-report` (analysis/flux_law.py) from the flux "
+             "records of `make flux-law` (config/flux_law/) and `make field-site` "
+             "(config/field_site/): every run from rest until its saturated flux is known to "
+             "3 % (the precision stop) or the cap. q~ is the mean over the seeds alive at "
+             "their end, its error the standard error over them.", ""]
+    lines += ["## The saturated flux", "",
+              "| theta | runs | alive | q~ | error | CPU h |", "|---|---|---|---|---|---|"]
+    lines += [f"| {p['theta']:g} | {p['runs']} | {p['alive']} | {_fmt(p['q'])} | "
+              f"{_fmt(p['q_err'], 2)} | {p['cpu_h']:.2f} |" for p in r["points"]]
+    lines += ["", "## Three laws", "",
+              "Weighted least squares on the means above; parameters with 95 % bootstrap "
+              "intervals (seeds resampled at each theta, 1000 resamples); AIC = chi^2 + 2 k; "
+              "delta AIC against the best law of the same range (below 2: as good; above "
+              "10: no support).", ""]
+    if r["comparison"]:
+        lines += ["| theta range | law | points | parameters (95 % bootstrap interval over the "
+                  "whole range) | chi^2 / dof | delta AIC | residuals (%) |",
+                  "|---|---|---|---|---|---|---|"]
+        for f in r["comparison"]:
+            boot = r["bootstrap"].get(f["law"], {}) if f["range"] == RANGES[0] else {}
+            params = ", ".join(
+                f"{k} = {_fmt(v)}" + (f" ({_fmt(boot[k][0])} - {_fmt(boot[k][1])})"
+                                      if k in boot else "") for k, v in f["params"].items())
+            res = ", ".join(f"{100 * x:+.1f}" for x in f["residuals"])
+            lines.append(f"| {f['range'][0]:g} - {min(f['range'][1], max(f['theta'])):g} | "
+                         f"{FORMULAS[f['law']]} | {f['n_points']} | {params} | "
+                         f"{f['chi2']:.1f} / {f['dof']} | {f['delta_aic']:.1f} | {res} |")
+    else:
+        lines.append("Not yet: fewer than four theta with live runs.")
+    lines += ["", "## Bed depletion", "",
+              "| theta | grains | runs | alive | q~ | ratio to 500 grains | grain surface at the "
+              "start (D) | its lowest seed mean (D) |", "|---|---|---|---|---|---|---|---|"]
+    lines += [f"| {d['theta']:g} | {d['n_grains']} | {d['runs']} | {d['alive']} | "
+              f"{_fmt(d['q'])} +- {_fmt(d['q_err'], 2)} | {_fmt(d['ratio'], 3)} +- "
+              f"{_fmt(d['ratio_err'], 2)} | {_fmt(d['surface_start_D'], 3)} | "
+              f"{_fmt(d['surface_lowest_D'], 3)} |" for d in r["depletion"]]
+    lines += ["", "## Momentum transfer, concentration and the Bagnold focus (claims 5 and 6)",
+              "", "| theta | seeds | f's maximum above 1 D: seeds, median height (D) and range "
+              "| inflection of ln c: seeds, median height (D) and range |", "|---|---|---|---|"]
+    for p in r["profiles"]:
+        lo, hi = p["peak_range_D"]
+        a, b = p["inflection_range_D"]
+        lines.append(f"| {p['theta']:g} | {p['seeds']} | {p['peak_seeds']}: {_fmt(p['peak_D'], 3)}"
+                     f" ({_fmt(lo, 3)} - {_fmt(hi, 3)}) | {p['inflection_seeds']} of "
+                     f"{p['concentration_seeds']}: {_fmt(p['inflection_D'], 3)} "
+                     f"({_fmt(a, 3)} - {_fmt(b, 3)}) |")
+    fo = r["focus"]
+    lines += ["", f"Bagnold focus: {_fmt(fo['height_mm'], 3)} mm above the bed (95 % interval "
+              f"{_fmt(fo.get('low_mm'), 3)} - {_fmt(fo.get('high_mm'), 3)} mm, seeds "
+              f"resampled), the mean of {fo['n_pairs']} pairwise crossings of the seed-mean "
+              "wind profiles for theta above the lowest theta with live runs, above 1 D; the "
+              "letter: about 5 mm."]
+    lines += ["", f"## The field site ({FIELD_SITE}, d50 = 0.40 mm)", ""]
+    if r["field"]:
+        lines += ["| theta | u* (m/s) | tau (Pa) | runs | alive | Q (g/(m s)) |",
+                  "|---|---|---|---|---|---|"]
+        lines += [f"| {p['theta']:g} | {p['u_star']:.3f} | {p['tau_Pa']:.4f} | {p['runs']} | "
+                  f"{p['alive']} | {_fmt(p['Q_g_m_s'], 3)} +- {_fmt(p['Q_err_g_m_s'], 2)} |"
+                  for p in r["field"]]
+    else:
+        lines.append("Not yet: no records of `make field-site`.")
+    ft = r["field_threshold"]
+    site = field_data.flux_fits()[FIELD_SITE]
+    measured = next(t for t in field_data.field_thresholds() if t["site"] == FIELD_SITE)
+    lines += ["", f"Simulated impact threshold (the saltating state's theta_50 at the cap, "
+              f"{ft['runs']} runs): theta_50 = {_fmt(ft['theta_50'], 3)} "
+              f"({_fmt(ft['low'], 3)} - {_fmt(ft['high'], 3)})"
+              + (f", tau = {ft['tau_Pa']:.3f} Pa ({ft['tau_low_Pa']:.3f} - "
+                 f"{ft['tau_high_Pa']:.3f})" if "tau_Pa" in ft else "")
+              + f"; the site's linear-law intercept tau_it = {site['tau_it_lin_Pa']:.3f} +- "
+              f"{site['tau_it_lin_err_Pa']:.3f} Pa and impact threshold theta_it = "
+              f"{measured['theta_it']:.4f} +- {measured['theta_it_err']:.4f} "
+              "(data/field_flux_fits.csv, data/field_thresholds.csv)."]
+    lines += ["", "CPU time of the records: " + ", ".join(
+        f"{k} {v:.2f} core-h" for k, v in r["cpu_h"].items()) + ".", ""]
+    return "\n".join(lines)
+
+
+def csv_text(r: dict) -> str:
+    rows = [{"study": "saturated", **p} for p in r["points"]] + \
+        [{"study": "field_site", **p} for p in r["field"]]
+    out = [",".join(CSV_COLUMNS)]
+    for p in rows:
+        out.append(",".join("" if p.get(c) is None or (isinstance(p.get(c), float)
+                                                      and not math.isfinite(p[c]))
+                            else (f"{p[c]:.6g}" if isinstance(p[c], float) else str(p[c]))
+                            for c in CSV_COLUMNS))
+    return "\n".join(out) + "\n"
+
+
+def figures(r: dict, folder: Path) -> list[Path]:
+    """flux_law.png (the laws and residuals), flux_law_depletion.png, flux_law_profiles.png
+    (claims 5 and 6 with bands) and flux_law_field.png (the site's Q against tau)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from saltation.analysis import field as field_data
+
+    folder.mkdir(parents=True, exist_ok=True)
+    made = []
+    pts = [p for p in r["points"] if p["alive"] > 0]
+    fig, (ax, axr) = plt.subplots(2, 1, figsize=(6, 6.5), sharex=True,
+                                  gridspec_kw={"height_ratios": [3, 1.3]})
+    if pts:
+        th = np.array([p["theta"] for p in pts])
+        ax.errorbar(th, [p["q"] for p in pts], yerr=[p["q_err"] for p in pts], fmt="o",
+                    color="k", label="seed means (live runs)")
+        grid = np.linspace(th.min(), th.max(), 200)
+        whole = [f for f in r["comparison"] if f["range"] == RANGES[0]]
+        for f, colour in zip(whole, ("C0", "C1", "C2")):
+            fun = LAWS[f["law"]][0]
+            ax.plot(grid, fun(grid, *f["params"].values()), color=colour,
+                    label=f"{FORMULAS[f['law']]} (delta AIC {f['delta_aic']:.1f})")
+            axr.plot(f["theta"], 100 * np.array(f["residuals"]), "o-", color=colour, ms=3)
+    ax.set_ylabel("saturated flux q~")
+    ax.legend(fontsize=7)
+    ax.set_title("Saturated flux with seeds: three laws")
+    axr.axhline(0, color="grey", lw=0.5)
+    axr.set_xlabel("theta")
+    axr.set_ylabel("residual (%)")
+    made.append(_save(fig, folder / "flux_law.png"))
+
+    fig, axes = plt.subplots(1, len(DEPLETION_THETAS), figsize=(10, 3.2), sharey=True)
+    for ax, theta in zip(axes, DEPLETION_THETAS):
+        for n, records in sorted(r["depletion_records"].items()):
+            for k, rec in enumerate([x for x in records if math.isclose(x["theta"], theta)
+                                     and x.get("bed")]):
+                ax.plot(rec["bed"]["time_s"], rec["bed"]["h_grain_D"],
+                        color={500: "C0", 1000: "C1", 2000: "C2"}.get(n, "k"), lw=0.8,
+                        label=f"{n} grains" if k == 0 else None)
+        ax.set_title(f"theta = {theta:g}")
+        ax.set_xlabel("time (s)")
+        ax.legend(fontsize=7)
+    axes[0].set_ylabel("grain surface h_g (D)")
+    made.append(_save(fig, folder / "flux_law_depletion.png"))
+
+    fig, (axf, axc) = plt.subplots(1, 2, figsize=(10, 4))
+    sat = r["saturated_records"]
+    grid = np.linspace(0.0, 30.0, 301)
+    for (th, (m, s, n)), colour in zip(profile_bands(sat, "f_D_over_stress", "f_heights_D",
+                                                     grid).items(), plt.cm.viridis(
+                                                         np.linspace(0, 1, len(r["points"])))):
+        axf.plot(m, grid, color=colour, label=f"theta {th:g} ({n} seeds)")
+        axf.fill_betweenx(grid, m - s, m + s, color=colour, alpha=0.2)
+    for (th, (m, s, n)), colour in zip(profile_bands(sat, "concentration", "grain_heights_D",
+                                                     grid).items(), plt.cm.viridis(
+                                                         np.linspace(0, 1, len(r["points"])))):
+        axc.plot(m, grid, color=colour, label=f"theta {th:g} ({n} seeds)")
+        axc.fill_betweenx(grid, np.maximum(m - s, 1e-7), m + s, color=colour, alpha=0.2)
+    axf.set_xlabel("momentum transfer f D / (rho_a u*^2)")
+    axf.set_ylabel("height above the bed (D)")
+    axf.legend(fontsize=6)
+    axc.set_xscale("log")
+    axc.set_xlabel("solid fraction c")
+    axc.set_xlim(1e-5, 1)
+    fig.suptitle("Claims 5 and 6: seed means, bands one standard deviation")
+    made.append(_save(fig, folder / "flux_law_profiles.png"))
+
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    bins = field_data.flux_bins()[FIELD_SITE]
+    ax.errorbar(bins["tau_Pa"], bins["Q_g_m_s"], xerr=bins["tau_err_Pa"],
+                yerr=bins["Q_err_g_m_s"], fmt="s", ms=3, color="grey",
+                label=f"{FIELD_SITE}: measured (Martin & Kok, 30-min bins)")
+    fits = field_data.flux_fits()[FIELD_SITE]
+    ax.axvline(fits["tau_it_lin_Pa"], color="grey", ls=":", label="site's tau_it (linear law)")
+    if r["field"]:
+        ax.errorbar([p["tau_Pa"] for p in r["field"]], [p["Q_g_m_s"] for p in r["field"]],
+                    yerr=[0 if not math.isfinite(p["Q_err_g_m_s"]) else p["Q_err_g_m_s"]
+                          for p in r["field"]], fmt="o", color="C3",
+                    label="model at d = 0.40 mm (seed means)")
+    if "tau_Pa" in r["field_threshold"]:
+        ft = r["field_threshold"]
+        ax.axvspan(ft["tau_low_Pa"], ft["tau_high_Pa"], color="C3", alpha=0.15,
+                   label="model: saltating state's theta_50")
+    ax.set_xlabel("shear stress tau (Pa)")
+    ax.set_ylabel("saltation flux Q (g/(m s))")
+    ax.legend(fontsize=7)
+    ax.set_title(f"{FIELD_SITE}: measured and simulated flux")
+    made.append(_save(fig, folder / "flux_law_field.png"))
+    return made
+
+
+def _save(fig, out: Path) -> Path:
+    from saltation.atomic import atomic_path
+
+    fig.tight_layout()
+    with atomic_path(out) as tmp:
+        fig.savefig(tmp, dpi=130, format="png")
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)
+    return out
+
+
+@exits_on_bad_input
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--docs", default="docs")
+    a = ap.parse_args(argv)
+    docs = Path(a.docs)
+    outs = (docs / "flux_law.md", docs / "flux_law.csv")
+    for path in outs:
+        check_writable(path, "flux-law report's file")
+    r = collect()
+    write_text(outs[0], markdown(r))
+    write_text(outs[1], csv_text(r))
+    figures(r, docs / "figures")
+    print(outs[0].read_text())
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,145 @@
+"""The flux-law analysis (analysis/flux_law.py, issue 26) on synthetic records whose answer
+is known: the laws' fits, the bootstrap, the comparison, bed depletion, the profile
+measures of claims 5 and 6, the focus and the field-site units."""
+import math
+
+import numpy as np
+import pytest
+
+from saltation import parameters, physics
+from saltation.analysis import flux_law as fl
+
+THETAS = [0.015, 0.02, 0.03, 0.05, 0.07, 0.1, 0.15, 0.2, 0.3, 0.45]
+
+
+def _record(theta, seed, q, alive=True, profiles=None, bed=None, **par):
+    p = parameters.defaults() | par
+    return {"law": "normal", "start": "flux", "scene": "plain", "theta": theta, "seed": seed,
+            "outcome": "alive" if alive else "died", "q_sat": q if alive else 0.0,
+            "q_sat_err": 0.01 * q, "wall_time": 3600.0, "parameters": p,
+            "profiles": profiles, "bed": bed}
+
+
+@pytest.mark.parametrize("name, truth", [("letter", (0.002, 1.5, 0.012)),
+                                         ("linear", (0.25, 0.011)),
+                                         ("three_halves", (1.6, 0.013))])
+def test_each_law_is_recovered_from_exact_data(name, truth):
+    # exact data, 1 % errors: the fit returns the parameters to 1e-6 (the optimiser's
+    # tolerance, far below any error that matters) with chi^2 ~ 0 and residuals ~ 0
+    th = np.array(THETAS)
+    q = fl.LAWS[name][0](th, *truth)
+    fit = fl.fit_law(name, th, q, 0.01 * q)
+    assert list(fit["params"].values()) == pytest.approx(truth, rel=1e-6)
+    assert fit["chi2"] < 1e-8 and max(map(abs, fit["residuals"])) < 1e-8
+    assert fit["aic"] == pytest.approx(2 * len(truth), abs=1e-6)
+
+
+def test_the_comparison_prefers_the_law_that_made_the_data():
+    # data of the linear law with 2 % Gaussian errors, 10 points: the three-halves law (the
+    # curvature differs by a factor 5 over the range) is rejected by a delta AIC far above
+    # 10; the letter's law, with a third parameter, can bend towards a line over the
+    # range but must not beat the truth by more than the noise allows (2 units)
+    rng = np.random.default_rng(3)
+    th = np.array(THETAS)
+    q = fl._linear(th, 0.25, 0.011)
+    pts = [{"theta": t, "q": float(x * (1 + 0.02 * rng.standard_normal())), "q_err": 0.02 * x}
+           for t, x in zip(th, q)]
+    (rows,) = [fl.compare_laws(pts, [(0.0, 1.0)])]
+    by = {r["law"]: r for r in rows}
+    assert by["three_halves"]["delta_aic"] > 10
+    assert by["linear"]["delta_aic"] <= 2.0 and by["letter"]["aic"] > by["linear"]["aic"] - 2
+
+
+def test_the_bootstrap_interval_covers_the_truth():
+    # 8 seeds per theta with 5 % scatter around the three-halves law: the 95 % intervals of
+    # C and theta_t contain the truth and are narrower than 20 % of it (the scatter of a
+    # mean of 8 at 5 % is 1.8 %: an interval of a few per cent)
+    rng = np.random.default_rng(11)
+    records = [_record(t, s, float(fl._three_halves(t, 1.6, 0.013) * (1 + 0.05 *
+                                                                      rng.standard_normal())))
+               for t in THETAS for s in range(1, 9)]
+    pts = fl.per_theta(records)
+    boot = fl.bootstrap_fits(pts, "three_halves", n=300)
+    (lo, hi), (tlo, thi) = boot["C"], boot["theta_t"]
+    assert lo < 1.6 < hi and hi - lo < 0.2 * 1.6
+    assert tlo < 0.013 < thi
+
+
+def test_per_theta_averages_the_live_seeds_and_counts_the_dead():
+    rs = [_record(0.015, 1, 0.002), _record(0.015, 2, 0.004), _record(0.015, 3, 0, alive=False),
+          _record(0.02, 1, 0.005)]
+    a, b = fl.per_theta(rs)
+    assert (a["runs"], a["alive"], a["q"]) == (3, 2, pytest.approx(0.003))
+    assert a["q_err"] == pytest.approx(np.std([0.002, 0.004], ddof=1) / math.sqrt(2))
+    # one live seed: its own block error
+    assert (b["alive"], b["q_err"]) == (1, pytest.approx(0.01 * 0.005))
+    assert a["cpu_h"] == pytest.approx(3.0)
+
+
+def test_depletion_ratio_and_surface():
+    bed = {"time_s": [0, 0.1, 0.2], "h_grain_D": [3.0, 2.5, 2.2], "h0_D": [3, 2.5, 2.2]}
+    deep_bed = {"time_s": [0, 0.1, 0.2], "h_grain_D": [6.0, 5.9, 5.9], "h0_D": [6, 6, 6]}
+    ref = [_record(0.3, s, q, bed=bed) for s, q in ((1, 0.30), (2, 0.34))]
+    deep = {1000: [_record(0.3, s, q, bed=deep_bed) for s, q in ((1, 0.36), (2, 0.40))]}
+    t500, t1000 = fl.depletion_table(ref, deep, [0.3])
+    assert (t500["n_grains"], t500["ratio"]) == (500, pytest.approx(1.0))
+    assert t1000["ratio"] == pytest.approx(0.38 / 0.32)
+    e = math.hypot(0.02 / 0.38, 0.02 / 0.32) * 0.38 / 0.32  # SEMs of two seeds 0.04 apart
+    assert t1000["ratio_err"] == pytest.approx(e)
+    assert (t500["surface_start_D"], t500["surface_lowest_D"]) == (3.0, 2.2)
+    assert t1000["surface_lowest_D"] == 5.9
+
+
+def test_the_inflection_of_ln_c_is_found_where_its_curvature_turns():
+    # ln c = -0.5 y + 2 tanh((y - 8)/2) on slabs of D/2: the curvature changes sign at
+    # y = 8 D; found within half a slab plus the 1 D smoothing's shift (0.5 D). A pure
+    # exponential (ln c linear) has none, nor has noise below the floor
+    y = np.arange(0.25, 30, 0.5)
+    c = np.exp(-0.5 * y + 2 * np.tanh((y - 8) / 2)) * 0.5
+    assert fl.inflection_height(y, c) == pytest.approx(8.0, abs=0.5)
+    assert math.isnan(fl.inflection_height(y, 0.5 * np.exp(-0.4 * y)))
+
+
+def test_the_transfer_peak_is_an_interior_maximum_above_one_diameter():
+    y = np.arange(0.25, 20, 0.5)
+    # a maximum at 3 D on slab centres D/2 apart: found within half a slab
+    assert fl.transfer_peak(y, np.exp(-((y - 3.0) / 1.5) ** 2) + 0.5 * np.exp(-y)) == \
+        pytest.approx(3.0, abs=0.26)
+    assert math.isnan(fl.transfer_peak(y, np.exp(-y)))  # falls all the way: no peak
+
+
+def test_the_focus_is_where_the_wind_profiles_cross():
+    # profiles u = U_f + a ln(y / y_f) with a growing with theta all pass through (y_f, U_f):
+    # y_f = 10 D = 2 mm for the default grains; seeds add a small scatter to a
+    D = parameters.defaults()["diameter"]
+    rng = np.random.default_rng(5)
+    y = np.arange(0.25, 40, 0.5)
+    records = []
+    for t in (0.03, 0.05, 0.1):
+        u_star = physics.u_star_from_theta(t, parameters.defaults())
+        for s in range(1, 5):
+            a = 0.5 * t / 0.03 * (1 + 0.02 * rng.standard_normal())
+            u = 3.0 + a * np.log(y / 10.0)
+            records.append(_record(t, s, 0.01, profiles={"wind_heights_D": y.tolist(),
+                                                         "u_over_u_star": (u / u_star).tolist()}))
+    f = fl.focus(records, 0.02, D, fl._u_star_of, n_boot=100)
+    assert f["n_pairs"] == 3
+    assert f["height_mm"] == pytest.approx(10 * D * 1e3, rel=0.02)
+    assert f["low_mm"] <= f["height_mm"] <= f["high_mm"]
+
+
+def test_field_points_are_in_grams_per_metre_second_and_pascal():
+    par = {"diameter": 4e-4, "air_density": 1.22}
+    rs = [_record(0.02, 1, 0.01, **par), _record(0.02, 2, 0.03, **par)]
+    (p,) = fl.field_points(rs)
+    full = parameters.resolve(par)
+    u = physics.u_star_from_theta(0.02, full)
+    assert p["tau_Pa"] == pytest.approx(1.22 * u * u, rel=1e-12)
+    assert p["Q_g_m_s"] == pytest.approx(0.02 * physics.flux_scale(full) * 1e3, rel=1e-12)
+
+
+def test_the_report_says_what_is_missing_without_records(tmp_path):
+    r = fl.collect(tmp_path / "none", {1000: tmp_path / "no"}, tmp_path / "f", tmp_path / "s")
+    text = fl.markdown(r)
+    assert "Not yet: fewer than four theta" in text and "Not yet: no records" in text
+    assert fl.csv_text(r).splitlines() == [",".join(fl.CSV_COLUMNS)]
