@@ -392,15 +392,31 @@ def _values(num):
     return np.array(values), pairs
 
 
-def quoted_but_missing(md: str, num: dict) -> list[str]:
+# a sentence that names a generated benchmark table may quote that table's numbers
+CITED = re.compile(r"docs/benchmarks/\w+\.md")
+
+
+def _cited_numbers(sentence: str, root: Path) -> np.ndarray:
+    """The numbers of the benchmark files (docs/benchmarks/NAME.md) a sentence names."""
+    found = []
+    for name in CITED.findall(sentence):
+        text = (root / name).read_text()
+        found += [abs(float(x)) for x in re.findall(r"(?<![\w.])\d+(?:\.\d+)?", text)]
+    return np.array(found)
+
+
+def quoted_but_missing(md: str, num: dict, root: Path = ROOT) -> list[str]:
     """The numbers the checked sentences of ``md`` quote that ``num`` does not hold: a
     decimal must be some value of num (or its magnitude, or 100 times it for a
     percentage) rounded to the decimals quoted; "k/n" a (count, total) pair of one of its
-    tables; "N %" 100 times some value, rounded."""
+    tables; "N %" 100 times some value, rounded. A sentence that names a generated
+    benchmark table (docs/benchmarks/NAME.md, under ``root``) may also quote the numbers
+    printed there, as printed."""
     values, pairs = _values(num)
-    mags = np.abs(values)
     missing = []
     for sentence in _checked_text(md):
+        cited = _cited_numbers(sentence, root)
+        mags = np.r_[np.abs(values), cited]
         for k, n in re.findall(r"(?<![\w.])(?<!\^\()(\d+)/(\d+)(?![\w.])", sentence):
             if (int(k), int(n)) not in pairs:
                 missing.append(f"{k}/{n} in: {sentence[:80]}")
@@ -414,10 +430,21 @@ def quoted_but_missing(md: str, num: dict) -> list[str]:
             q = abs(float(text))
             tol = 0.5 * 10.0 ** -(len(text.split(".")[1]) if "." in text else 0) * (1 + 1e-9)
             found = np.any(np.abs(mags - q) <= tol) or (
-                percent is not None and np.any(np.abs(100 * mags - q) <= tol))
+                percent is not None and np.any(np.abs(100 * np.abs(values) - q) <= tol))
             if not found:
                 missing.append(f"{m.group(0)} in: {sentence[:80]}")
     return missing
+
+
+def test_a_sentence_citing_a_benchmark_table_may_quote_its_numbers(tmp_path):
+    # the cited file's 0.37 and 4.5 are allowed in that sentence only; 0.38 is in neither
+    (tmp_path / "docs/benchmarks").mkdir(parents=True)
+    (tmp_path / "docs/benchmarks/b.md").write_text("| x | 0.37 | 4.5 |\n")
+    md = ("## The onset as statistics\n\nClipped 0.37 and 4.5 (docs/benchmarks/b.md). "
+          "Also 0.37 here. And 0.38 (docs/benchmarks/b.md).\n\n## The claims, one by one\n\n"
+          "1. **A.**\n4. **B.**\n")
+    got = [m.split(" in:")[0] for m in quoted_but_missing(md, {"a": 1.0}, tmp_path)]
+    assert got == ["0.37", "0.38"]
 
 
 def test_quoted_but_missing_finds_a_number_that_is_not_in_the_tables():
