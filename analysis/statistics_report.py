@@ -36,6 +36,9 @@ DECAY_SIMS = 100
 # (cap in s, runs per theta) at the thetas run
 POWER_DESIGNS = ((30.0, 20), (100.0, 20), (100.0, 40))
 STUDY_CONFIGS = Path("config/statistics")  # where the saltating states' making is read
+# the hysteresis control's records: the normal law's saltating states made as the letter
+# law's (config/sensitivity_saltating/defaults.yaml)
+CONTROL = Path("studies/sensitivity_saltating/defaults/records")
 ONSET_SUMMARY = Path("docs/onset_summary.csv")  # the one-seed study's runs (claim 4)
 POWER_CACHE = "power_cache.json"  # beside numbers.json: the power simulations made
 POWER_CACHE_VERSION = 1  # raise it when survival_models.divergence_power changes
@@ -179,6 +182,33 @@ def cap_dependence(rows) -> dict:
         for name, g in groups.items():
             theta, life, _, caps = _arrays(g)
             out[f"{law}/{name}"] = models.theta50_vs_cap(theta, life, caps)
+    return out
+
+
+def control_result(rows, control_rows, made) -> dict:
+    """The hysteresis control's outcome (``control_rows``: the records of the normal law's
+    saltating states made as the letter law's, ``made`` = {from_theta, duration}): its
+    theta_50 at the cap; the start-term test against the normal law's own saltating state
+    (delta: what making the state at the higher theta moves) and against its starts from
+    rest (the normal law's hysteresis with its states made as the letter law's, to set
+    beside the letter law's)."""
+    ctrl = [r for r in control_rows if r["start"] == "saltating" and r["scene"] == "plain"]
+    if not ctrl:
+        return {}
+    theta = [r["theta"] for r in ctrl]
+    alive = [r["outcome"] == "alive" for r in ctrl]
+    out = {"made": made, "runs": len(ctrl), "thetas": len(set(theta)),
+           "profile": survival.profile_interval(theta, alive),
+           "cpu_hours": sum(r["wall_time"] for r in ctrl
+                            if math.isfinite(r["wall_time"])) / 3600}
+    for name, start in (("vs_own_state", "saltating"), ("vs_rest", "rest")):
+        base = _select(rows, "normal", start)
+        if base:
+            out[name] = models.start_term_test(
+                [r["theta"] for r in base] + theta,
+                [r["outcome"] == "alive" for r in base] + alive,
+                [0] * len(base) + [1] * len(ctrl))
+            out[name]["resolved"] = out[name]["p_value"] < models.ALPHA
     return out
 
 
@@ -409,12 +439,14 @@ def field_comparison(field, hysteresis, edges, params=None) -> dict:
     return out
 
 
-def numbers(rows, field_path=FIELD_THRESHOLDS, params=None, design=None, cache=None) -> dict:
+def numbers(rows, field_path=FIELD_THRESHOLDS, params=None, design=None, cache=None,
+            control_rows=None) -> dict:
     """Everything the claims are built from, per (law, start), from the runs of the plain
     scene; the perturb scene's restarts and the lift scene's branch apart. ``params``: the
     runs' parameters per law (for the flux in grains in flight and the shear velocities);
     ``design``: how each law's saltating states were made ({law: {from_theta, duration}},
-    _saltating_design); ``cache``: power simulations already made (divergence_powers)."""
+    _saltating_design); ``cache``: power simulations already made (divergence_powers);
+    ``control_rows``: the records of the hysteresis control (control_result)."""
     kicked, lifted = restarts(rows), lift_branch(rows)
     every, rows = rows, [r for r in rows if r["scene"] == "plain"]
     table = survival.per_theta(rows)
@@ -476,6 +508,10 @@ def numbers(rows, field_path=FIELD_THRESHOLDS, params=None, design=None, cache=N
     out["ignition"] = ignition_and_decay(rows)
     out["cap"] = cap_dependence(rows)
     out["hysteresis_test"] = hysteresis_tests(rows, cpu, design)
+    if control_rows and "control" in out["hysteresis_test"]:
+        c = out["hysteresis_test"]["control"]
+        c["result"] = control_result(rows, control_rows, {"from_theta": c["from_theta"],
+                                                          "duration": c["duration"]})
     out["claim1"] = claim1(table, params)
     out["flux_all"] = mean_flux_all(rows)
     out["perturb_benchmark"] = perturb_benchmark(rows, kicked, params)
@@ -662,8 +698,34 @@ def _tests_page(num) -> list[str]:
                   f"costs about {c['cpu_hours']:.1f} core-hours at the CPU time measured per "
                   "run there; against the normal law's own saltating state it would detect a "
                   f"shift of {abs(c['shift']):.4f} with power {c['expected_power']:.2f} "
-                  f"(expected data; 90 % at {c['runs_for_90']} runs per theta each). Not run.",
-                  ""]
+                  f"(expected data; 90 % at {c['runs_for_90']} runs per theta each).", ""]
+        res = c.get("result")
+        if not res:
+            lines += ["Not run yet (config/sensitivity_saltating/defaults.yaml, `make "
+                      "sensitivity`).", ""]
+        else:
+            pr, own, rest = res["profile"], res.get("vs_own_state"), res.get("vs_rest")
+            lines += [f"**The control, run** ({res['runs']} runs at {res['thetas']} theta, "
+                      f"placed by the adaptive onset search; {res['cpu_hours']:.1f} core-hours): "
+                      f"the normal law's saltating states made as the letter law's live to the "
+                      f"cap at theta_50 = {_ci(pr['theta_50'], pr['low'], pr['high'], '.4f')}."]
+            if own:
+                lines.append(f"Against the normal law's own saltating state (made "
+                             f"{num['design']['saltating_made']['normal']['duration']:g} s at "
+                             f"{num['design']['saltating_made']['normal']['from_theta']:g}): "
+                             f"delta = {_ci(own['delta'], own['low'], own['high'], '+.4f')}, "
+                             f"p = {own['p_value']:.2f} ("
+                             + ("resolved" if own["resolved"] else "unresolved") + ").")
+            if rest:
+                letter = tests.get("letter", {})
+                lines.append(f"Against its starts from rest, the normal law's hysteresis with "
+                             f"the states made as the letter law's: delta = "
+                             f"{_ci(rest['delta'], rest['low'], rest['high'], '+.4f')}, p = "
+                             f"{rest['p_value']:.2f} ("
+                             + ("resolved" if rest["resolved"] else "unresolved")
+                             + (f"; the letter law's: {letter['delta']:+.4f}, p = "
+                                f"{letter['p_value']:.2f}" if letter else "") + ").")
+            lines.append("")
     lines += ["**The divergence of claim 3** (Akaike's delta of the power law over the "
               "exponential growth, against its distribution under the fitted exponential "
               "law; power: the share of samples of the fitted power law beyond that "
@@ -950,9 +1012,10 @@ def _saltating_design(folder=STUDY_CONFIGS) -> dict:
 
 
 def build(records, field_csv, csv_out, readme_out, numbers_out, figures: dict,
-          pool_models: bool = False) -> dict:
+          pool_models: bool = False, control=CONTROL) -> dict:
     """The CSV, the page, numbers.json and the figures from the records (``pool_models``:
-    pool records of different model versions, survival.read_records). The divergence
+    pool records of different model versions, survival.read_records; ``control``: the
+    folder of the hysteresis control's records, control_result). The divergence
     test's power simulations (about a minute) are kept in power_cache.json beside
     numbers.json, keyed by the fitted laws and the design, and made again only when those
     change (the same key gives the same numbers: the seeds are fixed)."""
@@ -970,8 +1033,11 @@ def build(records, field_csv, csv_out, readme_out, numbers_out, figures: dict,
     except (OSError, ValueError):
         cache = {}
     used = {}
+    control = [] if control is None or not Path(control).exists() else \
+        survival.read_records([control], pool_models=pool_models)
     num = numbers(every, field_csv, params=_record_parameters(records),
-                  design=_saltating_design(), cache=_Recorder(cache, used))
+                  design=_saltating_design(), cache=_Recorder(cache, used),
+                  control_rows=control)
     write_text(cache_path, json.dumps(_plain(used), indent=1, sort_keys=True) + "\n")
     write_text(numbers_out, json.dumps(_plain(num), indent=1) + "\n")
     write_text(readme_out, page(rows, num))

@@ -468,3 +468,31 @@ def test_results_md_quotes_only_numbers_the_generated_tables_hold():
     missing = quoted_but_missing(md, num)
     assert not missing, "docs/results.md quotes numbers numbers.json does not hold:\n" + \
         "\n".join(missing)
+
+
+def test_the_hysteresis_control_is_tested_against_the_own_state_and_the_starts_from_rest():
+    # outcomes drawn from logistics of width 0.0007: the normal law's own saltating state
+    # and its starts from rest at theta_50 = 0.0140, the control's states at 0.0160; 40 runs
+    # per theta at 0.012-0.018: the control's delta against both is +0.0020 within 0.0006
+    # (about three standard errors of a theta_50 difference at this design) and resolved
+    from saltation.analysis import statistics_report as report
+
+    rng = np.random.default_rng(4)
+
+    def draw(t50, start, n=40):
+        out = []
+        for theta in (0.012, 0.013, 0.014, 0.015, 0.016, 0.017, 0.018):
+            p = 1 / (1 + math.exp(-(theta - t50) / 0.0007))
+            out += [_row(theta, s, 1.0, alive=bool(rng.random() < p), start=start)
+                    for s in range(n)]
+        return out
+
+    rows = draw(0.0140, "saltating") + draw(0.0140, "rest")
+    control = draw(0.0160, "saltating")
+    res = report.control_result(rows, control, {"from_theta": 0.03, "duration": 2.0})
+    assert res["runs"] == len(control) and res["made"]["from_theta"] == 0.03
+    for name in ("vs_own_state", "vs_rest"):
+        assert res[name]["delta"] == pytest.approx(0.0020, abs=0.0006)
+        assert res[name]["resolved"] and res[name]["low"] > 0
+    assert res["profile"]["theta_50"] == pytest.approx(0.0160, abs=0.0005)
+    assert report.control_result(rows, [], {}) == {}

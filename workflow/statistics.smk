@@ -6,9 +6,11 @@
 # The studies themselves: make statistics (config/statistics/*.yaml).
 from pathlib import Path
 
-from saltation.analysis.statistics_report import FIGURES
+from saltation.analysis.statistics_report import CONTROL as CONTROL_FOLDER, FIGURES
 
 RECORDS = sorted(str(p) for p in Path("studies/statistics").glob("*/records/**/*.json"))
+# the hysteresis control's (statistics_report.CONTROL), read beside them
+CONTROL = sorted(str(p) for p in CONTROL_FOLDER.glob("**/*.json"))
 
 
 rule all:
@@ -19,6 +21,7 @@ rule all:
 rule statistics:
     input:
         records=RECORDS,
+        control=CONTROL,
         field="data/field_thresholds.csv",
     output:
         csv="docs/onset_statistics.csv",
