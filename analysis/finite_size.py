@@ -7,7 +7,7 @@ config/sensitivity_saltating/defaults.yaml).
 Per box width L (in D) and start: theta_50 with its 95 % profile-likelihood interval and
 the logistic width w (survival.profile_interval), the share ignited (starts from rest,
 survival_models.ignited), and at every theta run the decay rate r of transport after its
-delay (survival_models.delay_hazard, ignited starts and saltating states; 1/s, exact 95 %
+delay (survival_models.delay_hazard, ignited starts and saltating states; 1/s, 95 %
 interval). What scaling tells: a sharp transition has a theta_50 that converges and a w
 that shrinks as L grows, and above it a decay rate that falls with L (roughly
 exponentially for a stable saltating phase); below it the rate does not depend on L.
@@ -99,7 +99,7 @@ def markdown(points, rates) -> str:
              "records of `make finite-size` (config/finite_size/) and the 250 D references. "
              "theta_50: half of the starts alive at the 10 s cap, with its 95 % "
              "profile-likelihood interval and the logistic width w; the decay rate r "
-             "(1/s) of transport after its delay, with its exact 95 % interval.", "",
+             "(1/s) of transport after its delay, with its 95 % interval (Poisson, given the delay).", "",
              "| start | L (D) | runs | theta_50 | 95 % interval | w | share ignited | CPU h |",
              "|---|---|---|---|---|---|---|---|"]
     for p in points:

@@ -26,7 +26,6 @@ from saltation.parameters import check_writable, exits_on_bad_input
 FIGURES = ["share_vs_theta", "survival_curves", "lifetimes_vs_theta", "flux_of_survivors",
            "theta50_vs_cap", "decay_rates"]
 FULL_SEEDS = 60  # the letter's runs per point, for the cost of the full version
-DIVERGENCE_SIMS = 50  # null samples of survival.divergence_test (kept for its callers)
 # samples of each power simulation (Monte Carlo errors of the power about 0.03): the
 # divergence test's at each design below (also its p-value at the design run), the
 # hysteresis test's; and of the calibration of the lifetime-model choice
@@ -35,13 +34,16 @@ DECAY_SIMS = 100
 # the designs at which the divergence test's power is simulated besides the one run:
 # (cap in s, runs per theta) at the thetas run
 POWER_DESIGNS = ((30.0, 20), (100.0, 20), (100.0, 40))
+# the hysteresis a design should be able to find, fixed in advance: 0.001 of theta, about
+# one and a half logistic widths of the starts from rest (docs/statistics/README.md)
+DELTA_FIXED = 0.001
 STUDY_CONFIGS = Path("config/statistics")  # where the saltating states' making is read
 # the hysteresis control's records: the normal law's saltating states made as the letter
 # law's (config/sensitivity_saltating/defaults.yaml)
 CONTROL = Path("studies/sensitivity_saltating/defaults/records")
 ONSET_SUMMARY = Path("docs/onset_summary.csv")  # the one-seed study's runs (claim 4)
 POWER_CACHE = "power_cache.json"  # beside numbers.json: the power simulations made
-POWER_CACHE_VERSION = 1  # raise it when survival_models.divergence_power changes
+POWER_CACHE_VERSION = 2  # raise it when survival_models.divergence_power changes
 
 
 def _groups(rows):
@@ -163,7 +165,7 @@ def ignition_and_decay(rows) -> dict:
                     samples, sims=DECAY_SIMS)
         shared = sorted(set(per.get("ignited", {})) & set(per.get("saltating", {})))
         if shared:
-            pairs = [[(per[k][v]["deaths"], per[k][v]["exposure"]) for v in shared]
+            pairs = [[(per[k][v]["deaths_after_delay"], per[k][v]["exposure"]) for v in shared]
                      for k in ("ignited", "saltating")]
             out["rate_ratio"][law] = models.rate_ratio(*pairs) | {
                 "thetas_from": shared[0], "thetas_to": shared[-1]}
@@ -183,6 +185,13 @@ def cap_dependence(rows) -> dict:
             theta, life, _, caps = _arrays(g)
             out[f"{law}/{name}"] = models.theta50_vs_cap(theta, life, caps)
     return out
+
+
+def alive_at_common_cap(sel) -> list[bool]:
+    """Whether each run carried transport at T, the shortest cap among ``sel``: the rule of
+    survival_models.theta50_vs_cap, so that samples made with different caps compare."""
+    T = min(r["cap"] for r in sel)
+    return [r["lifetime"] >= T - 1e-9 for r in sel]
 
 
 def control_result(rows, control_rows, made) -> dict:
@@ -205,14 +214,13 @@ def control_result(rows, control_rows, made) -> dict:
         base = _select(rows, "normal", start)
         if base:
             out[name] = models.start_term_test(
-                [r["theta"] for r in base] + theta,
-                [r["outcome"] == "alive" for r in base] + alive,
+                [r["theta"] for r in base] + theta, alive_at_common_cap(base + ctrl),
                 [0] * len(base) + [1] * len(ctrl))
             out[name]["resolved"] = out[name]["p_value"] < models.ALPHA
     return out
 
 
-def hysteresis_tests(rows, cpu=None, design=None) -> dict:
+def hysteresis_tests(rows, design=None) -> dict:
     """The hysteresis as a likelihood-ratio test with a start term (survival_models.
     start_term_test: theta_50 of the saltating state minus that from rest, delta), its
     power at the design run against the delta found (by simulation and by the expected
@@ -227,22 +235,27 @@ def hysteresis_tests(rows, cpu=None, design=None) -> dict:
         if starts != {"rest", "saltating"}:
             continue
         theta = [r["theta"] for r in sel]
-        test = models.start_term_test(theta, [r["outcome"] == "alive" for r in sel],
+        test = models.start_term_test(theta, alive_at_common_cap(sel),
                                       [r["start"] == "saltating" for r in sel])
         points = sorted({(r["theta"], r["start"] == "saltating") for r in sel})
         plan = [(v, s, sum(1 for r in sel if (r["theta"], r["start"] == "saltating")
                            == (v, s))) for v, s in points]
         if math.isfinite(test["width"]) and test["width"] > 1e-5:
+            # at the estimate, the power only restates the p-value; against a shift fixed
+            # in advance it says what the design can find
             test["power"] = models.start_term_power(test["theta_50"], test["width"],
                                                     test["delta"], plan, sims=POWER_SIMS)
+            test["power_fixed"] = models.start_term_power(
+                test["theta_50"], test["width"], DELTA_FIXED, plan, sims=0) | {
+                    "delta": DELTA_FIXED}
         test["resolved"] = test["p_value"] < models.ALPHA
         out[law] = test
     if {"normal", "letter"} <= set(out) and design:
-        out["control"] = _hysteresis_control(rows, out, cpu or {}, design)
+        out["control"] = _hysteresis_control(rows, out, design)
     return out
 
 
-def _hysteresis_control(rows, tests, cpu, design) -> dict:
+def _hysteresis_control(rows, tests, design) -> dict:
     """The normal law's saltating state made as the letter law's (its from_theta and
     duration), continued at the thetas where the normal law's saltating states have mixed
     outcomes, one run per seed; its cost at the CPU time per run measured there (and the
@@ -449,6 +462,14 @@ def numbers(rows, field_path=FIELD_THRESHOLDS, params=None, design=None, cache=N
     ``control_rows``: the records of the hysteresis control (control_result)."""
     kicked, lifted = restarts(rows), lift_branch(rows)
     every, rows = rows, [r for r in rows if r["scene"] == "plain"]
+    for law, start in _groups(rows):
+        caps = sorted({r["cap"] for r in rows if (r["law"], r["start"]) == (law, start)})
+        if len(caps) > 1:
+            # a share alive at the cap and its edge are of one cap (theta50_vs_cap reads
+            # runs of different caps at a common T)
+            raise ValueError(f"the {law} law's records from {start} have caps of {caps} s: "
+                             "the share alive at the cap would mix them; report each cap's "
+                             "studies on their own")
     table = survival.per_theta(rows)
     out = {"groups": {}, "field": field_thresholds(field_path), "table": table,
            "restarts": kicked, "lift": lifted}
@@ -464,8 +485,8 @@ def numbers(rows, field_path=FIELD_THRESHOLDS, params=None, design=None, cache=N
             try:
                 g["lifetime_fit"] = survival.fit_divergence(
                     theta, [r["lifetime"] for r in sel], [not a for a in alive])
-                # the test and its power from the same null samples (the quicker fits of
-                # survival_models, the same statistic as survival.divergence_test)
+                # the test and its power from the same null samples (survival_models'
+                # quick fits of survival.fit_divergence's statistic)
                 g["divergence_power"] = divergence_powers(
                     theta, [r["cap"] for r in sel], g["lifetime_fit"], cache)
                 run = g["divergence_power"]["designs"][0]
@@ -497,17 +518,18 @@ def numbers(rows, field_path=FIELD_THRESHOLDS, params=None, design=None, cache=N
     # from rest ignites, per law with both
     out["hysteresis"] = {}
     for law in sorted({r["law"] for r in rows}):
-        samples = [([r["theta"] for r in rows if (r["law"], r["start"]) == (law, s)],
-                    [r["outcome"] == "alive" for r in rows if (r["law"], r["start"]) == (law, s)])
+        both = [r for r in rows if r["law"] == law and r["start"] in ("rest", "saltating")]
+        alive = alive_at_common_cap(both) if both else []
+        samples = [([r["theta"] for r in both if r["start"] == s],
+                    [a for r, a in zip(both, alive) if r["start"] == s])
                    for s in ("rest", "saltating")]
         if all(samples[i][0] for i in (0, 1)) and all(
                 math.isfinite(out["groups"][f"{law}/{s}"]["share_fit"]["theta_50"])
                 for s in ("rest", "saltating")):
             out["hysteresis"][law] = survival.share_gap(*samples)
-    cpu = {k: g["cpu_hours"] for k, g in out["groups"].items()}
     out["ignition"] = ignition_and_decay(rows)
     out["cap"] = cap_dependence(rows)
-    out["hysteresis_test"] = hysteresis_tests(rows, cpu, design)
+    out["hysteresis_test"] = hysteresis_tests(rows, design)
     if control_rows and "control" in out["hysteresis_test"]:
         c = out["hysteresis_test"]["control"]
         c["result"] = control_result(rows, control_rows, {"from_theta": c["from_theta"],
@@ -567,7 +589,11 @@ def _ci(v, lo, hi, fmt, unit=""):
 
 
 def _profile(fit, fmt=".4f"):
-    """theta_50 of survival.profile_interval with its interval, open ends marked."""
+    """theta_50 of survival.profile_interval with its interval, open ends marked; where
+    the outcomes bound it on one side only (``at_end``), the bound."""
+    if fit.get("at_end"):
+        return (f"below {fit['high']:{fmt}}" if fit["open_low"]
+                else f"above {fit['low']:{fmt}}")
     if not math.isfinite(fit["theta_50"]):
         return "-"
     lo = ("below " if fit["open_low"] else "") + format(fit["low"], fmt)
@@ -604,8 +630,11 @@ def _ignition_page(num) -> list[str]:
         salt = num["groups"].get(f"{law}/saltating", {}).get("profile")
         lines.append(
             f"* {law} law: half the starts ignite at theta_ign,50 = {_profile(f['theta_ign_50'])}"
-            f" (with an ignition time of 0.5 s: {f['theta_ign_50_at_0.5s']:.4f}; 1 s: "
-            f"{f['theta_ign_50_at_1s']:.4f}); half of the ignited starts live to the cap at "
+            f" (any ignition time in the gap of the death times, "
+            f"{ig['gap'][law]['last_failed']:.2f} - {ig['gap'][law]['first_ignited_death']:.2f}"
+            " s, sorts every run the same, so 1 s gives the same number by construction: "
+            f"{f['theta_ign_50_at_1s']:.4f}; 0.5 s gives {f['theta_ign_50_at_0.5s']:.4f}); "
+            "half of the ignited starts live to the cap at "
             f"{_profile(f['ignited_alive'])}"
             + (f", the saltating state at {_profile(salt)}" if salt else "") + ".")
     lines += ["", "theta_50: logistic maximum-likelihood fit with its profile-likelihood "
@@ -613,8 +642,9 @@ def _ignition_page(num) -> list[str]:
               "### The decay: a delay, then a constant hazard", "",
               "For the ignited starts (time from wind-on, each known to live past the "
               "ignition time) and the saltating states (time from the continuation): the "
-              "delay d (the first death), the decay rate r after it (deaths over the time "
-              "lived after d, exact 95 % Poisson interval) and the mean lifetime d + 1/r; "
+              "delay d (the first death), the decay rate r after it (the deaths after the "
+              "first over the time lived after d, with their 95 % Poisson interval given d) "
+              "and the mean lifetime d + 1/r; "
               "beside it the shape k of a Weibull fitted at that theta (k = 1: memoryless).",
               "", "| law | kind | theta | runs | deaths | delay d (s) | decay rate r (1/s, 95 %) "
               "| mean lifetime d + 1/r (s) | Weibull k |", "|---|---|---|---|---|---|---|---|---|"]
@@ -669,8 +699,10 @@ def _tests_page(num) -> list[str]:
     lines = ["## Each test with its power", "", "**The hysteresis** (theta_50 of the "
              "saltating state minus that of the starts from rest, delta, with a common "
              "logistic width; likelihood ratio against delta = 0):", "",
-             "| law | delta (95 %) | p | verdict | power at the design run (simulated; "
-             "expected) | runs per point for 90 % |", "|---|---|---|---|---|---|"]
+             "| law | delta (95 %) | p | verdict | power against the estimated delta "
+             "(simulated; expected: it restates p) | power against a shift of "
+             f"{DELTA_FIXED:g} fixed in advance (expected) | runs per point for 90 % against "
+             f"{DELTA_FIXED:g} |", "|---|---|---|---|---|---|---|"]
     tests = num["hysteresis_test"]
     for law, h in tests.items():
         if law == "control":
@@ -680,12 +712,15 @@ def _tests_page(num) -> list[str]:
                      f"{h['p_value']:.2f} | "
                      + ("resolved" if h["resolved"] else "unresolved") + " | "
                      + (f"{pw['power']:.2f} +- {pw['power_err']:.2f}; {pw['expected_power']:.2f}"
-                        f" | {pw['runs_for_target']}" if pw else "- | -") + " |")
+                        f" | {h['power_fixed']['expected_power']:.2f} | "
+                        f"{h['power_fixed']['runs_for_target']}" if pw else "- | - | -") + " |")
     c = tests.get("control")
     lines += ["", "Power against the delta found, by simulation "
               f"({num['design']['power_sims']} samples; +- its Monte Carlo error) and from "
-              "the expected data (the noncentrality, which grows with the runs, gives the "
-              "runs per point for 90 %).", ""]
+              "the expected data: a function of the observed likelihood ratio, so it says "
+              "no more than p. Against a shift fixed in advance, from the expected data (the "
+              "noncentrality, which grows with the runs, gives the runs per point for 90 %).",
+              ""]
     if c:
         lines += [f"The control: the two laws' deltas differ by {c['shift']:+.4f}, but their "
                   "saltating states were made differently ("

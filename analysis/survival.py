@@ -454,36 +454,6 @@ def fit_exponential(theta, lifetimes, died) -> dict:
             "neg_log_likelihood": float(best.fun)}
 
 
-def divergence_test(theta, lifetimes, died, caps, sims: int = 50, seed: int = 0,
-                    observed=None) -> dict:
-    """Does the mean lifetime diverge? The observed delta_aic of fit_divergence (power law
-    against exponential growth) against its distribution in ``sims`` samples drawn from
-    the fitted exponential law (a parametric bootstrap: same theta, same caps ``caps``,
-    Weibull lifetimes censored at them) and fitted again. A power law with theta_c just
-    above the grid's top fits a steep rise there by chance now and then, so the criterion
-    alone overstates the evidence; the share of null samples at least as extreme is the
-    p-value. ``observed``: fit_divergence of these lifetimes, if already made. Returns
-    {delta_aic, p_value, sims, null_delta_aic_95 (the null's 95th percentile)}."""
-    theta, t, died, caps = (np.asarray(v, dtype=float) for v in (theta, lifetimes, died, caps))
-    died = died.astype(bool)
-    if observed is None:
-        observed = fit_divergence(theta, t, died, bootstrap=0)
-    null = observed["exponential"]
-    scale = weibull_scale(exponential_model(theta, null["a"], null["b"]), null["k"])
-    rng = np.random.default_rng(seed)
-    deltas = []
-    for _ in range(sims):
-        life = scale * rng.weibull(null["k"], theta.size)
-        d = life < caps
-        if np.unique(theta[d]).size < 3:
-            continue
-        deltas.append(fit_divergence(theta, np.minimum(life, caps), d, bootstrap=0)["delta_aic"])
-    deltas = np.array(deltas)
-    p = (1 + np.sum(deltas >= observed["delta_aic"])) / (deltas.size + 1)
-    return {"delta_aic": observed["delta_aic"], "p_value": float(p), "sims": int(deltas.size),
-            "null_delta_aic_95": float(np.percentile(deltas, 95)) if deltas.size else math.nan}
-
-
 def separated(theta, alive):
     """Whether the outcomes separate completely in theta (every run below some theta died,
     every run above it lived): then no logistic curve fits best (its width goes to 0)."""
@@ -563,11 +533,12 @@ def profile_interval(theta, alive, confidence: float = 0.95, step: float = 2.5e-
     grid of ``step`` across the thetas run (plus 0.005 each side), w on a grid from 1e-5
     to 0.05.
     Returns {theta_50, low, high, width (w at the optimum), open_low, open_high (the
-    interval reaches the scan's end: not bounded by the data)}."""
+    interval reaches the scan's end: not bounded by the data), at_end (the optimum itself
+    is at the scan's end: theta_50 is then no estimate, only a bound)}."""
     theta = np.asarray(theta, dtype=float)
     alive = np.asarray(alive, dtype=bool)
     nan = {"theta_50": math.nan, "low": math.nan, "high": math.nan, "width": math.nan,
-           "open_low": True, "open_high": True}
+           "open_low": True, "open_high": True, "at_end": False}
     if not (alive.any() and (~alive).any()):
         return nan
     grid = np.round(np.arange(theta.min() - 0.005, theta.max() + 0.005 + step / 2, step), 9)
@@ -584,7 +555,8 @@ def profile_interval(theta, alive, confidence: float = 0.95, step: float = 2.5e-
     inside = np.flatnonzero(prof <= prof[best] + stats.chi2.ppf(confidence, 1) / 2)
     return {"theta_50": float(grid[best]), "low": float(grid[inside[0]]),
             "high": float(grid[inside[-1]]), "width": float(widths[np.argmin(nll[best])]),
-            "open_low": bool(inside[0] == 0), "open_high": bool(inside[-1] == grid.size - 1)}
+            "open_low": bool(inside[0] == 0), "open_high": bool(inside[-1] == grid.size - 1),
+            "at_end": bool(best in (0, grid.size - 1))}
 
 
 def edge_of_records(rows: list[dict], start: str) -> tuple[list[dict], dict]:
@@ -593,7 +565,7 @@ def edge_of_records(rows: list[dict], start: str) -> tuple[list[dict], dict]:
     rows = [r for r in rows if r["start"] == start and r.get("scene", "plain") == "plain"]
     if not rows:
         return rows, {"theta_50": math.nan, "low": math.nan, "high": math.nan,
-                      "width": math.nan, "open_low": True, "open_high": True}
+                      "width": math.nan, "open_low": True, "open_high": True, "at_end": False}
     theta = np.array([r["theta"] for r in rows], dtype=float)
     alive = np.array([r["outcome"] == "alive" for r in rows], dtype=bool)
     return rows, profile_interval(theta, alive)

@@ -81,25 +81,36 @@ def ignition_table(rows, t_ign: float = IGNITION_TIME) -> list[dict]:
 def delay_hazard(lifetimes, died, entry: float = 0.0, confidence: float = 0.95) -> dict:
     """Lifetimes (s from the time origin; right-censored where not ``died``; every run known
     to live past ``entry``) under a delay d and then a constant hazard (decay rate) r:
-    S(t) = exp(-r (t - d)) for t > d. Maximum likelihood: d at the first death (at least
-    ``entry``), r = deaths / exposure after d; the interval of r is the exact one of a
-    Poisson count over that exposure (chi2 quantiles), given d. Returns {runs, deaths,
-    delay, rate (1/s), rate_low, rate_high, exposure (s), mean (d + 1/r, s), nll}."""
+    S(t) = exp(-r (t - d)) for t > d. d by maximum likelihood: the first death (at least
+    ``entry``). Given d, the other runs' times after d are exponential (memoryless), so the
+    rate is estimated from the deaths after the one that fixed d: r = (deaths - 1) /
+    exposure after d, with the interval of a Poisson count over that exposure (chi2
+    quantiles of 2 (deaths - 1) and 2 deaths). (deaths / exposure, the joint maximum
+    likelihood, is 11 - 23 % too high at 12 - 20 runs.) Where no death fixes d (none, or
+    the first at ``entry`` itself) every death counts. ``nll`` is the joint maximum of the
+    log-likelihood (the rate deaths / exposure), for comparing lifetime models. Returns
+    {runs, deaths, deaths_after_delay, delay, rate (1/s), rate_low, rate_high, exposure (s),
+    mean (d + 1/r, s), nll}."""
     t = np.asarray(lifetimes, dtype=float)
     died = np.asarray(died, dtype=bool)
     deaths = int(died.sum())
-    d = max(float(t[died].min()), entry) if deaths else float(entry)
+    first = float(t[died].min()) if deaths else math.nan
+    d = max(first, entry) if deaths else float(entry)
+    counted = deaths - 1 if deaths and first > entry else deaths
     exposure = float(np.sum(np.maximum(t - d, 0.0)))
     a = 1 - confidence
-    rate = deaths / exposure if exposure > 0 else math.nan
-    out = {"runs": int(t.size), "deaths": deaths, "delay": d, "rate": rate,
-           "rate_low": float(stats.chi2.ppf(a / 2, 2 * deaths) / (2 * exposure))
-           if deaths and exposure > 0 else 0.0,
-           "rate_high": float(stats.chi2.ppf(1 - a / 2, 2 * deaths + 2) / (2 * exposure))
+    rate = counted / exposure if exposure > 0 else math.nan
+    out = {"runs": int(t.size), "deaths": deaths, "deaths_after_delay": counted, "delay": d,
+           "rate": rate,
+           "rate_low": float(stats.chi2.ppf(a / 2, 2 * counted) / (2 * exposure))
+           if counted and exposure > 0 else 0.0,
+           "rate_high": float(stats.chi2.ppf(1 - a / 2, 2 * counted + 2) / (2 * exposure))
            if exposure > 0 else math.inf,
            "exposure": exposure}
-    out["mean"] = d + 1 / rate if deaths and exposure > 0 else math.inf
-    out["nll"] = -(deaths * math.log(rate) - rate * exposure) if deaths and exposure > 0 else 0.0
+    out["mean"] = d + 1 / rate if counted and exposure > 0 else math.inf
+    joint = deaths / exposure if exposure > 0 else math.nan
+    out["nll"] = -(deaths * math.log(joint) - joint * exposure) if deaths and exposure > 0 \
+        else 0.0
     return out
 
 
@@ -150,7 +161,7 @@ def weibull_shape_test(samples) -> dict:
 
 def _draw_delay(fit, n, entry, rng):
     """n lifetimes of delay_hazard's law (inf where it has no deaths)."""
-    if not fit["deaths"]:
+    if not fit["deaths"] or not fit["rate"] > 0:
         return np.full(n, np.inf)
     return fit["delay"] + rng.exponential(1 / fit["rate"], n)
 
@@ -248,13 +259,16 @@ def theta50_vs_cap(theta, lifetimes, caps, at=None) -> list[dict]:
     """Where half the runs still carry transport after T s, for each T of ``at`` (default
     caps_to_read): the runs whose cap is T or longer, alive at T when their lifetime
     reaches T; the logistic midpoint with its profile-likelihood interval
-    (survival.profile_interval). Returns [{cap, runs, theta_50, low, high, open_low,
-    open_high}]."""
+    (survival.profile_interval). Where the fit's optimum lies at the end of its scan (the
+    outcomes bound theta_50 on one side only) theta_50 is NaN and low, high say the bound.
+    Returns [{cap, runs, theta_50, low, high, open_low, open_high, at_end}]."""
     theta, life, caps = (np.asarray(x, dtype=float) for x in (theta, lifetimes, caps))
     out = []
     for T in (caps_to_read(caps) if at is None else at):
         sel = caps >= T - 1e-9
         fit = survival.profile_interval(theta[sel], life[sel] >= T - 1e-9)
+        if fit["at_end"]:
+            fit["theta_50"] = math.nan
         out.append({"cap": float(T), "runs": int(sel.sum()), **fit})
     return out
 
@@ -446,7 +460,7 @@ def _fast_delta_aic(theta, t, died, fit):
     sample, fitted by L-BFGS-B on _Sample's likelihood from three starts for the power
     law (the laws of ``fit``, a fit_divergence: its power law; one that grows like its
     exponential law, theta_c far off; fit_divergence's first start) and one for the
-    exponential law (``fit``'s): the statistic of divergence_test, quicker, for the power
+    exponential law (``fit``'s): survival.fit_divergence's statistic, quicker, for the power
     simulations."""
     s = _Sample(theta, t, died)
     floor, e = s.floor, fit["exponential"]
@@ -493,7 +507,8 @@ def divergence_power(fit, theta, caps, sims: int = 200, seed: int = 0,
     per run, see ``design``), by simulation: ``sims`` samples of the fitted exponential
     law give the critical value (their 95th percentile), ``sims`` of the fitted power law
     (``fit``) the share beyond it, the power. Samples with deaths at fewer than 3 theta
-    cannot be fitted: they count as not rejecting. ``observed``: a delta_aic to give the
+    cannot be fitted: left out of the null (its percentile and the p-value), counted as not
+    rejecting under the alternative. ``observed``: a delta_aic to give the
     p-value of against the same null samples (the divergence test at the design that was
     run). Returns {cap (the longest), runs (per theta, the most), power, critical, sims,
     p_value, null, alt (the deltas of the samples; pooled_power takes several designs'
@@ -510,13 +525,14 @@ def divergence_power(fit, theta, caps, sims: int = 200, seed: int = 0,
                      if np.unique(theta[died]).size >= 3 else -math.inf)
         values[law] = np.array(v)
     null, alt = values["exponential"], values["power"]
-    crit = float(np.percentile(null, 95))
+    null = null[np.isfinite(null)]
+    crit = float(np.percentile(null, 95)) if null.size else math.nan
     _, per_theta = np.unique(theta, return_counts=True)
     out = {"cap": float(caps.max()), "runs": int(per_theta.max()),
-           "power": float(np.mean(alt > crit)), "critical": crit, "sims": sims,
+           "power": float(np.mean(alt > crit)), "critical": crit, "sims": int(null.size),
            "null": null.tolist(), "alt": alt.tolist()}
     if observed is not None:
-        out["p_value"] = float((1 + np.sum(null >= observed)) / (sims + 1))
+        out["p_value"] = float((1 + np.sum(null >= observed)) / (null.size + 1))
     return out
 
 

@@ -15,11 +15,11 @@ def _rows(width_deaths, start="saltating"):
 
 def test_the_decay_rate_is_deaths_over_exposure_after_the_delay():
     # deaths at 1, 2 and 3 s and one alive at the cap: delay 1 s, exposure 0 + 1 + 2 + 9 =
-    # 12 s, three deaths: r = 0.25 /s exactly
+    # 12 s, two deaths after the one that fixed the delay: r = 2/12 /s exactly
     (r,) = fs.decay_rates(_rows([1.0, 2.0, 3.0, 12.0]), 500.0, "saltating")
     assert (r["L"], r["theta"], r["runs"], r["deaths"]) == (500.0, 0.014, 4, 3)
-    assert r["rate"] == pytest.approx(0.25, rel=1e-12)
-    assert r["rate_lo"] < 0.25 < r["rate_hi"]
+    assert r["rate"] == pytest.approx(2 / 12, rel=1e-12)
+    assert r["rate_lo"] < 2 / 12 < r["rate_hi"]
 
 
 def test_starts_from_rest_that_never_ignited_are_left_out_of_the_decay():

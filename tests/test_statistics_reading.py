@@ -78,14 +78,35 @@ def test_the_csv_gets_an_ignited_column():
 
 def test_delay_hazard_is_deaths_over_time_lived_after_the_first_death():
     # deaths at 1, 2 and 4 s, one run alive at the cap of 10 s: the delay is the first
-    # death, 1 s; the time lived after it 0 + 1 + 3 + 9 = 13 s; the rate 3/13 per s, its
-    # exact 95 % interval chi2_{0.025}(6)/26 - chi2_{0.975}(8)/26
+    # death, 1 s; the time lived after it 0 + 1 + 3 + 9 = 13 s; the deaths after the one
+    # that fixed the delay 2: the rate 2/13 per s, its 95 % interval chi2_{0.025}(4)/26 -
+    # chi2_{0.975}(6)/26
     f = models.delay_hazard([1.0, 2.0, 4.0, 10.0], [True, True, True, False])
-    assert (f["delay"], f["deaths"], f["exposure"]) == (1.0, 3, 13.0)
-    assert f["rate"] == pytest.approx(3 / 13, rel=1e-12)
-    assert f["rate_low"] == pytest.approx(stats.chi2.ppf(0.025, 6) / 26, rel=1e-12)
-    assert f["rate_high"] == pytest.approx(stats.chi2.ppf(0.975, 8) / 26, rel=1e-12)
-    assert f["mean"] == pytest.approx(1 + 13 / 3, rel=1e-12)
+    assert (f["delay"], f["deaths"], f["deaths_after_delay"], f["exposure"]) == (1.0, 3, 2,
+                                                                                  13.0)
+    assert f["rate"] == pytest.approx(2 / 13, rel=1e-12)
+    assert f["rate_low"] == pytest.approx(stats.chi2.ppf(0.025, 4) / 26, rel=1e-12)
+    assert f["rate_high"] == pytest.approx(stats.chi2.ppf(0.975, 6) / 26, rel=1e-12)
+    assert f["mean"] == pytest.approx(1 + 13 / 2, rel=1e-12)
+    # the joint likelihood's maximum (for comparing lifetime models) is at 3/13
+    assert f["nll"] == pytest.approx(-(3 * math.log(3 / 13) - 3), rel=1e-12)
+
+
+def test_the_decay_rate_is_unbiased_given_the_delay():
+    # 4000 samples of 15 runs, delay 0.5 s then rate 0.3 /s, cap 10 s: the mean estimate
+    # is within 8 % of the truth (+7.5 % here: a count over an exposure is high by about
+    # 1 / (counted deaths - 1), one in 13; Monte Carlo error 0.5 %) and closer to it than
+    # deaths / exposure (+16 %); the 95 % interval covers the truth in 95 +- 2 % (96.0 %)
+    rng = np.random.default_rng(2)
+    rates, hits = [], 0
+    for _ in range(4000):
+        t = 0.5 + rng.exponential(1 / 0.3, 15)
+        f = models.delay_hazard(np.minimum(t, 10.0), t < 10.0)
+        rates.append(f["rate"])
+        hits += f["rate_low"] <= 0.3 <= f["rate_high"]
+    assert np.mean(rates) == pytest.approx(0.3, rel=0.08)
+    assert abs(np.mean(rates) / 0.3 - 1) < abs(np.mean(rates) * 14 / 13 / 0.3 - 1)
+    assert hits / 4000 == pytest.approx(0.95, abs=0.02)
     # no deaths: rate 0 with an upper bound only, the delay at the entry
     f = models.delay_hazard([10.0, 10.0], [False, False], entry=0.75)
     assert (f["deaths"], f["delay"], f["rate_low"]) == (0, 0.75, 0.0)
@@ -496,3 +517,16 @@ def test_the_hysteresis_control_is_tested_against_the_own_state_and_the_starts_f
         assert res[name]["resolved"] and res[name]["low"] > 0
     assert res["profile"]["theta_50"] == pytest.approx(0.0160, abs=0.0005)
     assert report.control_result(rows, [], {}) == {}
+
+
+def test_samples_of_different_caps_are_read_at_the_shortest_and_one_group_has_one_cap():
+    # a run that died at 7 s of a 10 s cap carried transport at 5 s, the shorter cap of the
+    # other sample; one that died at 3 s did not; one alive at its 5 s cap did
+    from saltation.analysis import statistics_report as report
+
+    sel = [_row(0.014, 1, 7.0), _row(0.014, 2, 3.0), _row(0.014, 3, 0, alive=True, cap=5.0)]
+    assert report.alive_at_common_cap(sel) == [True, False, True]
+    # the starts from rest of one law with two caps: no share alive "at the cap"
+    rows = [_row(0.014, 1, 0, alive=True), _row(0.015, 2, 1.0, cap=5.0)]
+    with pytest.raises(ValueError, match="caps of \\[5.0, 10.0\\] s"):
+        report.numbers(rows)

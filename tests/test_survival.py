@@ -326,29 +326,6 @@ def test_share_gap_between_two_logistic_samples():
     assert gap["low"] <= 0.001 <= gap["high"] and gap["low"] > 0
 
 
-@pytest.mark.slow
-def test_divergence_test_tells_a_divergence_from_exponential_growth():
-    # Weibull lifetimes (k = 1.4, 20 runs per theta, cap 10 s) whose mean diverges at
-    # theta_c = 0.0135, just above the grid, against ones whose mean grows exponentially
-    # to the same range (1-30 s): the test must find the first (p at its floor of
-    # 1/(sims+1)) and not the second. Under the null the p-value is uniform: this fixed
-    # draw gives 0.76, far from the 0.05 limit; 20 null samples keep the test at ~25 s
-    from scipy.special import gamma
-
-    k, rng = 1.4, np.random.default_rng(11)
-    thetas = np.repeat(np.arange(0.006, 0.0135, 0.001), 20)
-    caps = np.full(thetas.size, 10.0)
-    p_values = {}
-    for name, mean in (("power", survival.divergence_model(thetas, 0.1, 0.0135, 1.5)),
-                       ("exponential", 0.05 * np.exp(thetas / 0.002))):
-        life = mean / gamma(1 + 1 / k) * rng.weibull(k, thetas.size)
-        out = survival.divergence_test(thetas, np.minimum(life, 10.0), life < 10.0, caps,
-                                       sims=20)
-        p_values[name] = out["p_value"]
-    assert p_values["power"] <= 0.05
-    assert p_values["exponential"] > 0.2
-
-
 def _row(theta, seed, outcome, lifetime, q=0.0, q_err=0.0, start="rest", cap=10.0):
     """A row of read_records (a plain-scene run), for the tables built from rows."""
     return {"law": "normal", "start": start, "scene": "plain", "theta": theta, "seed": seed,
