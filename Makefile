@@ -4,7 +4,7 @@ VENV    := .venv
 BIN     := $(VENV)/bin
 CORES   ?= 2
 
-.PHONY: sensitivity sensitivity-status sensitivity-report finite-size finite-size-report flux-law flux-law-report field-site
+.PHONY: sensitivity sensitivity-status sensitivity-report finite-size finite-size-long finite-size-report flux-law flux-law-report field-site
 .PHONY: setup test test-fast test-slurm study onset variants seeds variants-table claim7 statistics statistics-report statistics-status report bench bench-flux-0.02 clean help
 
 help:
@@ -23,6 +23,7 @@ help:
 	@echo "make sensitivity-status  where each search of config/sensitivity/ stands"
 	@echo "make sensitivity-report  docs/sensitivity.md, .csv and the tornado figure from the records so far"
 	@echo "make finite-size  the onset searches at box widths 125, 500 and 1000 D (config/finite_size/; after the sensitivity study's first step)"
+	@echo "make finite-size-long  the saltating state's lifetimes with 100 s caps at 250 D (config/finite_size/long_L*.yaml)"
 	@echo "make finite-size-report  docs/finite_size.md, .csv and figure from the records so far"
 	@echo "make flux-law  the saturated flux with seeds at ten theta and the bed-depletion check (config/flux_law/; after the sensitivity study's first step)"
 	@echo "make flux-law-report  docs/flux_law.md, .csv and figures (claims 4-7, the field site) from the flux records so far"
@@ -110,6 +111,15 @@ finite-size: setup
 		xargs -P $(CORES) -I{} $(BIN)/python -m saltation.analysis.onset_search run {}
 	@$(BIN)/python -m saltation.analysis.onset_search status config/finite_size/*.yaml
 	$(MAKE) finite-size-report
+
+# the long caps of the saltating state (issue 25: 100 s at 250 D, fixed designs, one run per
+# core): make finite-size-long [LONG=long_L250]
+LONG ?= long_L250
+finite-size-long: setup
+	status=0; for s in $(LONG); do \
+		$(BIN)/snakemake records --cores $(CORES) --directory studies/finite_size/$$s \
+			--configfile config/finite_size/$$s.yaml --workflow-profile workflow/profiles/default \
+			|| status=1; done; exit $$status
 
 # docs/finite_size.md, .csv and figure from the records so far (and the 250 D references)
 finite-size-report: setup

@@ -78,6 +78,8 @@ def collect(configs, references=REFERENCES) -> tuple[list[dict], list[dict]]:
                if folder.exists()]
     for path in configs:
         config = load_and_validate(path)
+        if "search" not in config:
+            continue  # the long caps' fixed designs (long_L*.yaml): lifetimes, not an edge
         folder = onset_search.study_folder(path) / "records"
         if folder.is_dir():
             sources.append((width_of(config), onset_search.start_of(config), folder))

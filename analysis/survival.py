@@ -22,6 +22,7 @@ from saltation.atomic import write_text
 from saltation.parameters import ADDED_LATER, check_writable, exits_on_bad_input
 
 COLUMNS = ("law", "start", "theta", "seed", "outcome", "lifetime", "cap", "q_sat", "q_sat_err")
+BOX_COLUMNS = ("box_width", "n_grains")  # D and grains (finite-size scaling, issue 25)
 
 
 def wilson_interval(alive: int, n: int, confidence: float = 0.95) -> tuple[float, float, float]:
@@ -220,10 +221,13 @@ def read_records(paths, pool_models: bool = False) -> list[dict]:
                              "redo the older runs (delete their records), or pool them "
                              "anyway with --pool-models (make statistics-report "
                              "POOL_MODELS=1)")
+        made = ADDED_LATER | r["parameters"]
         rows.append({c: r[c] for c in COLUMNS} | {"wall_time": r["wall_time"],
                                                   "scene": r.get("scene", "plain"),
                                                   "perturbations": r.get("perturbations"),
-                                                  "model": model})
+                                                  "model": model,
+                                                  "box_width": made.get("box_width"),
+                                                  "n_grains": made.get("n_grains")})
     return sorted(rows, key=lambda r: (r["law"], r["start"], r["theta"], r["seed"]))
 
 
@@ -592,10 +596,10 @@ def share_gap(a, b, bootstrap: int = 200, seed: int = 0):
 
 
 def csv_text(rows: list[dict], extra: tuple = ()) -> str:
-    """docs/onset_statistics.csv: one line per run, COLUMNS, the model version and the
-    ``extra`` columns of the rows (such as ``ignited``: a flag is written 1 or 0, a value
-    None as an empty field)."""
-    cols = COLUMNS + ("model",) + tuple(extra)
+    """docs/onset_statistics.csv: one line per run, COLUMNS, the box (box_width in D,
+    n_grains), the model version and the ``extra`` columns of the rows (such as
+    ``ignited``: a flag is written 1 or 0, a value None as an empty field)."""
+    cols = COLUMNS + BOX_COLUMNS + ("model",) + tuple(extra)
 
     def cell(v):
         if v is None:
@@ -604,7 +608,8 @@ def csv_text(rows: list[dict], extra: tuple = ()) -> str:
             return str(int(v))
         return format(v, ".6g") if isinstance(v, float) else str(v)
     lines = [",".join(cols)]
-    lines += [",".join(cell(r[c]) for c in cols) for r in rows]
+    lines += [",".join(cell(r.get(c) if c in BOX_COLUMNS else r[c]) for c in cols)
+              for r in rows]
     return "\n".join(lines) + "\n"
 
 

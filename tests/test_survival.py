@@ -1,6 +1,7 @@
 """Survival statistics against closed forms (analysis/survival.py)."""
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -75,8 +76,10 @@ def test_records_are_read_into_the_per_theta_table(tmp_path):
     assert math.isnan(salt["mean_lifetime"])
     assert salt["restricted_mean"] == pytest.approx(2.4 + 0.5 * 2.6, rel=1e-12)
     lines = survival.csv_text(rows).splitlines()
-    assert lines[0] == ",".join(survival.COLUMNS) + ",model" and len(lines) == 5
-    assert lines[1] == "normal,rest,0.012,1,died,0.17,10,0,0,2"
+    assert lines[0] == ",".join(survival.COLUMNS + survival.BOX_COLUMNS) + ",model"
+    assert len(lines) == 5
+    # (these records' parameters name no box: its fields are empty)
+    assert lines[1] == "normal,rest,0.012,1,died,0.17,10,0,0,,,2"
 
 
 def test_records_of_different_parameters_are_refused(tmp_path):
@@ -483,3 +486,15 @@ def test_bed_series_samples_the_surface_every_tenth_of_a_second_in_diameters():
     assert b["h_grain_D"] == pytest.approx(3.0 - np.array(b["time_s"]), abs=1e-9)
     assert b["h0_D"] == pytest.approx(3.1 - np.array(b["time_s"]), abs=1e-9)
     assert bed_series([], [], [], D) == {"time_s": [], "h_grain_D": [], "h0_D": []}
+
+
+def test_every_row_says_its_box_width_and_grains():
+    # the committed records of the normal law from rest: the default box (250 D, 500
+    # grains) on every row of the table, as the finite-size study needs (issue 25)
+    root = Path(__file__).resolve().parents[1]
+    rows = survival.read_records([root / "studies/statistics/normal_rest/records"])
+    assert rows and {(r["box_width"], r["n_grains"]) for r in rows} == {(250.0, 500)}
+    lines = survival.csv_text(rows).splitlines()
+    head = lines[0].split(",")
+    assert head[-3:] == ["box_width", "n_grains", "model"]
+    assert all(line.split(",")[-3:-1] == ["250", "500"] for line in lines[1:])
