@@ -554,11 +554,12 @@ def figures(r: dict, folder: Path) -> list[Path]:
                         label=f"{n} grains" if k == 0 else None)
         ax.set_title(f"theta = {theta:g}")
         ax.set_xlabel("time (s)")
-        ax.legend(fontsize=7)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=7)
     axes[0].set_ylabel("grain surface h_g (D)")
     made.append(_save(fig, folder / "flux_law_depletion.png"))
 
-    fig, (axf, axc) = plt.subplots(1, 2, figsize=(10, 4))
+    fig, (axf, axc, axu) = plt.subplots(1, 3, figsize=(14, 4.2))
     sat = r["saturated_records"]
     grid = np.linspace(0.0, 30.0, 301)
     for (th, (m, s, n)), colour in zip(profile_bands(sat, "f_D_over_stress", "f_heights_D",
@@ -577,6 +578,27 @@ def figures(r: dict, folder: Path) -> list[Path]:
     axc.set_xscale("log")
     axc.set_xlabel("solid fraction c")
     axc.set_xlim(1e-5, 1)
+    # the wind in m/s (figure 5 of the letter): the profiles for theta with live runs and
+    # their focus
+    live = [x for x in sat if x["outcome"] == "alive" and x.get("profiles")]
+    by = defaultdict(list)
+    for x in live:
+        by[float(x["theta"])].append(np.interp(grid, x["profiles"]["wind_heights_D"],
+                                               x["profiles"]["u_over_u_star"]) * _u_star_of(x))
+    for (th, us), colour in zip(sorted(by.items()), plt.cm.viridis(
+            np.linspace(0, 1, len(r["points"])))):
+        m = np.mean(us, axis=0)
+        sd = np.std(us, axis=0, ddof=1) if len(us) > 1 else np.zeros_like(m)
+        axu.plot(m, grid, color=colour, label=f"theta {th:g}")
+        axu.fill_betweenx(grid, m - sd, m + sd, color=colour, alpha=0.2)
+    fo = r["focus"]
+    if math.isfinite(fo.get("height_mm", math.nan)):
+        d_mm = sat[0]["parameters"]["diameter"] * 1e3
+        axu.axhline(fo["height_mm"] / d_mm, color="k", ls="--", lw=0.8,
+                    label=f"focus {fo['height_mm']:.2f} mm")
+        axu.axhspan(fo["low_mm"] / d_mm, fo["high_mm"] / d_mm, color="k", alpha=0.08)
+    axu.set_xlabel("wind u (m/s)")
+    axu.legend(fontsize=6)
     fig.suptitle("Claims 5 and 6: seed means, bands one standard deviation")
     made.append(_save(fig, folder / "flux_law_profiles.png"))
 
