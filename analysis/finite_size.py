@@ -37,16 +37,37 @@ def width_of(config: dict) -> float:
     return float(config.get("parameters", {}).get("box_width", DEFAULT_WIDTH))
 
 
+# theta around the 250 D box's theta_50 at which the median lifetime is compared across L
+FIXED_THETAS = (0.014, 0.015, 0.016)
+ABOVE = 0.002  # the survivors' flux is taken this far above theta_50 (as in sensitivity)
+
+
 def point(rows: list[dict], width: float, start: str) -> dict:
-    """theta_50, its interval and the logistic width of one box width and start."""
+    """theta_50, its interval and the logistic width of one box width and start; the
+    survivors' flux at theta_50 + ABOVE; the Kaplan-Meier median lifetime (s, with its
+    interval) at FIXED_THETAS where run; the CPU time per simulated second (the median over
+    the runs that lived past 2 s, in which transport ran most of the time) and the grains."""
     rows, fit = survival.edge_of_records(rows, start)
     out = {"L": width, "start": start, "runs": len(rows), "theta_50": fit["theta_50"],
            "lo": fit["low"], "hi": fit["high"], "w": fit["width"],
            "cpu_h": sum(r["wall_time"] for r in rows
-                        if math.isfinite(r.get("wall_time", math.nan))) / 3600}
+                        if math.isfinite(r.get("wall_time", math.nan))) / 3600,
+           "n_grains": next((r.get("n_grains") for r in rows), None)}
     if start == "rest" and rows:
         ign = np.array([bool(survival_models.ignited(r)) for r in rows])
         out["share_ignited"] = float(ign.mean())
+    above = survival.survivors_flux_above(rows, fit["theta_50"], ABOVE)
+    out |= {"q_above": above["q"], "q_above_err": above["q_err"],
+            "q_above_theta": above["theta"]}
+    for theta in FIXED_THETAS:
+        sel = [r for r in rows if math.isclose(r["theta"], theta)]
+        if sel:
+            out[f"median_{theta:g}"] = survival.median_lifetime(
+                [r["lifetime"] for r in sel], [r["outcome"] == "died" for r in sel]) + (
+                    len(sel),)
+    cost = [r["wall_time"] / r["lifetime"] for r in rows if r["lifetime"] > 2.0
+            and math.isfinite(r.get("wall_time", math.nan))]
+    out["cpu_s_per_s"] = float(np.median(cost)) if cost else math.nan
     return out
 
 
@@ -108,6 +129,21 @@ def markdown(points, rates) -> str:
         lines.append(f"| {p['start']} | {p['L']:g} | {p['runs']} | {_f(p['theta_50'])} | "
                      f"{_f(p['lo'])} - {_f(p['hi'])} | {_f(p['w'], '.5f')} | "
                      f"{_f(p.get('share_ignited', math.nan), '.2f')} | {p['cpu_h']:.1f} |")
+    lines += ["", "The survivors' flux a step above the edge, the median lifetime (Kaplan-Meier, "
+              "s; inf: more than half alive at the cap) at fixed theta, and the cost:", "",
+              "| start | L (D) | grains | q~ at theta_50 + 0.002 (theta) | "
+              + " | ".join(f"median lifetime at {t:g} (runs)" for t in FIXED_THETAS)
+              + " | CPU s per simulated s |", "|---|---|---|---|" + "---|" * len(FIXED_THETAS)
+              + "---|"]
+    for p in points:
+        med = []
+        for t in FIXED_THETAS:
+            m = p.get(f"median_{t:g}")
+            med.append("" if m is None else f"{_f(m[0], '.2f') or 'inf'} ({_f(m[1], '.2f')} - "
+                       f"{_f(m[2], '.2f') or 'inf'}; {m[3]})")
+        lines.append(f"| {p['start']} | {p['L']:g} | {p.get('n_grains') or ''} | "
+                     f"{_f(p['q_above'])} +- {_f(p['q_above_err'])} ({_f(p['q_above_theta'], 'g')})"
+                     f" | " + " | ".join(med) + f" | {_f(p['cpu_s_per_s'], '.1f')} |")
     lines += ["", "Decay rates at the theta run at more than one width:", "",
               "| start | theta | " + " | ".join(f"L = {w:g} D" for w in
                                                  sorted({r['L'] for r in rates})) + " |",
@@ -142,7 +178,8 @@ def figure(points, rates, out) -> None:
 
     from saltation.analysis.figures import _save
 
-    fig, (a, b, c) = plt.subplots(1, 3, figsize=(12, 3.8))
+    fig, axes = plt.subplots(2, 4, figsize=(16, 7.2))
+    (a, b, c, g), (d, e, f, h) = axes
     for start, marker in (("rest", "o"), ("saltating", "s")):
         ps = [p for p in points if p["start"] == start and math.isfinite(p["theta_50"])]
         if not ps:
@@ -160,14 +197,38 @@ def figure(points, rates, out) -> None:
             if len(rs) > 1:
                 c.plot([r["L"] for r in rs], [r["rate"] for r in rs], marker=marker,
                        label=f"{start}, theta {theta:g}")
-    for ax in (a, b, c):
+    for start, marker in (("rest", "o"), ("saltating", "s")):
+        ps = sorted((p for p in points if p["start"] == start), key=lambda p: p["L"])
+        if not ps:
+            continue
+        L = [p["L"] for p in ps]
+        if start == "rest":
+            d.plot(L, [p.get("share_ignited", math.nan) for p in ps], marker=marker,
+                   label="starts from rest")
+        for t in FIXED_THETAS:
+            m = [p.get(f"median_{t:g}", (math.nan,))[0] for p in ps]
+            e.plot(L, [x if math.isfinite(x) else 10.0 for x in m], marker=marker,
+                   label=f"{start}, theta {t:g} (10: more than half alive)")
+        f.errorbar(L, [p["q_above"] for p in ps], yerr=[p["q_above_err"] for p in ps],
+                   marker=marker, capsize=3, label=start)
+        h.plot([p.get("n_grains") or math.nan for p in ps], [p["cpu_s_per_s"] for p in ps],
+               marker=marker, label=start)
+    g.axis("off")
+    for ax in (a, b, c, d, e, f):
         ax.set_xscale("log")
         ax.set_xlabel("box width L (D)")
     a.set_ylabel("theta_50 (10 s cap)")
     b.set_ylabel("logistic width w")
     c.set_ylabel("decay rate after the delay (1/s)")
     c.set_yscale("log")
-    for ax in (a, b, c):
+    d.set_ylabel("share ignited")
+    e.set_ylabel("median lifetime (s, Kaplan-Meier)")
+    f.set_ylabel("survivors' q~ at theta_50 + 0.002")
+    h.set_xscale("log")
+    h.set_yscale("log")
+    h.set_xlabel("grains")
+    h.set_ylabel("CPU s per simulated s")
+    for ax in (a, b, c, d, e, f, h):
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=7)
     fig.suptitle("The onset against the box width")

@@ -47,16 +47,8 @@ def summarise(rows: list[dict], factor: str, value: str, search: str = "",
     """The row of docs/sensitivity.csv for the runs from ``start`` (plain scene) of
     ``rows``."""
     rows, fit = survival.edge_of_records(rows, start)
-    theta = np.array([r["theta"] for r in rows], dtype=float)
-    q = q_err = q_theta = math.nan
-    if math.isfinite(fit["theta_50"]):
-        levels = np.unique(theta)
-        q_theta = float(levels[np.argmin(np.abs(levels - (fit["theta_50"] + ABOVE)))])
-        qs = np.array([r["q_sat"] for r in rows if r["theta"] == q_theta
-                       and r["outcome"] == "alive"])
-        if qs.size:
-            q = float(qs.mean())
-            q_err = float(qs.std(ddof=1) / math.sqrt(qs.size)) if qs.size > 1 else math.nan
+    above = survival.survivors_flux_above(rows, fit["theta_50"], ABOVE)
+    q, q_err, q_theta = above["q"], above["q_err"], above["theta"]
     cpu = sum(r["wall_time"] for r in rows if math.isfinite(r.get("wall_time", math.nan)))
     return {"factor": factor, "value": value, "start": start, "theta_50": fit["theta_50"],
             "lo": fit["low"], "hi": fit["high"], "runs": len(rows), "q_above": q,

@@ -563,6 +563,24 @@ def profile_interval(theta, alive, confidence: float = 0.95, step: float = 2.5e-
             "at_end": bool(best in (0, grid.size - 1))}
 
 
+def survivors_flux_above(rows: list[dict], theta_50: float, above: float) -> dict:
+    """The survivors' flux a step above an edge: at the theta run nearest theta_50 +
+    ``above``, the mean q~ of the runs alive at the cap and its standard error (NaN where
+    fewer than two live). Returns {theta, q, q_err, alive}."""
+    out = {"theta": math.nan, "q": math.nan, "q_err": math.nan, "alive": 0}
+    if not (rows and math.isfinite(theta_50)):
+        return out
+    levels = np.unique([r["theta"] for r in rows])
+    out["theta"] = float(levels[np.argmin(np.abs(levels - (theta_50 + above)))])
+    qs = np.array([r["q_sat"] for r in rows if r["theta"] == out["theta"]
+                   and r["outcome"] == "alive"])
+    if qs.size:
+        out.update(q=float(qs.mean()), alive=int(qs.size),
+                   q_err=float(qs.std(ddof=1) / math.sqrt(qs.size)) if qs.size > 1
+                   else math.nan)
+    return out
+
+
 def edge_of_records(rows: list[dict], start: str) -> tuple[list[dict], dict]:
     """The records of ``start`` in the plain scene and profile_interval of their outcomes
     (all NaN where there are none): the theta_50 of one study's records."""

@@ -10,7 +10,8 @@ def _rows(width_deaths, start="saltating"):
     """Lifetime records: at theta 0.014 every run died at the given times (s), cap 10 s."""
     return [{"start": start, "scene": "plain", "theta": 0.014, "seed": i + 1,
              "outcome": "died" if t < 10 else "alive", "lifetime": min(t, 10.0), "cap": 10.0,
-             "wall_time": 360.0} for i, t in enumerate(width_deaths)]
+             "q_sat": 0.003 if t >= 10 else 0.0, "wall_time": 360.0, "n_grains": 500}
+            for i, t in enumerate(width_deaths)]
 
 
 def test_the_decay_rate_is_deaths_over_exposure_after_the_delay():
@@ -42,3 +43,18 @@ def test_the_table_sets_widths_side_by_side():
     assert fs.width_of({"parameters": {}}) == 250.0
     # one theta only: theta_50 is not bounded, the interval spans the scan (theta +- 0.005)
     assert points[0]["lo"] <= 0.009 + 1e-9 and points[0]["hi"] >= 0.019 - 1e-9
+
+
+def test_the_point_has_the_survivors_flux_the_median_lifetime_and_the_cost():
+    # at 0.014 (the only theta, so the nearest to theta_50 + 0.002): two of four alive at
+    # the cap with q~ 0.003 each; deaths at 1 and 4 s: Kaplan-Meier falls to 1/2 at 4 s;
+    # cost: the runs that lived past 2 s (4 s and the two of 10 s), 360 s each: the median
+    # of 90, 36 and 36 CPU s per simulated s is 36
+    p = fs.point(_rows([1.0, 4.0, 12.0, 12.0]), 250.0, "saltating")
+    assert (p["q_above"], p["q_above_theta"], p["n_grains"]) == (0.003, 0.014, 500)
+    assert p["q_above_err"] == 0.0
+    median, low, high, runs = p["median_0.014"]
+    assert (median, runs) == (4.0, 4) and high == float("inf")
+    assert "median_0.015" not in p
+    assert p["cpu_s_per_s"] == pytest.approx(36.0)
+    assert "| saltating | 250 | 500 | 0.0030 +- 0.0000 (0.014) | 4.00" in fs.markdown([p], [])
