@@ -26,7 +26,8 @@ from saltation.parameters import check_writable, exits_on_bad_input
 
 DEFAULTS_FOLDER = Path("studies/statistics/normal_rest")
 COLUMNS = ("factor", "value", "start", "theta_50", "lo", "hi", "runs", "q_above",
-           "q_above_err", "q_above_theta", "cpu_h", "search")
+           "q_above_err", "q_above_theta", "cpu_h", "ign_50", "ign_lo", "ign_hi",
+           "decay_theta", "decay_rate", "decay_lo", "decay_hi", "decay_runs", "search")
 ABOVE = 0.002  # the survivors' flux is taken this far above theta_50 (issue 24)
 
 
@@ -50,10 +51,41 @@ def summarise(rows: list[dict], factor: str, value: str, search: str = "",
     above = survival.survivors_flux_above(rows, fit["theta_50"], ABOVE)
     q, q_err, q_theta = above["q"], above["q_err"], above["theta"]
     cpu = sum(r["wall_time"] for r in rows if math.isfinite(r.get("wall_time", math.nan)))
-    return {"factor": factor, "value": value, "start": start, "theta_50": fit["theta_50"],
-            "lo": fit["low"], "hi": fit["high"], "runs": len(rows), "q_above": q,
-            "q_above_err": q_err, "q_above_theta": q_theta, "cpu_h": cpu / 3600,
-            "search": search}
+    out = {"factor": factor, "value": value, "start": start, "theta_50": fit["theta_50"],
+           "lo": fit["low"], "hi": fit["high"], "runs": len(rows), "q_above": q,
+           "q_above_err": q_err, "q_above_theta": q_theta, "cpu_h": cpu / 3600,
+           "search": search}
+    return out | ignition_and_decay(rows, start, fit["theta_50"])
+
+
+def ignition_and_decay(rows: list[dict], start: str, theta_50: float) -> dict:
+    """The two observables of the statistics (survival_models): for starts from rest the
+    theta where half ignite (theta_ign_50, profile-likelihood interval); the decay rate
+    (1/s, 95 % interval) after the delay of ignited transport (ignited starts, or the
+    saltating states) at the theta run nearest theta_50, with its runs."""
+    from saltation.analysis import survival_models as models
+
+    out = {"ign_50": math.nan, "ign_lo": math.nan, "ign_hi": math.nan,
+           "decay_theta": math.nan, "decay_rate": math.nan, "decay_lo": math.nan,
+           "decay_hi": math.nan, "decay_runs": 0}
+    if not rows:
+        return out
+    if start == "rest":
+        ign = survival.profile_interval([r["theta"] for r in rows],
+                                        [bool(models.ignited(r)) for r in rows])
+        out |= {"ign_50": ign["theta_50"], "ign_lo": ign["low"], "ign_hi": ign["high"]}
+        rows, entry = [r for r in rows if models.ignited(r)], models.IGNITION_TIME
+    else:
+        entry = 0.0
+    if rows and math.isfinite(theta_50):
+        levels = np.unique([r["theta"] for r in rows])
+        theta = float(levels[np.argmin(np.abs(levels - theta_50))])
+        sel = [r for r in rows if r["theta"] == theta]
+        d = models.delay_hazard([r["lifetime"] for r in sel],
+                                [r["outcome"] == "died" for r in sel], entry)
+        out |= {"decay_theta": theta, "decay_rate": d["rate"], "decay_lo": d["rate_low"],
+                "decay_hi": d["rate_high"], "decay_runs": len(sel)}
+    return out
 
 
 def shift(row: dict, ref: dict) -> tuple[float, float, float]:
@@ -127,7 +159,9 @@ def _fmt(x, spec):
 
 def csv_text(rows) -> str:
     specs = {"theta_50": ".5f", "lo": ".5f", "hi": ".5f", "q_above": ".5f",
-             "q_above_err": ".5f", "q_above_theta": "g", "cpu_h": ".2f"}
+             "q_above_err": ".5f", "q_above_theta": "g", "cpu_h": ".2f", "ign_50": ".5f",
+             "ign_lo": ".5f", "ign_hi": ".5f", "decay_theta": "g", "decay_rate": ".4f",
+             "decay_lo": ".4f", "decay_hi": ".4f"}
     lines = [",".join(COLUMNS)]
     for r in rows:
         cells = [_fmt(r[c], specs[c]) if c in specs else str(r[c]) for c in COLUMNS]
@@ -144,14 +178,18 @@ def markdown(rows) -> str:
              "where half of the starts from rest still transport at the 10 s cap; the "
              "interval is the 95 % profile-likelihood one; the shift's interval adds the two "
              "half-widths in quadrature. q~ above: the survivors' flux at the theta run "
-             "nearest theta_50 + 0.002. A search still running says what it does next. "
+             "nearest theta_50 + 0.002; theta_ign,50 where half of the starts from rest ignite "
+             "(transport past 0.75 s); the decay rate of ignited transport after its delay at "
+             "the theta run nearest theta_50 (docs/model.md, \"What a run measures\"). A "
+             "search still running says what it does next. "
              "A search that stops once its interval is narrow covers the truth less often "
              "than 95 % (88 +- 5 % in synthetic worlds of the normal law's width: "
              "docs/benchmarks/search_coverage.md).",
              "",
              "| start | factor | value | runs | theta_50 | 95 % interval | shift from the "
-             "defaults | q~ above (at theta) | CPU h | search |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             "defaults | q~ above (at theta) | theta_ign,50 (half ignite) | decay rate after "
+             "the delay, 1/s (at theta; runs) | CPU h | search |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         ref = reference(rows, r)
         same = ref is None or ref is r or not math.isfinite(r["theta_50"])
@@ -163,9 +201,15 @@ def markdown(rows) -> str:
              f"({_fmt(r['q_above_theta'], 'g')})" if math.isfinite(r["q_above"]) else "")
         span = (f"{_fmt(r['lo'], '.4f')} - {_fmt(r['hi'], '.4f')}"
                 if math.isfinite(r["theta_50"]) else "")
+        ign = (f"{_fmt(r['ign_50'], '.4f')} ({_fmt(r['ign_lo'], '.4f')} - "
+               f"{_fmt(r['ign_hi'], '.4f')})" if math.isfinite(r.get("ign_50", math.nan))
+               else "")
+        dec = (f"{_fmt(r['decay_rate'], '.3f')} ({_fmt(r['decay_lo'], '.3f')} - "
+               f"{_fmt(r['decay_hi'], '.3f')}; {_fmt(r['decay_theta'], 'g')}; "
+               f"{r['decay_runs']})" if math.isfinite(r.get("decay_rate", math.nan)) else "")
         lines.append(f"| {r['start']} | {r['factor']} | {r['value']} | {r['runs']} | "
-                     f"{_fmt(r['theta_50'], '.4f')} | {span} | {sh} | {q} | {r['cpu_h']:.1f} | "
-                     f"{r['search']} |")
+                     f"{_fmt(r['theta_50'], '.4f')} | {span} | {sh} | {q} | {ign} | {dec} | "
+                     f"{r['cpu_h']:.1f} | {r['search']} |")
     rigid = rigid_limit(rows)
     ref = rows[0]
     if rigid is None:

@@ -8,9 +8,13 @@ import pytest
 from saltation.analysis import sensitivity_report as sr
 
 
-def _rows(outcomes, q=0.003):
+def _rows(outcomes, q=0.003, died_at=None):
+    """Records from rest: alive at the cap of 10 s or died (at 0.3 s: never ignited, unless
+    ``died_at`` maps (theta, seed) to a later time)."""
+    died_at = died_at or {}
     return [{"start": "rest", "scene": "plain", "theta": t, "seed": s,
              "outcome": "alive" if a else "died", "q_sat": q + 1e-4 * s if a else 0.0,
+             "lifetime": 10.0 if a else died_at.get((t, s), 0.3), "cap": 10.0,
              "wall_time": 3600.0} for (t, s), a in outcomes.items()]
 
 
@@ -61,3 +65,16 @@ def test_the_rigid_limit_is_the_weighted_line_through_the_contact_times():
     assert lim["theta_50"] == pytest.approx(0.012, abs=1e-12)
     assert lim["slope"] == pytest.approx(100, rel=1e-9) and lim["chi2"] < 1e-12
     assert lim["lo"] < 0.012 < lim["hi"] and lim["dof"] == 1
+
+
+def test_the_row_has_the_ignition_edge_and_the_decay_rate_at_theta_50():
+    # ignition: every start ignites from 0.014 on, none below (deaths at 0.3 s): theta_ign,50
+    # in the gap 0.013 - 0.014; at 0.014 (nearest theta_50) two of four ignited starts died,
+    # at 2 and 4 s: delay 2 s, then one death over 0 + 2 + 8 + 8 = 18 s after it: 1/18 per s
+    outcomes = {(t, s): t > 0.014 or (t == 0.014 and s <= 2)
+                for t in (0.012, 0.013, 0.014, 0.015, 0.016) for s in (1, 2, 3, 4)}
+    row = sr.summarise(_rows(outcomes, died_at={(0.014, 3): 2.0, (0.014, 4): 4.0}), "x", "1")
+    assert 0.013 <= row["ign_50"] <= 0.014 and row["ign_lo"] < 0.0135 < row["ign_hi"]
+    assert (row["decay_theta"], row["decay_runs"]) == (0.014, 4)
+    assert row["decay_rate"] == pytest.approx(1 / 18, rel=1e-12)
+    assert row["decay_lo"] < 1 / 18 < row["decay_hi"]
