@@ -112,6 +112,93 @@ def collect(configs, references=REFERENCES) -> tuple[list[dict], list[dict]]:
     return points, rates
 
 
+def long_caps(rows: list[dict], shorter: list[dict], width: float, sims: int = 200) -> dict:
+    """The long caps of one width (``rows``: lifetimes of the saltating state with a long
+    cap at a few theta) with the same width's 10 s records of states made the same way
+    (``shorter``): per theta of the long caps the Kaplan-Meier median and the restricted
+    mean lifetime, deaths and runs; over both together the divergence fit of claim 3
+    (survival.fit_divergence: power law against exponential growth of the mean lifetime,
+    runs right-censored at their own caps) and its p-value by simulation from the fitted
+    exponential law at this design (survival_models.divergence_power). Returns {L, table,
+    fit (or error), p_value, sims}."""
+    table = []
+    for theta in sorted({r["theta"] for r in rows}):
+        sel = [r for r in rows if r["theta"] == theta]
+        life = [r["lifetime"] for r in sel]
+        died = [r["outcome"] == "died" for r in sel]
+        table.append({"theta": theta, "runs": len(sel), "deaths": int(sum(died)),
+                      "cap": max(r["cap"] for r in sel),
+                      "median": survival.median_lifetime(life, died),
+                      "restricted_mean": survival.restricted_mean(life, died)})
+    out = {"L": width, "table": table, "p_value": math.nan, "sims": 0}
+    both = rows + [r for r in shorter if r["start"] == "saltating"]
+    theta = [r["theta"] for r in both]
+    life = [r["lifetime"] for r in both]
+    died = [r["outcome"] == "died" for r in both]
+    try:
+        fit = survival.fit_divergence(theta, life, died, bootstrap=0)
+    except ValueError as exc:
+        out["fit"] = {"error": str(exc)}
+        return out
+    out["fit"] = fit
+    power = survival_models.divergence_power(fit, theta, [r["cap"] for r in both], sims=sims,
+                                             observed=fit["delta_aic"])
+    out |= {"p_value": power["p_value"], "sims": power["sims"], "power": power["power"]}
+    return out
+
+
+def collect_long(configs, references=REFERENCES, sims: int = 200) -> list[dict]:
+    """long_caps of every fixed long-cap config (no ``search``) whose study has records,
+    with the 10 s records of its width (the 250 D reference for the default box)."""
+    from saltation.study_config import load_and_validate
+
+    out = []
+    for path in configs:
+        config = load_and_validate(path)
+        folder = onset_search.study_folder(path) / "records"
+        if "search" in config or not folder.is_dir():
+            continue
+        width = width_of(config)
+        short = references["saltating"] if width == DEFAULT_WIDTH else None
+        for other in configs:  # the same width's saltating search, if it has records
+            c = load_and_validate(other)
+            if "search" in c and width_of(c) == width and onset_search.start_of(c) == \
+                    "saltating" and (onset_search.study_folder(other) / "records").is_dir():
+                short = onset_search.study_folder(other) / "records"
+        shorter = survival.read_records([short]) if short and Path(short).exists() else []
+        out.append(long_caps(survival.read_records([folder]), shorter, width, sims) |
+                   {"config": Path(path).stem})
+    return out
+
+
+def _long_markdown(longs) -> list[str]:
+    if not longs:
+        return ["", "Long caps (config/finite_size/long_L*.yaml, `make finite-size-long`): no "
+                "records yet.", ""]
+    lines = ["", "Long caps of the saltating state (with the same width's 10 s records for the "
+             "divergence fit):", "",
+             "| config | L (D) | theta | runs | deaths | cap (s) | median lifetime (s, 95 %) | "
+             "restricted mean (s) |", "|---|---|---|---|---|---|---|---|"]
+    for g in longs:
+        for t in g["table"]:
+            m = t["median"]
+            lines.append(f"| {g['config']} | {g['L']:g} | {t['theta']:g} | {t['runs']} | "
+                         f"{t['deaths']} | {t['cap']:g} | {_f(m[0], '.1f') or 'inf'} "
+                         f"({_f(m[1], '.1f') or 'inf'} - {_f(m[2], '.1f') or 'inf'}) | "
+                         f"{_f(t['restricted_mean'], '.1f')} |")
+    for g in longs:
+        f = g["fit"]
+        if "error" in f:
+            lines.append(f"\n{g['config']}: no divergence fit yet ({f['error']}).")
+        else:
+            lines.append(f"\n{g['config']}: the power law's theta_c = {f['theta_c']:.4f}, "
+                         f"delta AIC over exponential growth {f['delta_aic']:.1f}, p = "
+                         f"{g['p_value']:.2f} against its distribution under the fitted "
+                         f"exponential law ({g['sims']} samples; the share at least as "
+                         "extreme, not a probability that it diverges).")
+    return lines + [""]
+
+
 def _f(x, spec=".4f"):
     return "" if not (isinstance(x, (int, float)) and math.isfinite(x)) else format(x, spec)
 
@@ -248,7 +335,8 @@ def main(argv=None) -> int:
     for path in outs:
         check_writable(path, "finite-size report's file")
     points, rates = collect(args.configs)
-    write_text(outs[0], markdown(points, rates))
+    longs = collect_long(args.configs)
+    write_text(outs[0], markdown(points, rates) + "\n".join(_long_markdown(longs)))
     write_text(outs[1], csv_text(points))
     figure(points, rates, outs[2])
     print(outs[0].read_text())

@@ -58,3 +58,41 @@ def test_the_point_has_the_survivors_flux_the_median_lifetime_and_the_cost():
     assert "median_0.015" not in p
     assert p["cpu_s_per_s"] == pytest.approx(36.0)
     assert "| saltating | 250 | 500 | 0.0030 +- 0.0000 (0.014) | 4.00" in fs.markdown([p], [])
+
+
+def test_long_caps_tabulate_lifetimes_and_fit_the_divergence_with_the_short_caps():
+    # Weibull lifetimes (k = 1) of a mean diverging at theta_c = 0.0165: 12 runs at 0.014 -
+    # 0.016 capped at 100 s, 20 runs at 0.010 - 0.013 capped at 10 s; the table has the
+    # long caps' theta with their runs, deaths and a Kaplan-Meier median that is the
+    # sample's; the fit uses both sets (a theta_c above every death) and gives a p-value
+    import numpy as np
+
+    from saltation.analysis import survival
+
+    rng = np.random.default_rng(3)
+
+    def rows(thetas, n, cap):
+        out = []
+        for t in thetas:
+            mean = float(survival.divergence_model(np.array([t]), 0.1, 0.0165, 1.5)[0])
+            for s in range(n):
+                life = mean * rng.exponential()
+                out.append({"start": "saltating", "scene": "plain", "theta": t, "seed": s,
+                            "outcome": "died" if life < cap else "alive",
+                            "lifetime": min(life, cap), "cap": cap, "q_sat": 0.0,
+                            "wall_time": 1.0})
+        return out
+
+    long, short = rows((0.014, 0.015, 0.016), 12, 100.0), rows((0.010, 0.011, 0.012,
+                                                                 0.013), 20, 10.0)
+    g = fs.long_caps(long, short, 250.0, sims=30)
+    assert [t["theta"] for t in g["table"]] == [0.014, 0.015, 0.016]
+    t0 = g["table"][0]
+    sel = [r for r in long if r["theta"] == 0.014]
+    assert (t0["runs"], t0["cap"]) == (12, 100.0)
+    assert t0["deaths"] == sum(r["outcome"] == "died" for r in sel)
+    assert t0["median"][0] == survival.median_lifetime(
+        [r["lifetime"] for r in sel], [r["outcome"] == "died" for r in sel])[0]
+    assert g["fit"]["theta_c"] > max(r["theta"] for r in long + short if r["outcome"] == "died")
+    assert 0 < g["p_value"] <= 1 and g["sims"] > 0
+    assert "long caps" in "\n".join(fs._long_markdown([g | {"config": "long_L250"}])).lower()
