@@ -5,8 +5,8 @@ and the figures docs/figures/flux_law*.png from the flux records of the flux-law
 
 * The saturated flux per theta: the mean q~ of the seeds alive at their end with its
   standard error from the seeds' scatter; the share alive.
-* Three laws fitted to those means by weighted least squares, each with its parameters'
-  95 % bootstrap intervals (the seeds resampled at each theta, the fit redone) and its
+* Three laws fitted to those means (theta with two live seeds or more) by weighted least
+  squares, each with its parameters' 95 % bootstrap intervals (the seeds resampled at each theta, the fit redone) and its
   residuals: the letter's q = q_0 + A (theta - theta_c) theta^(1/2); the linear law
   q = C (theta - theta_t) that Martin & Kok found in the field; the three-halves law
   q = C theta^(1/2) (theta - theta_t) (Owen's form, the letter's with q_0 = 0). Which
@@ -368,7 +368,9 @@ def collect(saturated=SATURATED, depletion=None, field=FIELD,
     points = [p for p in per_theta(sat) if p["alive"] > 0]
     out = {"records": len(sat), "points": per_theta(sat), "cpu_h": {}}
     out["cpu_h"]["saturated"] = sum(p["cpu_h"] for p in out["points"])
-    usable = [p for p in points if p["alive"] > 1 or math.isfinite(p["q_err"])]
+    # a point's error is its seeds' scatter: a theta with one live seed has only that run's
+    # block error, far smaller, which would pin the fit to it
+    usable = [p for p in points if p["alive"] >= 2]
     out["comparison"] = compare_laws(usable, RANGES) if len(usable) >= 4 else []
     out["bootstrap"] = ({name: bootstrap_fits(usable, name) for name in LAWS}
                         if len(usable) >= 4 else {})
