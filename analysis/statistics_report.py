@@ -588,6 +588,11 @@ def _ci(v, lo, hi, fmt, unit=""):
     return f"{f(v)}{unit} ({f(lo)} - {f(hi)})"
 
 
+def _p(p: float) -> str:
+    """A p-value to two significant digits (0.005, 0.03, 0.41), "< 0.001" below that."""
+    return "< 0.001" if p < 0.001 else f"{p:.2g}" if p < 0.1 else f"{p:.2f}"
+
+
 def _profile(fit, fmt=".4f"):
     """theta_50 of survival.profile_interval with its interval, open ends marked; where
     the outcomes bound it on one side only (``at_end``), the bound."""
@@ -749,14 +754,14 @@ def _tests_page(num) -> list[str]:
                              f"{num['design']['saltating_made']['normal']['duration']:g} s at "
                              f"{num['design']['saltating_made']['normal']['from_theta']:g}): "
                              f"delta = {_ci(own['delta'], own['low'], own['high'], '+.4f')}, "
-                             f"p = {own['p_value']:.2f} ("
+                             f"p = {_p(own['p_value'])} ("
                              + ("resolved" if own["resolved"] else "unresolved") + ").")
             if rest:
                 letter = tests.get("letter", {})
                 lines.append(f"Against its starts from rest, the normal law's hysteresis with "
                              f"the states made as the letter law's: delta = "
                              f"{_ci(rest['delta'], rest['low'], rest['high'], '+.4f')}, p = "
-                             f"{rest['p_value']:.2f} ("
+                             f"{_p(rest['p_value'])} ("
                              + ("resolved" if rest["resolved"] else "unresolved")
                              + (f"; the letter law's: {letter['delta']:+.4f}, p = "
                                 f"{letter['p_value']:.2f}" if letter else "") + ").")
