@@ -222,19 +222,45 @@ def run(config_path, cores: int = 1, folder=None, snakemake=None) -> int:
             return 1
 
 
+def cost(folder: Path, runs_done: int, config: dict, done: bool) -> tuple[float, float]:
+    """(CPU hours spent, CPU hours still needed at most) of a search: the records' CPU
+    time, and the runs left to max_runs at its mean CPU time per run so far (0 when done;
+    NaN before its first record)."""
+    from saltation.analysis import survival
+
+    records = Path(folder) / "records"
+    rows = survival.read_records([records]) if records.is_dir() else []
+    spent = sum(r["wall_time"] for r in rows if math.isfinite(r["wall_time"])) / 3600
+    if done:
+        return spent, 0.0
+    if not rows:
+        return spent, math.nan
+    left = max(settings(config)["max_runs"] - runs_done, 0)
+    return spent, spent / len(rows) * left
+
+
 def status(config_paths) -> str:
-    """One line per search: runs so far, the estimate and what it does next."""
+    """One line per search: runs so far, the estimate, what it does next and its cost."""
     from saltation.study_config import load_and_validate
 
-    lines = ["| study | runs | theta_50 | 95 % interval | next |", "|---|---|---|---|---|"]
+    lines = ["| study | runs | theta_50 | 95 % interval | next | CPU h spent | CPU h to "
+             "max_runs at most |", "|---|---|---|---|---|---|---|"]
+    total = [0.0, 0.0]
     for path in config_paths:
         config = load_and_validate(path)
         outcomes = read_outcomes(study_folder(path), start_of(config))
         fit = estimate(outcomes)
         todo, why = next_runs(config, outcomes)
+        spent, left = cost(study_folder(path), len(outcomes), config, not todo)
+        total[0] += spent
+        total[1] += left if math.isfinite(left) else 0.0
         lines.append(f"| {Path(path).parent.name}/{Path(path).stem} | {len(outcomes)} | "
                      f"{fit['theta_50']:.5f} | "
-                     f"{fit['theta_50_low']:.5f} - {fit['theta_50_high']:.5f} | {why} |")
+                     f"{fit['theta_50_low']:.5f} - {fit['theta_50_high']:.5f} | {why} | "
+                     f"{spent:.2f} | " + (f"{left:.1f}" if math.isfinite(left) else
+                                          "not started") + " |")
+    lines.append(f"| all | | | | | {total[0]:.1f} | {total[1]:.1f} (and the searches not "
+                 "started) |")
     return "\n".join(lines) + "\n"
 
 

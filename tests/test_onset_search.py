@@ -199,3 +199,22 @@ def test_a_flux_study_plans_flux_records_of_its_runs_from_rest(tmp_path):
                        "parameters": {"flux_precision": 0.03}})
     assert sorted(record_files(config, tmp_path)) == sorted(
         f"records/flux/plain/theta{t}/seed{s}.json" for t in ("0.05", "0.1") for s in (1, 2))
+
+
+def test_the_cost_is_the_records_cpu_time_and_the_runs_left_at_its_mean(tmp_path):
+    # two records of 1800 and 5400 s: 2 CPU h spent, a mean of 1 h per run; max_runs 6:
+    # at most 4 runs, 4 h, still to go (0 once the search is done)
+    config = validate({"thetas": [0.012], "seeds": [1, 2], "duration": 1.0, "dump": False,
+                       "records": ["rest"], "search": {"max_runs": 6, "min_runs": 4}})
+    for seed, wall in ((1, 1800.0), (2, 5400.0)):
+        path = tmp_path / f"records/rest/plain/theta0.012/seed{seed}.json"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps({
+            "law": "normal", "start": "rest", "scene": "plain", "theta": 0.012, "seed": seed,
+            "outcome": "died", "lifetime": 0.3, "cap": 10.0, "q_sat": 0.0, "q_sat_err": 0.0,
+            "wall_time": wall, "parameters": {"contact_model": "normal"},
+            "versions": {"model": 2}}))
+    assert onset_search.cost(tmp_path, 2, config, done=False) == pytest.approx((2.0, 4.0))
+    assert onset_search.cost(tmp_path, 2, config, done=True) == pytest.approx((2.0, 0.0))
+    spent, left = onset_search.cost(tmp_path / "none", 0, config, done=False)
+    assert spent == 0.0 and math.isnan(left)
