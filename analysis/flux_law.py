@@ -450,14 +450,16 @@ def markdown(r: dict) -> str:
                          f"{FORMULAS[f['law']]} | {f['n_points']} | {params} | "
                          f"{f['chi2']:.1f} / {f['dof']} | {f['delta_aic']:.1f} | {res} |")
     else:
-        lines.append("Not yet: fewer than four theta with live runs.")
+        lines.append("Not yet: fewer than four theta with two live seeds or more.")
     lines += ["", "## Bed depletion", "",
               "| theta | grains | runs | alive | q~ | ratio to 500 grains | grain surface at the "
               "start (D) | its lowest seed mean (D) |", "|---|---|---|---|---|---|---|---|"]
     lines += [f"| {d['theta']:g} | {d['n_grains']} | {d['runs']} | {d['alive']} | "
-              f"{_fmt(d['q'])} +- {_fmt(d['q_err'], 2)} | {_fmt(d['ratio'], 3)} +- "
-              f"{_fmt(d['ratio_err'], 2)} | {_fmt(d['surface_start_D'], 3)} | "
-              f"{_fmt(d['surface_lowest_D'], 3)} |" for d in r["depletion"]]
+              f"{_fmt(d['q'])} +- {_fmt(d['q_err'], 2)} | "
+              + ("1 (the reference)" if d["n_grains"] == DEFAULT_GRAINS else
+                 f"{_fmt(d['ratio'], 3)} +- {_fmt(d['ratio_err'], 2)}")
+              + f" | {_fmt(d['surface_start_D'], 3)} | {_fmt(d['surface_lowest_D'], 3)} |"
+              for d in r["depletion"]]
     lines += ["", "## Momentum transfer, concentration and the Bagnold focus (claims 5 and 6)",
               "", "| theta | seeds | f's maximum above 1 D: seeds, median height (D) and range "
               "| inflection of ln c: seeds, median height (D) and range |", "|---|---|---|---|"]

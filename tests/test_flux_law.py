@@ -141,5 +141,5 @@ def test_field_points_are_in_grams_per_metre_second_and_pascal():
 def test_the_report_says_what_is_missing_without_records(tmp_path):
     r = fl.collect(tmp_path / "none", {1000: tmp_path / "no"}, tmp_path / "f", tmp_path / "s")
     text = fl.markdown(r)
-    assert "Not yet: fewer than four theta" in text and "Not yet: no records" in text
+    assert "Not yet: fewer than four theta with two live seeds" in text and "Not yet: no records" in text
     assert fl.csv_text(r).splitlines() == [",".join(fl.CSV_COLUMNS)]
