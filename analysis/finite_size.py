@@ -78,13 +78,9 @@ def decay_rates(rows: list[dict], width: float, start: str) -> list[dict]:
     out = []
     rows = [r for r in rows if r["start"] == start and r.get("scene", "plain") == "plain"]
     for theta in sorted({r["theta"] for r in rows}):
-        sel = [r for r in rows if r["theta"] == theta
-               and (start != "rest" or survival_models.ignited(r))]
-        if not sel:
+        fit = survival_models.decay_of([r for r in rows if r["theta"] == theta], start)
+        if fit is None:
             continue
-        entry = survival_models.IGNITION_TIME if start == "rest" else 0.0
-        fit = survival_models.delay_hazard([r["lifetime"] for r in sel],
-                                           [r["outcome"] == "died" for r in sel], entry)
         out.append({"L": width, "start": start, "theta": theta, "runs": fit["runs"],
                     "deaths": fit["deaths"], "rate": fit["rate"], "rate_lo": fit["rate_low"],
                     "rate_hi": fit["rate_high"]})
@@ -120,7 +116,7 @@ def long_caps(rows: list[dict], shorter: list[dict], width: float, sims: int = 2
     (survival.fit_divergence: power law against exponential growth of the mean lifetime,
     runs right-censored at their own caps) and its p-value by simulation from the fitted
     exponential law at this design (survival_models.divergence_power). Returns {L, table,
-    fit (or error), p_value, sims}."""
+    fit (or error), runs_in_fit, p_value, sims, power (at the fitted power law)}."""
     table = []
     for theta in sorted({r["theta"] for r in rows}):
         sel = [r for r in rows if r["theta"] == theta]
@@ -131,7 +127,12 @@ def long_caps(rows: list[dict], shorter: list[dict], width: float, sims: int = 2
                       "median": survival.median_lifetime(life, died),
                       "restricted_mean": survival.restricted_mean(life, died)})
     out = {"L": width, "table": table, "p_value": math.nan, "sims": 0}
-    both = rows + [r for r in shorter if r["start"] == "saltating"]
+    # a 10 s run of a (theta, seed) that a long run also has started from the same state:
+    # it is the same trajectory cut earlier, not another sample
+    covered = {(r["theta"], r["seed"]) for r in rows}
+    both = rows + [r for r in shorter if r["start"] == "saltating"
+                   and (r["theta"], r["seed"]) not in covered]
+    out["runs_in_fit"] = len(both)
     theta = [r["theta"] for r in both]
     life = [r["lifetime"] for r in both]
     died = [r["outcome"] == "died" for r in both]
@@ -195,7 +196,9 @@ def _long_markdown(longs) -> list[str]:
                          f"delta AIC over exponential growth {f['delta_aic']:.1f}, p = "
                          f"{g['p_value']:.2f} against its distribution under the fitted "
                          f"exponential law ({g['sims']} samples; the share at least as "
-                         "extreme, not a probability that it diverges).")
+                         "extreme, not a probability that it diverges), from "
+                         f"{g['runs_in_fit']} runs; the power of this design against the "
+                         f"fitted power law {g['power']:.2f}.")
     return lines + [""]
 
 

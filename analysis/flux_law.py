@@ -16,9 +16,11 @@ and the figures docs/figures/flux_law*.png from the flux records of the flux-law
   the same theta, and the grain surface against time.
 * Claims 5 and 6 over the seeds: the momentum transfer f(y) and the solid fraction c(y) as
   seed means with bands; the height of f's maximum above 1 D; the inflection of ln c (the
-  lowest height above 1 D where its curvature, smoothed over 1 D, changes sign and keeps
-  the new sign for 2 D, where c > 1e-4); the Bagnold focus from the crossings of the seeds'
-  wind profiles (u in m/s) for theta above the onset, with a bootstrap interval over seeds.
+  lowest height above 1 D where the seed mean of its curvature, smoothed over 1.5 D, turns
+  from one sign decided by two standard errors to the other and keeps it for 2 D, where
+  every seed's c > 1e-4); the Bagnold focus from the crossings of the seed-mean wind
+  profiles (u in m/s) for theta above the lowest with live runs, with a bootstrap interval
+  over seeds (two seeds per theta at least).
 * The field site: the simulated flux in g/(m s) against tau = rho_a u*^2 in Pa beside the
   site's binned fluxes (data/field_fluxes.csv), with the simulated impact threshold (the
   saltating state's theta_50 at that grain size) beside the site's tau_it.
@@ -85,10 +87,27 @@ def per_theta(records: list[dict]) -> list[dict]:
             err = float(live[0]["q_sat_err"])
         else:
             err = math.nan
+        every = np.array([r["q_sat"] if r["outcome"] == "alive" else 0.0 for r in rs])
         out.append({"theta": theta, "runs": len(rs), "alive": len(live),
                     "q": float(q.mean()) if q.size else math.nan, "q_err": err,
-                    "q_seeds": q.tolist(), "cpu_h": sum(r["wall_time"] for r in rs) / 3600})
+                    "q_seeds": q.tolist(), "cpu_h": sum(r["wall_time"] for r in rs) / 3600,
+                    # the mean over every run, the dead ones as no flux (near the onset
+                    # the survivors' mean alone builds a finite flux into the data)
+                    "q_all": float(every.mean()),
+                    "q_all_err": float(every.std(ddof=1) / math.sqrt(every.size))
+                    if every.size > 1 else math.nan})
     return out
+
+
+def pooled_errors(points: list[dict]) -> list[dict]:
+    """The points with ``q_err_fit``: the standard error of each theta's mean from the seeds'
+    relative scatter pooled over every theta with two live seeds or more (a scatter from two
+    or three seeds alone is too rough to weight a fit by), s q / sqrt(live seeds)."""
+    rel = [np.std(p["q_seeds"], ddof=1) / p["q"] for p in points
+           if p["alive"] >= 2 and p["q"] > 0]
+    s = float(np.sqrt(np.mean(np.square(rel)))) if rel else math.nan
+    return [p | {"q_err_fit": s * p["q"] / math.sqrt(p["alive"]) if p["alive"] else math.nan,
+                 "relative_scatter": s} for p in points]
 
 
 # --- the laws -----------------------------------------------------------------------------
@@ -138,7 +157,7 @@ def bootstrap_fits(points: list[dict], name: str, n: int = 1000, seed: int = 0) 
     their value."""
     rng = np.random.default_rng(seed)
     theta = np.array([p["theta"] for p in points])
-    err = np.array([p["q_err"] for p in points])
+    err = np.array([p.get("q_err_fit", p["q_err"]) for p in points])
     draws = defaultdict(list)
     for _ in range(n):
         q = np.array([np.mean(rng.choice(p["q_seeds"], size=len(p["q_seeds"])))
@@ -149,8 +168,10 @@ def bootstrap_fits(points: list[dict], name: str, n: int = 1000, seed: int = 0) 
             continue
         for k, v in fit["params"].items():
             draws[k].append(v)
-    return {k: (float(np.percentile(v, 2.5)), float(np.percentile(v, 97.5)))
-            for k, v in draws.items()}
+    out = {k: (float(np.percentile(v, 2.5)), float(np.percentile(v, 97.5)))
+           for k, v in draws.items()}
+    out["fitted"] = (len(next(iter(draws.values()), [])), n)  # resamples that converged
+    return out
 
 
 def compare_laws(points: list[dict], ranges) -> list[dict]:
@@ -161,7 +182,7 @@ def compare_laws(points: list[dict], ranges) -> list[dict]:
         sel = [p for p in points if lo <= p["theta"] <= hi]
         theta = [p["theta"] for p in sel]
         q = [p["q"] for p in sel]
-        err = [p["q_err"] for p in sel]
+        err = [p.get("q_err_fit", p["q_err"]) for p in sel]
         fits = []
         for name in LAWS:
             try:
@@ -204,47 +225,75 @@ def depletion_table(reference: list[dict], deeper: dict[int, list[dict]], thetas
 
 
 def _surface(records):
-    """The seed-mean grain surface (D) at the first sample and its lowest value, on the
-    common times of the records' bed series."""
+    """The grain surface (D) at the first sample and the lowest of each run, seed means."""
     series = [r["bed"] for r in records if r.get("bed") and r["bed"]["time_s"]]
     if not series:
         return math.nan, math.nan
-    n = min(len(s["h_grain_D"]) for s in series)
-    mean = np.mean([s["h_grain_D"][:n] for s in series], axis=0)
-    return float(mean[0]), float(mean.min())
+    # each seed's own lowest surface (a run stopped early by the precision stop must not
+    # cut the others' series short)
+    return (float(np.mean([s["h_grain_D"][0] for s in series])),
+            float(np.mean([min(s["h_grain_D"]) for s in series])))
 
 
 # --- claims 5 and 6 -----------------------------------------------------------------------
 
-def _smooth(y, width):
-    """Running mean over ``width`` samples (odd), the ends on what there is."""
-    k = max(int(width) | 1, 1)
+def _smooth(y, k):
+    """Running mean over ``k`` samples (odd), the ends on what there is."""
+    k = max(int(k) | 1, 1)
     pad = k // 2
     padded = np.pad(np.asarray(y, dtype=float), pad, mode="edge")
     return np.convolve(padded, np.ones(k) / k, mode="valid")
 
 
-def inflection_height(heights_d, concentration, floor=1e-4, above=1.0, hold=2.0):
-    """The lowest height (D) above ``above`` D where the curvature of ln c (smoothed over
-    1 D) changes sign and keeps the new sign for ``hold`` D, within the heights where
-    c > ``floor``; NaN if there is none. The first and last 2 D of that range, where the
-    smoothing runs off its ends, are not searched."""
+def _curvature(y, lc):
+    """d^2 ln c / dy^2 (per D^2) of ln c on evenly spaced heights y (D), ln c smoothed
+    over 3 samples (1.5 D at slabs of D/2) before and after."""
+    dy = float(y[1] - y[0])
+    return _smooth(np.gradient(np.gradient(_smooth(lc, 3), dy), dy), 3)
+
+
+def inflection_height(heights_d, concentrations, floor=1e-4, above=1.0, hold=2.0,
+                      z: float = 2.0):
+    """The inflection of ln c, from the seeds' profiles of one theta (``concentrations``: one
+    solid-fraction profile per seed on ``heights_d``, D above the bed; two seeds at least).
+    The curvature of ln c per seed (_curvature) on the heights above ``above`` D where every
+    seed's c exceeds ``floor``, as one contiguous range; its seed mean counts as convex or
+    concave where it is more than ``z`` standard errors of the mean from zero, and
+    undecided between. The inflection is the lowest height where a stretch of one decided
+    sign held for ``hold`` D follows such a stretch of the other (undecided heights between
+    them allowed); NaN if there is none, or with fewer than two seeds. The first and last 2 samples (where the smoothing runs off its ends) are not
+    searched."""
     y = np.asarray(heights_d, dtype=float)
-    c = np.asarray(concentration, dtype=float)
-    sel = (y > above) & (c > floor)
-    if sel.sum() < 8:
+    c = np.array([np.asarray(x, dtype=float) for x in concentrations])
+    if c.ndim != 2 or c.shape[0] < 2:
         return math.nan
-    y, lc = y[sel], np.log(c[sel])
-    dy = float(np.median(np.diff(y)))
-    curv = _smooth(np.gradient(np.gradient(_smooth(lc, round(1.0 / dy)), dy), dy),
-                   round(1.0 / dy))
-    sign = np.sign(curv)
+    ok = (y > above) & np.all(c > floor, axis=0)
+    first = int(np.argmax(ok)) if ok.any() else 0
+    run = first
+    while run < y.size and ok[run]:
+        run += 1  # the contiguous range from the lowest height that qualifies
+    if run - first < 10:
+        return math.nan
+    yy = y[first:run]
+    curv = np.array([_curvature(yy, np.log(seed[first:run])) for seed in c])
+    mean = curv.mean(axis=0)
+    sem = curv.std(axis=0, ddof=1) / math.sqrt(curv.shape[0])
+    sign = np.where(mean > z * sem, 1, np.where(mean < -z * sem, -1, 0))
+    dy = float(yy[1] - yy[0])
     need = max(int(round(hold / dy)), 1)
-    edge = 2 * max(int(round(1.0 / dy)), 1)  # the smoothing's ends (edge-padded) say nothing
-    for k in range(edge + 1, sign.size - max(need, edge) + 1):
-        if sign[k] != 0 and sign[k] != sign[k - 1] and np.all(sign[k:k + need] == sign[k]) \
-                and np.all(sign[max(k - need, 0):k] == sign[k - 1]):
-            return float(y[k])
+    # stretches of one decided sign held for ``hold`` D at least (undecided gaps between
+    # them allowed): the inflection starts the first that follows one of the other sign
+    last = 0
+    k, end = 2, sign.size - 2
+    while k < end:
+        j = k
+        while j < end and sign[j] == sign[k]:
+            j += 1
+        if sign[k] != 0 and j - k >= need:
+            if last and sign[k] != last:
+                return float(yy[k])
+            last = sign[k]
+        k = j
     return math.nan
 
 
@@ -260,11 +309,12 @@ def transfer_peak(heights_d, f, above=1.0):
 
 
 def profile_bands(records, key, heights_key, grid):
-    """Per theta: the seed mean and standard deviation of one profile on ``grid`` (D)."""
+    """Per theta: the seed mean and standard deviation of one profile on ``grid`` (D), over
+    the runs alive at their end (a dead run's profile is a bed at rest)."""
     groups = defaultdict(list)
     for r in records:
         prof = r.get("profiles") or {}
-        if prof.get(key):
+        if prof.get(key) and r["outcome"] == "alive":
             groups[float(r["theta"])].append(np.interp(grid, prof[heights_key], prof[key],
                                                        left=np.nan, right=np.nan))
     return {th: (np.nanmean(v, axis=0), np.nanstd(v, axis=0, ddof=1) if len(v) > 1
@@ -285,7 +335,7 @@ def focus(records, theta_min: float, diameter: float, u_star_of, n_boot: int = 5
                 np.interp(grid, p["wind_heights_D"], p["u_over_u_star"]) * u_star_of(r))
     if len(by_theta) < 2:
         return {"height_mm": math.nan, "low_mm": math.nan, "high_mm": math.nan,
-                "n_pairs": 0, "thetas": sorted(by_theta)}
+                "n_pairs": 0, "pairs": 0, "thetas": sorted(by_theta)}
 
     def height(groups):
         c = crossings(grid, [np.mean(v, axis=0) for v in groups], from_d)
@@ -293,19 +343,25 @@ def focus(records, theta_min: float, diameter: float, u_star_of, n_boot: int = 5
 
     groups = [by_theta[t] for t in sorted(by_theta)]
     h, c = height(groups)
-    rng = np.random.default_rng(seed)
-    boots = [height([[g[i] for i in rng.integers(0, len(g), len(g))] for g in groups])[0]
-             for _ in range(n_boot)]
-    boots = np.array([b for b in boots if math.isfinite(b)])
     mm = diameter * 1e3
-    lo, hi = (np.percentile(boots, [2.5, 97.5]) if boots.size else (math.nan, math.nan))
+    lo = hi = math.nan
+    if min(len(g) for g in groups) >= 2:  # one seed at a theta: nothing to resample
+        rng = np.random.default_rng(seed)
+        boots = [height([[g[i] for i in rng.integers(0, len(g), len(g))] for g in groups])[0]
+                 for _ in range(n_boot)]
+        boots = np.array([b for b in boots if math.isfinite(b)])
+        if boots.size:
+            lo, hi = np.percentile(boots, [2.5, 97.5])
+    pairs = len(groups) * (len(groups) - 1) // 2
     return {"height_mm": h * mm, "low_mm": float(lo) * mm, "high_mm": float(hi) * mm,
-            "n_pairs": len(c), "crossings_mm": [x * mm for x in c], "thetas": sorted(by_theta)}
+            "n_pairs": len(c), "pairs": pairs, "crossings_mm": [x * mm for x in c],
+            "thetas": sorted(by_theta)}
 
 
 def profile_numbers(records: list[dict]) -> list[dict]:
-    """Per theta: seeds with profiles, the median (and range) over seeds of f's peak
-    height above 1 D and of the inflection height of ln c, and how many seeds show each."""
+    """Per theta (live runs): seeds with profiles, the median (and range) over seeds of f's
+    peak height above 1 D and how many seeds have one; the inflection height of ln c from
+    the seeds together (inflection_height)."""
     groups = defaultdict(list)
     for r in records:
         if r["outcome"] == "alive" and r.get("profiles"):
@@ -313,15 +369,16 @@ def profile_numbers(records: list[dict]) -> list[dict]:
     out = []
     for theta, profs in sorted(groups.items()):
         peaks = [transfer_peak(p["f_heights_D"], p["f_D_over_stress"]) for p in profs]
-        infl = [inflection_height(p["grain_heights_D"], p["concentration"]) for p in profs
-                if p["concentration"]]
         row = {"theta": theta, "seeds": len(profs)}
-        for name, xs in (("peak", peaks), ("inflection", infl)):
-            xs = [x for x in xs if math.isfinite(x)]
-            row[f"{name}_seeds"] = len(xs)
-            row[f"{name}_D"] = float(np.median(xs)) if xs else math.nan
-            row[f"{name}_range_D"] = (min(xs), max(xs)) if xs else (math.nan, math.nan)
-        row["concentration_seeds"] = len(infl)
+        xs = [x for x in peaks if math.isfinite(x)]
+        row["peak_seeds"] = len(xs)
+        row["peak_D"] = float(np.median(xs)) if xs else math.nan
+        row["peak_range_D"] = (min(xs), max(xs)) if xs else (math.nan, math.nan)
+        with_c = [p for p in profs if p["concentration"]]
+        row["concentration_seeds"] = len(with_c)
+        row["inflection_D"] = (inflection_height(
+            with_c[0]["grain_heights_D"], [p["concentration"] for p in with_c])
+            if len(with_c) >= 2 else math.nan)
         out.append(row)
     return out
 
@@ -331,13 +388,11 @@ def profile_numbers(records: list[dict]) -> list[dict]:
 def field_points(records: list[dict]) -> list[dict]:
     """Per theta of the field-site study: tau = rho_a u*^2 (Pa) and the mean flux of the
     live seeds in g/(m s) (q~ times the flux scale rho_s sqrt((s-1) g d^3)) with its error."""
-    from saltation import parameters, physics
+    from saltation import physics
 
     out = []
     for p in per_theta(records):
-        r = next(r for r in records if r["theta"] == p["theta"])
-        par = parameters.resolve({k: v for k, v in r["parameters"].items()
-                                  if k in parameters.defaults()})
+        par = parameters_of(next(r for r in records if r["theta"] == p["theta"]))
         u = physics.u_star_from_theta(p["theta"], par)
         scale = physics.flux_scale(par) * 1e3  # g/(m s) per unit q~
         out.append(p | {"tau_Pa": par["air_density"] * u * u, "u_star": u,
@@ -370,7 +425,7 @@ def collect(saturated=SATURATED, depletion=None, field=FIELD,
     out["cpu_h"]["saturated"] = sum(p["cpu_h"] for p in out["points"])
     # a point's error is its seeds' scatter: a theta with one live seed has only that run's
     # block error, far smaller, which would pin the fit to it
-    usable = [p for p in points if p["alive"] >= 2]
+    usable = pooled_errors([p for p in points if p["alive"] >= 2])
     out["comparison"] = compare_laws(usable, RANGES) if len(usable) >= 4 else []
     out["bootstrap"] = ({name: bootstrap_fits(usable, name) for name in LAWS}
                         if len(usable) >= 4 else {})
@@ -392,12 +447,19 @@ def collect(saturated=SATURATED, depletion=None, field=FIELD,
     return out
 
 
-def _u_star_of(record) -> float:
-    from saltation import parameters, physics
+def parameters_of(record) -> dict:
+    """The full parameter set a record was made with (its stored parameters over the
+    defaults; keys that are no parameter, such as the run's own bookkeeping, left out)."""
+    from saltation import parameters
 
-    par = parameters.resolve({k: v for k, v in record["parameters"].items()
-                              if k in parameters.defaults()})
-    return physics.u_star_from_theta(record["theta"], par)
+    names = parameters.defaults()
+    return parameters.resolve({k: v for k, v in record["parameters"].items() if k in names})
+
+
+def _u_star_of(record) -> float:
+    from saltation import physics
+
+    return physics.u_star_from_theta(record["theta"], parameters_of(record))
 
 
 def _field_threshold(folder) -> dict:
@@ -407,11 +469,7 @@ def _field_threshold(folder) -> dict:
     _, fit = survival.edge_of_records(rows, "saltating")
     out = dict(fit) | {"runs": len(rows)}
     if rows and math.isfinite(fit["theta_50"]):
-        record = json.loads(next(folder.rglob("*.json")).read_text())
-        from saltation import parameters
-
-        par = parameters.resolve({k: v for k, v in record["parameters"].items()
-                                  if k in parameters.defaults()})
+        par = parameters_of(json.loads(next(folder.rglob("*.json")).read_text()))
         to_tau = (par["grain_density"] - par["air_density"]) * par["gravity"] * par["diameter"]
         out |= {"tau_Pa": fit["theta_50"] * to_tau, "tau_low_Pa": fit["low"] * to_tau,
                 "tau_high_Pa": fit["high"] * to_tau}
@@ -428,12 +486,16 @@ def markdown(r: dict) -> str:
              "3 % (the precision stop) or the cap. q~ is the mean over the seeds alive at "
              "their end, its error the standard error over them.", ""]
     lines += ["## The saturated flux", "",
-              "| theta | runs | alive | q~ | error | CPU h |", "|---|---|---|---|---|---|"]
+              "| theta | runs | alive | q~ of the live runs | error | q~ of every run (dead: 0) "
+              "| CPU h |", "|---|---|---|---|---|---|---|"]
     lines += [f"| {p['theta']:g} | {p['runs']} | {p['alive']} | {_fmt(p['q'])} | "
-              f"{_fmt(p['q_err'], 2)} | {p['cpu_h']:.2f} |" for p in r["points"]]
+              f"{_fmt(p['q_err'], 2)} | {_fmt(p['q_all'])} +- {_fmt(p['q_all_err'], 2)} | "
+              f"{p['cpu_h']:.2f} |" for p in r["points"]]
     lines += ["", "## Three laws", "",
-              "Weighted least squares on the means above; parameters with 95 % bootstrap "
-              "intervals (seeds resampled at each theta, 1000 resamples); AIC = chi^2 + 2 k; "
+              "Weighted least squares on the live runs' means above (theta with two live "
+              "seeds or more), each weighted by the seeds' relative scatter pooled over the "
+              "theta; parameters with 95 % bootstrap intervals (seeds resampled at each "
+              "theta, 1000 resamples); AIC = chi^2 + 2 k; "
               "delta AIC against the best law of the same range (below 2: as good; above "
               "10: no support).", ""]
     if r["comparison"]:
@@ -449,11 +511,15 @@ def markdown(r: dict) -> str:
             lines.append(f"| {f['range'][0]:g} - {min(f['range'][1], max(f['theta'])):g} | "
                          f"{FORMULAS[f['law']]} | {f['n_points']} | {params} | "
                          f"{f['chi2']:.1f} / {f['dof']} | {f['delta_aic']:.1f} | {res} |")
+        lines.append("")
+        lines.append("Bootstrap resamples fitted: " + ", ".join(
+            f"{name} {b['fitted'][0]} of {b['fitted'][1]}" for name, b in
+            r["bootstrap"].items()) + ".")
     else:
         lines.append("Not yet: fewer than four theta with two live seeds or more.")
     lines += ["", "## Bed depletion", "",
               "| theta | grains | runs | alive | q~ | ratio to 500 grains | grain surface at the "
-              "start (D) | its lowest seed mean (D) |", "|---|---|---|---|---|---|---|---|"]
+              "start (D) | its lowest, seed mean (D) |", "|---|---|---|---|---|---|---|---|"]
     lines += [f"| {d['theta']:g} | {d['n_grains']} | {d['runs']} | {d['alive']} | "
               f"{_fmt(d['q'])} +- {_fmt(d['q_err'], 2)} | "
               + ("1 (the reference)" if d["n_grains"] == DEFAULT_GRAINS else
@@ -462,20 +528,20 @@ def markdown(r: dict) -> str:
               for d in r["depletion"]]
     lines += ["", "## Momentum transfer, concentration and the Bagnold focus (claims 5 and 6)",
               "", "| theta | seeds | f's maximum above 1 D: seeds, median height (D) and range "
-              "| inflection of ln c: seeds, median height (D) and range |", "|---|---|---|---|"]
+              "| inflection of ln c (D; from the seeds with profiles together, - for none "
+              "decided) |", "|---|---|---|---|"]
     for p in r["profiles"]:
         lo, hi = p["peak_range_D"]
-        a, b = p["inflection_range_D"]
         lines.append(f"| {p['theta']:g} | {p['seeds']} | {p['peak_seeds']}: {_fmt(p['peak_D'], 3)}"
-                     f" ({_fmt(lo, 3)} - {_fmt(hi, 3)}) | {p['inflection_seeds']} of "
-                     f"{p['concentration_seeds']}: {_fmt(p['inflection_D'], 3)} "
-                     f"({_fmt(a, 3)} - {_fmt(b, 3)}) |")
+                     f" ({_fmt(lo, 3)} - {_fmt(hi, 3)}) | {_fmt(p['inflection_D'], 3)} "
+                     f"({p['concentration_seeds']} seeds) |")
     fo = r["focus"]
     lines += ["", f"Bagnold focus: {_fmt(fo['height_mm'], 3)} mm above the bed (95 % interval "
               f"{_fmt(fo.get('low_mm'), 3)} - {_fmt(fo.get('high_mm'), 3)} mm, seeds "
-              f"resampled), the mean of {fo['n_pairs']} pairwise crossings of the seed-mean "
-              "wind profiles for theta above the lowest theta with live runs, above 1 D; the "
-              "letter: about 5 mm."]
+              f"resampled; none with one seed at a theta), the mean of {fo['n_pairs']} "
+              f"pairwise crossings (of {fo.get('pairs', 0)} pairs; the others do not cross "
+              "above 1 D) of the seed-mean wind profiles for theta above the lowest theta "
+              "with live runs; the letter: about 5 mm."]
     lines += ["", f"## The field site ({FIELD_SITE}, d50 = 0.40 mm)", ""]
     if r["field"]:
         lines += ["| theta | u* (m/s) | tau (Pa) | runs | alive | Q (g/(m s)) |",
@@ -566,14 +632,14 @@ def figures(r: dict, folder: Path) -> list[Path]:
     fig, (axf, axc, axu) = plt.subplots(1, 3, figsize=(14, 4.2))
     sat = r["saturated_records"]
     grid = np.linspace(0.0, 30.0, 301)
-    for (th, (m, s, n)), colour in zip(profile_bands(sat, "f_D_over_stress", "f_heights_D",
-                                                     grid).items(), plt.cm.viridis(
-                                                         np.linspace(0, 1, len(r["points"])))):
+    thetas = [p["theta"] for p in r["points"]]
+    colour_of = dict(zip(thetas, plt.cm.viridis(np.linspace(0, 1, max(len(thetas), 1)))))
+    for th, (m, s, n) in profile_bands(sat, "f_D_over_stress", "f_heights_D", grid).items():
+        colour = colour_of[th]
         axf.plot(m, grid, color=colour, label=f"theta {th:g} ({n} seeds)")
         axf.fill_betweenx(grid, m - s, m + s, color=colour, alpha=0.2)
-    for (th, (m, s, n)), colour in zip(profile_bands(sat, "concentration", "grain_heights_D",
-                                                     grid).items(), plt.cm.viridis(
-                                                         np.linspace(0, 1, len(r["points"])))):
+    for th, (m, s, n) in profile_bands(sat, "concentration", "grain_heights_D", grid).items():
+        colour = colour_of[th]
         axc.plot(m, grid, color=colour, label=f"theta {th:g} ({n} seeds)")
         axc.fill_betweenx(grid, np.maximum(m - s, 1e-7), m + s, color=colour, alpha=0.2)
     axf.set_xlabel("momentum transfer f D / (rho_a u*^2)")
@@ -589,8 +655,8 @@ def figures(r: dict, folder: Path) -> list[Path]:
     for x in live:
         by[float(x["theta"])].append(np.interp(grid, x["profiles"]["wind_heights_D"],
                                                x["profiles"]["u_over_u_star"]) * _u_star_of(x))
-    for (th, us), colour in zip(sorted(by.items()), plt.cm.viridis(
-            np.linspace(0, 1, len(r["points"])))):
+    for th, us in sorted(by.items()):
+        colour = colour_of[th]
         m = np.mean(us, axis=0)
         sd = np.std(us, axis=0, ddof=1) if len(us) > 1 else np.zeros_like(m)
         axu.plot(m, grid, color=colour, label=f"theta {th:g}")

@@ -73,18 +73,15 @@ def ignition_and_decay(rows: list[dict], start: str, theta_50: float) -> dict:
     if start == "rest":
         ign = survival.profile_interval([r["theta"] for r in rows],
                                         [bool(models.ignited(r)) for r in rows])
-        out |= {"ign_50": ign["theta_50"], "ign_lo": ign["low"], "ign_hi": ign["high"]}
-        rows, entry = [r for r in rows if models.ignited(r)], models.IGNITION_TIME
-    else:
-        entry = 0.0
-    if rows and math.isfinite(theta_50):
+        if not ign["at_end"]:  # (at the scan's end it is a bound, not an estimate)
+            out |= {"ign_50": ign["theta_50"], "ign_lo": ign["low"], "ign_hi": ign["high"]}
+    if math.isfinite(theta_50):
         levels = np.unique([r["theta"] for r in rows])
         theta = float(levels[np.argmin(np.abs(levels - theta_50))])
-        sel = [r for r in rows if r["theta"] == theta]
-        d = models.delay_hazard([r["lifetime"] for r in sel],
-                                [r["outcome"] == "died" for r in sel], entry)
-        out |= {"decay_theta": theta, "decay_rate": d["rate"], "decay_lo": d["rate_low"],
-                "decay_hi": d["rate_high"], "decay_runs": len(sel)}
+        d = models.decay_of([r for r in rows if r["theta"] == theta], start)
+        if d is not None:
+            out |= {"decay_theta": theta, "decay_rate": d["rate"], "decay_lo": d["rate_low"],
+                    "decay_hi": d["rate_high"], "decay_runs": d["runs"]}
     return out
 
 

@@ -204,6 +204,11 @@ def control_result(rows, control_rows, made) -> dict:
     ctrl = [r for r in control_rows if r["start"] == "saltating" and r["scene"] == "plain"]
     if not ctrl:
         return {}
+    models_used = {r.get("model") for r in ctrl} | {r.get("model") for r in rows
+                                                    if r["law"] == "normal"}
+    if len(models_used) > 1:
+        raise ValueError(f"the hysteresis control's records and the statistics' were made by "
+                         f"model versions {sorted(map(str, models_used))}: redo the older runs")
     theta = [r["theta"] for r in ctrl]
     alive = [r["outcome"] == "alive" for r in ctrl]
     out = {"made": made, "runs": len(ctrl), "thetas": len(set(theta)),

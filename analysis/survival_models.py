@@ -114,6 +114,17 @@ def delay_hazard(lifetimes, died, entry: float = 0.0, confidence: float = 0.95) 
     return out
 
 
+def decay_of(rows, start: str) -> dict | None:
+    """delay_hazard of the runs ``rows`` (one theta) whose decay is transport's: the ignited
+    starts from rest (lifetimes from wind-on, entering at the ignition time) or the
+    saltating states (entering at 0). None when no run qualifies."""
+    sel = [r for r in rows if start != "rest" or ignited(r)]
+    if not sel:
+        return None
+    return delay_hazard([r["lifetime"] for r in sel], [r["outcome"] == "died" for r in sel],
+                        IGNITION_TIME if start == "rest" else 0.0)
+
+
 def _weibull_profile(log_k, t, died, entry):
     """-log L of Weibull lifetimes of shape k = e^log_k (scale at its best given k:
     lambda^k = sum(t^k - entry^k) / deaths), right-censored where not died, known to

@@ -84,8 +84,11 @@ def test_long_caps_tabulate_lifetimes_and_fit_the_divergence_with_the_short_caps
         return out
 
     long, short = rows((0.014, 0.015, 0.016), 12, 100.0), rows((0.010, 0.011, 0.012,
-                                                                 0.013), 20, 10.0)
+                                                                 0.013, 0.014), 20, 10.0)
     g = fs.long_caps(long, short, 250.0, sims=30)
+    # the 10 s runs at 0.014 of seeds 0-11 are the long runs' trajectories cut short: left
+    # out of the fit; seeds 12-19 there, and every other short run, stay
+    assert g["runs_in_fit"] == 36 + 4 * 20 + 8
     assert [t["theta"] for t in g["table"]] == [0.014, 0.015, 0.016]
     t0 = g["table"][0]
     sel = [r for r in long if r["theta"] == 0.014]
@@ -93,6 +96,8 @@ def test_long_caps_tabulate_lifetimes_and_fit_the_divergence_with_the_short_caps
     assert t0["deaths"] == sum(r["outcome"] == "died" for r in sel)
     assert t0["median"][0] == survival.median_lifetime(
         [r["lifetime"] for r in sel], [r["outcome"] == "died" for r in sel])[0]
-    assert g["fit"]["theta_c"] > max(r["theta"] for r in long + short if r["outcome"] == "died")
-    assert 0 < g["p_value"] <= 1 and g["sims"] > 0
+    # a mean lifetime that diverges at 0.0165 over theta = 0.010 - 0.016: the fit puts
+    # theta_c within 0.002 of it (the spread of such fits at 36 long runs is a few 1e-4)
+    assert g["fit"]["theta_c"] == pytest.approx(0.0165, abs=0.002)
+    assert g["sims"] > 0 and 0 <= g["power"] <= 1
     assert "long caps" in "\n".join(fs._long_markdown([g | {"config": "long_L250"}])).lower()

@@ -90,14 +90,23 @@ def test_depletion_ratio_and_surface():
     assert t1000["surface_lowest_D"] == 5.9
 
 
-def test_the_inflection_of_ln_c_is_found_where_its_curvature_turns():
-    # ln c = -0.5 y + 2 tanh((y - 8)/2) on slabs of D/2: the curvature changes sign at
-    # y = 8 D; found within half a slab plus the 1 D smoothing's shift (0.5 D). A pure
-    # exponential (ln c linear) has none, nor has noise below the floor
+def test_the_inflection_of_ln_c_is_found_where_its_curvature_turns_and_not_in_noise():
+    # 8 seeds of ln c = -0.5 y + 2 tanh((y - 8)/2) on slabs of D/2, each with 3 % noise per
+    # slab (a seed profile's scatter at these heights): the seed-mean curvature changes sign
+    # at y = 8 D; found within 1 D (half a slab, the 1.5 D smoothing and the noise). A pure
+    # exponential with the same noise has no inflection: its curvature is noise, which the
+    # two-standard-error rule does not read as a sign (the single-seed rule found one every
+    # few D); one seed is not enough to tell
+    rng = np.random.default_rng(8)
     y = np.arange(0.25, 30, 0.5)
-    c = np.exp(-0.5 * y + 2 * np.tanh((y - 8) / 2)) * 0.5
-    assert fl.inflection_height(y, c) == pytest.approx(8.0, abs=0.5)
-    assert math.isnan(fl.inflection_height(y, 0.5 * np.exp(-0.4 * y)))
+
+    def seeds(lnc, n=8):
+        return [0.5 * np.exp(lnc + 0.03 * rng.standard_normal(y.size)) for _ in range(n)]
+
+    bent = -0.5 * y + 2 * np.tanh((y - 8) / 2)
+    assert fl.inflection_height(y, seeds(bent)) == pytest.approx(8.0, abs=1.0)
+    assert math.isnan(fl.inflection_height(y, seeds(-0.3 * y)))
+    assert math.isnan(fl.inflection_height(y, seeds(bent, n=1)))
 
 
 def test_the_transfer_peak_is_an_interior_maximum_above_one_diameter():
@@ -135,7 +144,9 @@ def test_field_points_are_in_grams_per_metre_second_and_pascal():
     full = parameters.resolve(par)
     u = physics.u_star_from_theta(0.02, full)
     assert p["tau_Pa"] == pytest.approx(1.22 * u * u, rel=1e-12)
-    assert p["Q_g_m_s"] == pytest.approx(0.02 * physics.flux_scale(full) * 1e3, rel=1e-12)
+    # by hand: q~ = 0.02 is 0.02 rho_s sqrt((rho_s/rho_a - 1) g d^3) = 0.02 x 2650 x
+    # sqrt(2171.1 x 9.81 x 6.4e-11) kg/(m s) = 61.9 g/(m s) (to the 3 digits written)
+    assert p["Q_g_m_s"] == pytest.approx(61.9, rel=1e-3)
 
 
 def test_the_report_says_what_is_missing_without_records(tmp_path):

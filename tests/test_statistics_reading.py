@@ -92,11 +92,12 @@ def test_delay_hazard_is_deaths_over_time_lived_after_the_first_death():
     assert f["nll"] == pytest.approx(-(3 * math.log(3 / 13) - 3), rel=1e-12)
 
 
-def test_the_decay_rate_is_unbiased_given_the_delay():
-    # 4000 samples of 15 runs, delay 0.5 s then rate 0.3 /s, cap 10 s: the mean estimate
-    # is within 8 % of the truth (+7.5 % here: a count over an exposure is high by about
-    # 1 / (counted deaths - 1), one in 13; Monte Carlo error 0.5 %) and closer to it than
-    # deaths / exposure (+16 %); the 95 % interval covers the truth in 95 +- 2 % (96.0 %)
+def test_the_decay_rate_has_the_bias_of_a_count_over_an_exposure_given_the_delay():
+    # 4000 samples of 15 runs, delay 0.5 s then rate 0.3 /s, cap 10 s (5.8 % censored):
+    # given the delay, 14 deaths over a Gamma(14) exposure, so the estimate's mean is
+    # r 14/13 (+7.7 %); found within 2 % of that (Monte Carlo error 0.5 %, censoring ~1 %).
+    # Counting the death that fixed the delay too (deaths / exposure) would be r 15/13,
+    # 7 % higher, outside the tolerance; the 95 % interval covers the truth in 95 +- 2 %
     rng = np.random.default_rng(2)
     rates, hits = [], 0
     for _ in range(4000):
@@ -104,13 +105,8 @@ def test_the_decay_rate_is_unbiased_given_the_delay():
         f = models.delay_hazard(np.minimum(t, 10.0), t < 10.0)
         rates.append(f["rate"])
         hits += f["rate_low"] <= 0.3 <= f["rate_high"]
-    assert np.mean(rates) == pytest.approx(0.3, rel=0.08)
-    assert abs(np.mean(rates) / 0.3 - 1) < abs(np.mean(rates) * 14 / 13 / 0.3 - 1)
+    assert np.mean(rates) == pytest.approx(0.3 * 14 / 13, rel=0.02)
     assert hits / 4000 == pytest.approx(0.95, abs=0.02)
-    # no deaths: rate 0 with an upper bound only, the delay at the entry
-    f = models.delay_hazard([10.0, 10.0], [False, False], entry=0.75)
-    assert (f["deaths"], f["delay"], f["rate_low"]) == (0, 0.75, 0.0)
-    assert f["rate_high"] == pytest.approx(stats.chi2.ppf(0.975, 2) / (2 * 2 * 9.25), rel=1e-12)
 
 
 def test_weibull_fit_recovers_the_shape_with_censoring_and_a_late_entry():

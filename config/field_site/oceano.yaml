@@ -2,7 +2,8 @@
 # (d50 = 0.40 mm; air density 1.22 kg/m^3 as in data/field_thresholds.csv) in real air: the
 # air's viscosity and density as they are (the Galileo number is the site's, not the
 # default grains'), only the numerical time parameters scaled by sqrt(0.4 / 0.2) = 2^(1/2)
-# as in claim 7 (config/claim7/scaled.yaml). The Shields numbers are the site's winds
+# as in claim 7 (config/claim7/scaled.yaml; as there, the stopping thresholds settle_hold
+# and settle_speed are not scaled). The Shields numbers are the site's winds
 # u* = 0.25, 0.30, 0.35, 0.40, 0.45 and 0.50 m/s (theta = rho_a u*^2 / ((rho_s - rho_a) g d));
 # the site's binned fluxes (data/field_fluxes.csv) span u* = 0.05 - 0.51 m/s, with flux from
 # u* = 0.255 m/s. Each run from rest until its flux is known to 3 % or the cap; flux records.

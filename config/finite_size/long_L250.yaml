@@ -1,10 +1,12 @@
 # Finite-size scaling of the onset (issue 25, item 1): long caps for the saltating state in
-# the default box (250 D, 500 grains), the cap the divergence test of claim 3 asks for (its
-# power reaches 0.985 with 100 s caps and 40 runs per theta, against 0.32 at 10 s:
-# docs/statistics/README.md, "Each test with its power"), at the three theta nearest the
-# saltating state's theta_50 (0.0154, 0.0138 - 0.0170, after 21 runs of
-# config/sensitivity_saltating/defaults.yaml, whose states are made as these are), 12 seeds
-# each: a fixed design, not a search. Every seed's state is made 2 s at theta = 0.03 from
+# the default box (250 D, 500 grains), the cap the divergence test of claim 3 asks for
+# (with the statistics study's design, 11 theta x 40 runs, its power is 0.985 at 100 s caps
+# against 0.32 at 10 s: docs/statistics/README.md, "Each test with its power"; the finite-
+# size report gives this design's own power), at the three theta nearest the saltating
+# state's theta_50 (about 0.0152 from the search of config/sensitivity_saltating/
+# defaults.yaml, whose states are made as these are), 12 seeds each: a fixed design, not a
+# search. Its (theta, seed) that the search also ran are the same trajectories followed
+# longer: the report counts each once. Every seed's state is made 2 s at theta = 0.03 from
 # rest and continued until transport dies or the cap.
 #   make finite-size-long   (about 5 - 14 core-hours: up to 100 s a run)
 name: long_L250
