@@ -129,14 +129,36 @@ LAWS = {"letter": (_letter, ("q_0", "A", "theta_c"), (0.002, 1.5, 0.012)),
         "linear": (_linear, ("C", "theta_t"), (0.2, 0.012)),
         "three_halves": (_three_halves, ("C", "theta_t"), (1.5, 0.012))}
 FORMULAS = {"letter": "q_0 + A (theta - theta_c) theta^(1/2)",
+            "letter_at_edge": "q_0 + A (theta - theta_c) theta^(1/2), theta_c at the edge",
             "linear": "C (theta - theta_t)",
             "three_halves": "C theta^(1/2) (theta - theta_t)"}
+# where the statistics' edge from rest (theta_50 of the normal law's starts) is read
+STATISTICS_NUMBERS = Path("docs/statistics/numbers.json")
 
 
-def fit_law(name: str, theta, q, q_err) -> dict:
+def with_edge(theta_c: float) -> dict:
+    """LAWS and the letter's law with theta_c held at ``theta_c`` (the onset the statistics
+    measured), as claim 4 states it: q_0 and A free."""
+    if not math.isfinite(theta_c):
+        return dict(LAWS)
+    return LAWS | {"letter_at_edge": (lambda th, q0, a: _letter(th, q0, a, theta_c),
+                                      ("q_0", "A"), (0.002, 1.5))}
+
+
+def statistics_edge(path=STATISTICS_NUMBERS) -> float:
+    """theta_50 of the normal law's starts from rest (docs/statistics/numbers.json); NaN
+    where the report has not been made."""
+    try:
+        return float(json.loads(Path(path).read_text())["groups"]["normal/rest"]["profile"]
+                     ["theta_50"])
+    except (OSError, KeyError, ValueError):
+        return math.nan
+
+
+def fit_law(name: str, theta, q, q_err, laws=LAWS) -> dict:
     """Weighted least squares of one law: parameters, chi^2, AIC = chi^2 + 2 k, the
     residuals (q - fit) / fit. Raises ValueError with fewer points than parameters + 1."""
-    f, names, start = LAWS[name]
+    f, names, start = laws[name]
     theta, q, q_err = (np.asarray(a, dtype=float) for a in (theta, q, q_err))
     if theta.size < len(names) + 1:
         raise ValueError(f"the {name} law has {len(names)} parameters: it needs at least "
@@ -150,7 +172,8 @@ def fit_law(name: str, theta, q, q_err) -> dict:
             "residuals": ((q - model) / model).tolist(), "theta": theta.tolist()}
 
 
-def bootstrap_fits(points: list[dict], name: str, n: int = 1000, seed: int = 0) -> dict:
+def bootstrap_fits(points: list[dict], name: str, n: int = 1000, seed: int = 0,
+                   laws=LAWS) -> dict:
     """95 % percentile intervals of a law's parameters: the live seeds resampled with
     replacement at each theta, the means refitted with the weights of the data (so that a
     resample with repeated seeds does not get a zero error). Points with one live seed keep
@@ -163,7 +186,7 @@ def bootstrap_fits(points: list[dict], name: str, n: int = 1000, seed: int = 0) 
         q = np.array([np.mean(rng.choice(p["q_seeds"], size=len(p["q_seeds"])))
                       for p in points])
         try:
-            fit = fit_law(name, theta, q, err)
+            fit = fit_law(name, theta, q, err, laws)
         except (RuntimeError, ValueError):
             continue
         for k, v in fit["params"].items():
@@ -174,7 +197,7 @@ def bootstrap_fits(points: list[dict], name: str, n: int = 1000, seed: int = 0) 
     return out
 
 
-def compare_laws(points: list[dict], ranges) -> list[dict]:
+def compare_laws(points: list[dict], ranges, laws=LAWS) -> list[dict]:
     """Every law fitted over each theta range (lo, hi), with its AIC difference to the best
     law of that range (0 for the best)."""
     out = []
@@ -184,9 +207,9 @@ def compare_laws(points: list[dict], ranges) -> list[dict]:
         q = [p["q"] for p in sel]
         err = [p.get("q_err_fit", p["q_err"]) for p in sel]
         fits = []
-        for name in LAWS:
+        for name in laws:
             try:
-                fits.append(fit_law(name, theta, q, err))
+                fits.append(fit_law(name, theta, q, err, laws))
             except (RuntimeError, ValueError):
                 continue
         best = min((f["aic"] for f in fits), default=math.nan)
@@ -426,8 +449,11 @@ def collect(saturated=SATURATED, depletion=None, field=FIELD,
     # a point's error is its seeds' scatter: a theta with one live seed has only that run's
     # block error, far smaller, which would pin the fit to it
     usable = pooled_errors([p for p in points if p["alive"] >= 2])
-    out["comparison"] = compare_laws(usable, RANGES) if len(usable) >= 4 else []
-    out["bootstrap"] = ({name: bootstrap_fits(usable, name) for name in LAWS}
+    out["edge"] = statistics_edge()
+    laws = with_edge(out["edge"])
+    out["laws"] = laws
+    out["comparison"] = compare_laws(usable, RANGES, laws) if len(usable) >= 4 else []
+    out["bootstrap"] = ({name: bootstrap_fits(usable, name, laws=laws) for name in laws}
                         if len(usable) >= 4 else {})
     deep = {n: read_flux_records(f) for n, f in depletion.items()}
     for n, rs in deep.items():
@@ -497,7 +523,9 @@ def markdown(r: dict) -> str:
               "theta; parameters with 95 % bootstrap intervals (seeds resampled at each "
               "theta, 1000 resamples); AIC = chi^2 + 2 k; "
               "delta AIC against the best law of the same range (below 2: as good; above "
-              "10: no support).", ""]
+              "10: no support). The letter's law twice: theta_c free, and held at the "
+              f"statistics' edge from rest, theta_50 = {_fmt(r.get('edge', math.nan), 3)} "
+              "(docs/statistics/numbers.json), as claim 4 reads it.", ""]
     if r["comparison"]:
         lines += ["| theta range | law | points | parameters (95 % bootstrap interval over the "
                   "whole range) | chi^2 / dof | delta AIC | residuals (%) |",
@@ -601,8 +629,8 @@ def figures(r: dict, folder: Path) -> list[Path]:
                     color="k", label="seed means (live runs)")
         grid = np.linspace(th.min(), th.max(), 200)
         whole = [f for f in r["comparison"] if f["range"] == RANGES[0]]
-        for f, colour in zip(whole, ("C0", "C1", "C2")):
-            fun = LAWS[f["law"]][0]
+        for f, colour in zip(whole, ("C0", "C3", "C1", "C2")):
+            fun = r.get("laws", LAWS)[f["law"]][0]
             ax.plot(grid, fun(grid, *f["params"].values()), color=colour,
                     label=f"{FORMULAS[f['law']]} (delta AIC {f['delta_aic']:.1f})")
             axr.plot(f["theta"], 100 * np.array(f["residuals"]), "o-", color=colour, ms=3)

@@ -154,3 +154,16 @@ def test_the_report_says_what_is_missing_without_records(tmp_path):
     text = fl.markdown(r)
     assert "Not yet: fewer than four theta with two live seeds" in text and "Not yet: no records" in text
     assert fl.csv_text(r).splitlines() == [",".join(fl.CSV_COLUMNS)]
+
+
+def test_the_letter_law_at_the_edge_holds_theta_c_and_fits_the_other_two():
+    # data of the letter's law with theta_c = 0.0146: held there, q_0 and A come back
+    # exactly (two parameters, AIC 4); an unknown edge (NaN) adds no law
+    laws = fl.with_edge(0.0146)
+    th = np.array(THETAS)
+    q = fl._letter(th, 0.002, 1.5, 0.0146)
+    fit = fl.fit_law("letter_at_edge", th, q, 0.01 * q, laws)
+    assert list(fit["params"].values()) == pytest.approx([0.002, 1.5], rel=1e-6)
+    assert fit["aic"] == pytest.approx(4.0, abs=1e-6)
+    assert set(fl.with_edge(float("nan"))) == set(fl.LAWS)
+    assert math.isnan(fl.statistics_edge("/nonexistent.json"))  # no report made yet
