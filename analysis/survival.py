@@ -458,6 +458,13 @@ def fit_exponential(theta, lifetimes, died) -> dict:
             "neg_log_likelihood": float(best.fun)}
 
 
+def logistic_nll(z, n_alive, n_dead, axis=None):
+    """-log L of outcomes under P(alive) = 1 / (1 + exp(-z)): ``n_alive`` and ``n_dead``
+    counts (or 0/1 per run) at each z, written stably (log(1 + e^-z) by logaddexp); summed
+    over ``axis`` (all by default). The one likelihood of every logistic fit here."""
+    return np.sum(n_alive * np.logaddexp(0.0, -z) + n_dead * np.logaddexp(0.0, z), axis=axis)
+
+
 def separated(theta, alive):
     """Whether the outcomes separate completely in theta (every run below some theta died,
     every run above it lived): then no logistic curve fits best (its width goes to 0)."""
@@ -492,8 +499,7 @@ def fit_share(theta, alive, clusters=None, bootstrap: int = 200, seed: int = 0):
 
         def nll(x):
             z = (th - x[0] * scale) / (math.exp(x[1]) * scale)
-            # -log L of Bernoulli outcomes, written stably: log(1 + e^-z) etc.
-            return float(np.sum(np.logaddexp(0, -z)[al]) + np.sum(np.logaddexp(0, z)[~al]))
+            return float(logistic_nll(z, al, ~al))
 
         x0 = (np.mean(th) / scale, 0.0)
         r = optimize.minimize(nll, x0, method="Nelder-Mead",
@@ -553,7 +559,7 @@ def profile_interval(theta, alive, confidence: float = 0.95, step: float = 2.5e-
     n_alive = np.bincount(where, weights=alive, minlength=levels.size)
     n_dead = np.bincount(where, weights=~alive, minlength=levels.size)
     z = (levels[None, None, :] - grid[:, None, None]) / widths[None, :, None]
-    nll = (n_alive * np.logaddexp(0.0, -z) + n_dead * np.logaddexp(0.0, z)).sum(axis=2)
+    nll = logistic_nll(z, n_alive, n_dead, axis=2)
     prof = nll.min(axis=1)
     best = int(np.argmin(prof))
     inside = np.flatnonzero(prof <= prof[best] + stats.chi2.ppf(confidence, 1) / 2)

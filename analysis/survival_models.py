@@ -314,7 +314,7 @@ def _start_nll(x, th, st, n_alive, n_dead, delta=None):
     second start; x = (theta_50 / GRID, ln(w / GRID)[, delta / GRID])."""
     d = x[2] if delta is None else delta / GRID
     z = (th / GRID - x[0] - d * st) / math.exp(x[1])
-    return float(np.sum(n_alive * np.logaddexp(0.0, -z) + n_dead * np.logaddexp(0.0, z)))
+    return float(survival.logistic_nll(z, n_alive, n_dead))
 
 
 def _fit_start(th, st, n_alive, n_dead, delta=None, x0=None):
