@@ -31,6 +31,7 @@ FULL_SEEDS = 60  # the letter's runs per point, for the cost of the full version
 # hysteresis test's; and of the calibration of the lifetime-model choice
 POWER_SIMS = 200
 DECAY_SIMS = 100
+RATIO_SIMS = 1000  # samples of equal decay rates that calibrate the rate ratio's test
 # the designs at which the divergence test's power is simulated besides the one run:
 # (cap in s, runs per theta) at the thetas run
 POWER_DESIGNS = ((30.0, 20), (100.0, 20), (100.0, 40))
@@ -165,10 +166,15 @@ def ignition_and_decay(rows) -> dict:
                     samples, sims=DECAY_SIMS)
         shared = sorted(set(per.get("ignited", {})) & set(per.get("saltating", {})))
         if shared:
-            pairs = [[(per[k][v]["deaths_after_delay"], per[k][v]["exposure"]) for v in shared]
-                     for k in ("ignited", "saltating")]
-            out["rate_ratio"][law] = models.rate_ratio(*pairs) | {
-                "thetas_from": shared[0], "thetas_to": shared[-1]}
+            sets = _decay_sets(rows, law)
+
+            def sample(kind, v):
+                sel, entry = sets[kind]
+                _, t, died, caps = _arrays([r for r in sel if r["theta"] == v])
+                return t, died, caps, entry
+            out["rate_ratio"][law] = models.rate_ratio_calibrated(
+                [sample("ignited", v) for v in shared], [sample("saltating", v) for v in shared],
+                sims=RATIO_SIMS) | {"thetas_from": shared[0], "thetas_to": shared[-1]}
     return out
 
 
@@ -682,9 +688,11 @@ def _ignition_page(num) -> list[str]:
     for law, r in ig["rate_ratio"].items():
         lines.append(f"* {law} law: decay rate of the saltating state over that of the ignited "
                      f"starts, one ratio at theta = {r['thetas_from']:g} - {r['thetas_to']:g}: "
-                     f"{_ci(r['ratio'], r['low'], r['high'], '.2f')}, p = {r['p_value']:.2g} "
-                     "(likelihood ratio against equal rates, the deaths per theta binomial "
-                     "given the time lived).")
+                     f"{_ci(r['ratio'], r['low'], r['high'], '.2f')}, p = "
+                     f"{_p(r['p_value_simulated'])} (likelihood ratio against equal rates, "
+                     "the deaths per theta binomial given the time lived; the p-value from "
+                     f"{r['sims']} samples of equal rates with the delays fitted again, the "
+                     f"chi2 law's would be {_p(r['p_value'])}).")
     lines += ["", "## theta_50 against the cap", "",
               "theta_50(T) is where half the runs still carry transport after T s: for a "
               "memoryless decay of mean lifetime tau(theta) after a delay d, where "

@@ -236,7 +236,7 @@ def rate_ratio(a, b, confidence: float = 0.95) -> dict:
              if da + db > 0 and ea > 0 and eb > 0]
     if not pairs:
         return {"ratio": math.nan, "low": math.nan, "high": math.nan, "p_value": math.nan,
-                "thetas": 0}
+                "lr": math.nan, "thetas": 0}
 
     def nll(log_rho):
         v = 0.0
@@ -253,9 +253,45 @@ def rate_ratio(a, b, confidence: float = 0.95) -> dict:
         f = lambda x: nll(x) - r.fun - level  # noqa: E731
         return math.exp(optimize.brentq(f, lo, hi)) if f(lo) * f(hi) < 0 else (
             0.0 if lo < r.x else math.inf)
+    lr = max(2 * (nll(0.0) - r.fun), 0.0)
     return {"ratio": math.exp(r.x), "low": edge(-8, r.x), "high": edge(r.x, 8),
-            "p_value": float(stats.chi2.sf(max(2 * (nll(0.0) - r.fun), 0.0), 1)),
-            "thetas": len(pairs)}
+            "p_value": float(stats.chi2.sf(lr, 1)), "lr": float(lr), "thetas": len(pairs)}
+
+
+def rate_ratio_calibrated(a, b, sims: int = 1000, seed: int = 0) -> dict:
+    """rate_ratio's likelihood-ratio test of rho = 1 with its p-value by simulation instead
+    of the chi2 law (the delay is fitted from the same runs, which the chi2 law ignores):
+    ``a``, ``b``: per theta, paired, (lifetimes, died, caps, entry) of each kind. Under the
+    null each theta's two kinds share one rate (their pooled deaths after the delays over
+    their pooled exposures) and keep their own delays; lifetimes d + Exp(r) censored at each
+    run's cap are drawn, both kinds refitted (delay_hazard) and the ratio's likelihood
+    ratio recomputed. Returns rate_ratio's numbers and p_value_simulated, sims."""
+    def pairs(xa, xb):
+        fa = [delay_hazard(t, d, e) for t, d, _, e in xa]
+        fb = [delay_hazard(t, d, e) for t, d, _, e in xb]
+        return fa, fb, rate_ratio([(f["deaths_after_delay"], f["exposure"]) for f in fa],
+                                  [(f["deaths_after_delay"], f["exposure"]) for f in fb])
+
+    fa, fb, observed = pairs(a, b)
+    rng = np.random.default_rng(seed)
+    rates = [(x["deaths_after_delay"] + y["deaths_after_delay"]) / (x["exposure"] + y["exposure"])
+             if x["exposure"] + y["exposure"] > 0 else 0.0 for x, y in zip(fa, fb)]
+
+    def draw(samples, fits):
+        out = []
+        for (t, _, caps, e), f, r in zip(samples, fits, rates):
+            life = f["delay"] + (rng.exponential(1 / r, len(t)) if r > 0 else np.inf)
+            out.append((np.minimum(life, caps), life < caps, caps, e))
+        return out
+
+    hits = done = 0
+    for _ in range(sims):
+        sim = pairs(draw(a, fa), draw(b, fb))[2]
+        if not math.isfinite(sim["lr"]):
+            continue
+        done += 1
+        hits += sim["lr"] >= observed["lr"] - 1e-12
+    return observed | {"p_value_simulated": (1 + hits) / (done + 1), "sims": done}
 
 
 # --- theta_50 against the cap -------------------------------------------------------------

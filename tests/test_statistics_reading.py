@@ -526,3 +526,26 @@ def test_samples_of_different_caps_are_read_at_the_shortest_and_one_group_has_on
     rows = [_row(0.014, 1, 0, alive=True), _row(0.015, 2, 1.0, cap=5.0)]
     with pytest.raises(ValueError, match="caps of \\[5.0, 10.0\\] s"):
         report.numbers(rows)
+
+
+def test_the_calibrated_rate_ratio_finds_a_factor_of_three_and_not_equal_rates():
+    # 6 theta x 20 runs of each kind, delays 1 s (a) and 0.3 s (b), rate 0.2 /s for a and
+    # 0.6 /s (ratio 3) or 0.2 /s (ratio 1) for b, cap 10 s: the simulated p-value (200
+    # samples of equal rates) is at its floor for the factor of three and not small for
+    # equal rates (this fixed draw: far above 0.05); the observed ratio is rate_ratio's
+    rng = np.random.default_rng(6)
+
+    def kind(delay, rate, n=20):
+        t = delay + rng.exponential(1 / rate, n)
+        return np.minimum(t, 10.0), t < 10.0, np.full(n, 10.0), 0.0
+
+    a = [kind(1.0, 0.2) for _ in range(6)]
+    strong = models.rate_ratio_calibrated(a, [kind(0.3, 0.6) for _ in range(6)], sims=200)
+    assert strong["ratio"] == pytest.approx(3.0, rel=0.35)
+    assert strong["p_value_simulated"] <= 2 / 201 and strong["sims"] == 200
+    equal = models.rate_ratio_calibrated(a, [kind(0.3, 0.2) for _ in range(6)], sims=200)
+    assert equal["p_value_simulated"] > 0.2
+    fits = [models.delay_hazard(t, d, e) for t, d, _, e in a]
+    plain = models.rate_ratio([(f["deaths_after_delay"], f["exposure"]) for f in fits],
+                              [(f["deaths_after_delay"], f["exposure"]) for f in fits])
+    assert plain["ratio"] == pytest.approx(1.0) and plain["lr"] == pytest.approx(0.0, abs=1e-9)
