@@ -608,7 +608,7 @@ def _profile(fit, fmt=".4f"):
     """theta_50 of survival.profile_interval with its interval, open ends marked; where
     the outcomes bound it on one side only (``at_end``), the bound."""
     if fit.get("at_end"):
-        return (f"below {fit['high']:{fmt}}" if fit["open_low"]
+        return (f"below {fit['high']:{fmt}}" if fit["at_end"] == "low"
                 else f"above {fit['low']:{fmt}}")
     if not math.isfinite(fit["theta_50"]):
         return "-"

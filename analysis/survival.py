@@ -543,8 +543,9 @@ def profile_interval(theta, alive, confidence: float = 0.95, step: float = 2.5e-
     grid of ``step`` across the thetas run (plus 0.005 each side), w on a grid from 1e-5
     to 0.05.
     Returns {theta_50, low, high, width (w at the optimum), open_low, open_high (the
-    interval reaches the scan's end: not bounded by the data), at_end (the optimum itself
-    is at the scan's end: theta_50 is then no estimate, only a bound)}."""
+    interval reaches the scan's end: not bounded by the data), at_end ("low" or "high": the
+    optimum itself is at that end of the scan, theta_50 is then no estimate, only a bound;
+    False otherwise)}."""
     theta = np.asarray(theta, dtype=float)
     alive = np.asarray(alive, dtype=bool)
     nan = {"theta_50": math.nan, "low": math.nan, "high": math.nan, "width": math.nan,
@@ -566,7 +567,7 @@ def profile_interval(theta, alive, confidence: float = 0.95, step: float = 2.5e-
     return {"theta_50": float(grid[best]), "low": float(grid[inside[0]]),
             "high": float(grid[inside[-1]]), "width": float(widths[np.argmin(nll[best])]),
             "open_low": bool(inside[0] == 0), "open_high": bool(inside[-1] == grid.size - 1),
-            "at_end": bool(best in (0, grid.size - 1))}
+            "at_end": "low" if best == 0 else "high" if best == grid.size - 1 else False}
 
 
 def survivors_flux_above(rows: list[dict], theta_50: float, above: float) -> dict:

@@ -498,3 +498,17 @@ def test_every_row_says_its_box_width_and_grains():
     head = lines[0].split(",")
     assert head[-3:] == ["box_width", "n_grains", "model"]
     assert all(line.split(",")[-3:-1] == ["250", "500"] for line in lines[1:])
+
+
+def test_an_optimum_at_the_scans_end_says_which_end():
+    # two thirds alive at every theta (alive, dead, alive at 0.010, 0.011, 0.012): the
+    # likelihood is best with theta_50 as far below the thetas run as the scan goes, its
+    # low end; one third alive (dead, alive, dead): its high end; a rising share: neither
+    theta = [0.010, 0.011, 0.012] * 5
+    low = survival.profile_interval(theta, [1, 0, 1] * 5)
+    high = survival.profile_interval(theta, [0, 1, 0] * 5)
+    mid = survival.profile_interval(theta, [0, 0, 1] * 5)
+    assert (low["at_end"], high["at_end"], mid["at_end"]) == ("low", "high", False)
+    from saltation.analysis.statistics_report import _profile
+
+    assert _profile(low).startswith("below ") and _profile(high).startswith("above ")
