@@ -517,7 +517,7 @@ def markdown(r: dict) -> str:
     lines += [f"| {p['theta']:g} | {p['runs']} | {p['alive']} | {_fmt(p['q'])} | "
               f"{_fmt(p['q_err'], 2)} | {_fmt(p['q_all'])} +- {_fmt(p['q_all_err'], 2)} | "
               f"{p['cpu_h']:.2f} |" for p in r["points"]]
-    lines += ["", "## Three laws", "",
+    lines += ["", "## The laws", "",
               "Weighted least squares on the live runs' means above (theta with two live "
               "seeds or more), each weighted by the seeds' relative scatter pooled over the "
               "theta; parameters with 95 % bootstrap intervals (seeds resampled at each "
@@ -636,7 +636,7 @@ def figures(r: dict, folder: Path) -> list[Path]:
             axr.plot(f["theta"], 100 * np.array(f["residuals"]), "o-", color=colour, ms=3)
     ax.set_ylabel("saturated flux q~")
     ax.legend(fontsize=7)
-    ax.set_title("Saturated flux with seeds: three laws")
+    ax.set_title("Saturated flux with seeds: the laws")
     axr.axhline(0, color="grey", lw=0.5)
     axr.set_xlabel("theta")
     axr.set_ylabel("residual (%)")
