@@ -496,7 +496,10 @@ def _field_threshold(folder) -> dict:
     out = dict(fit) | {"runs": len(rows)}
     if rows and math.isfinite(fit["theta_50"]):
         par = parameters_of(json.loads(next(folder.rglob("*.json")).read_text()))
-        to_tau = (par["grain_density"] - par["air_density"]) * par["gravity"] * par["diameter"]
+        from saltation.analysis.field import shields_number
+
+        to_tau = 1.0 / shields_number(1.0, par["grain_density"], par["air_density"],
+                                      par["gravity"], par["diameter"])  # Pa per unit theta
         out |= {"tau_Pa": fit["theta_50"] * to_tau, "tau_low_Pa": fit["low"] * to_tau,
                 "tau_high_Pa": fit["high"] * to_tau}
     return out
