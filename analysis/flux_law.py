@@ -221,6 +221,29 @@ def compare_laws(points: list[dict], ranges, laws=LAWS) -> list[dict]:
 
 # --- bed depletion ------------------------------------------------------------------------
 
+LAW_SEEDS = 8  # a bed serves the law at a theta with at least this many runs (the issue's 8)
+
+
+def law_records(reference: list[dict], deeper: dict[int, list[dict]],
+                min_runs: int = LAW_SEEDS) -> tuple[list[dict], dict[float, int]]:
+    """The records the law is fitted to: at each theta those of the deepest bed with at
+    least ``min_runs`` runs there (the default bed's otherwise), since a strong wind
+    empties a shallow bed and the flux it gives is then the floor's, not the bed's
+    (docs/flux_law.md, bed depletion). Returns the records and, per theta, the bed's
+    n_grains."""
+    beds = {DEFAULT_GRAINS: reference, **deeper}
+    thetas = sorted({float(r["theta"]) for rs in beds.values() for r in rs})
+    chosen, grains = [], {}
+    for theta in thetas:
+        for n in sorted(beds, reverse=True):
+            rs = [r for r in beds[n] if math.isclose(r["theta"], theta)]
+            if len(rs) >= min_runs or (n == DEFAULT_GRAINS and rs):
+                chosen += rs
+                grains[theta] = n
+                break
+    return chosen, grains
+
+
 def depletion_table(reference: list[dict], deeper: dict[int, list[dict]], thetas) -> list[dict]:
     """Per theta and bed size: the mean flux of the live runs with its error, its ratio to
     the default bed's (errors in quadrature), and the grain surface (in D) at the start and
@@ -419,6 +442,7 @@ def field_points(records: list[dict]) -> list[dict]:
         u = physics.u_star_from_theta(p["theta"], par)
         scale = physics.flux_scale(par) * 1e3  # g/(m s) per unit q~
         out.append(p | {"tau_Pa": par["air_density"] * u * u, "u_star": u,
+                        "n_grains": par["n_grains"],
                         "Q_g_m_s": p["q"] * scale if p["alive"] else 0.0,
                         "Q_err_g_m_s": p["q_err"] * scale if p["alive"] else math.nan})
     return out
@@ -427,8 +451,8 @@ def field_points(records: list[dict]) -> list[dict]:
 # --- the report ---------------------------------------------------------------------------
 
 RANGES = ((0.0, 1.0), (0.0, 0.1), (0.05, 1.0))  # theta: all, the letter's range, strong wind
-DEPLETION_THETAS = (0.1, 0.3, 0.45)
-CSV_COLUMNS = ("study", "theta", "runs", "alive", "q", "q_err", "tau_Pa", "Q_g_m_s",
+DEPLETION_THETAS = (0.1, 0.15, 0.2, 0.3, 0.45)
+CSV_COLUMNS = ("study", "theta", "n_grains", "runs", "alive", "q", "q_err", "tau_Pa", "Q_g_m_s",
                "Q_err_g_m_s", "cpu_h")
 
 
@@ -443,9 +467,12 @@ def collect(saturated=SATURATED, depletion=None, field=FIELD,
     no records yet)."""
     depletion = DEPLETION if depletion is None else depletion
     sat = read_flux_records(saturated)
-    points = [p for p in per_theta(sat) if p["alive"] > 0]
-    out = {"records": len(sat), "points": per_theta(sat), "cpu_h": {}}
-    out["cpu_h"]["saturated"] = sum(p["cpu_h"] for p in out["points"])
+    deep = {n: read_flux_records(f) for n, f in depletion.items()}
+    law, grains = law_records(sat, deep)
+    out = {"records": len(sat), "cpu_h": {},
+           "points": [p | {"n_grains": grains[p["theta"]]} for p in per_theta(law)]}
+    points = [p for p in out["points"] if p["alive"] > 0]
+    out["cpu_h"]["saturated"] = sum(r["wall_time"] for r in sat) / 3600
     # a point's error is its seeds' scatter: a theta with one live seed has only that run's
     # block error, far smaller, which would pin the fit to it
     usable = pooled_errors([p for p in points if p["alive"] >= 2])
@@ -455,7 +482,6 @@ def collect(saturated=SATURATED, depletion=None, field=FIELD,
     out["comparison"] = compare_laws(usable, RANGES, laws) if len(usable) >= 4 else []
     out["bootstrap"] = ({name: bootstrap_fits(usable, name, laws=laws) for name in laws}
                         if len(usable) >= 4 else {})
-    deep = {n: read_flux_records(f) for n, f in depletion.items()}
     for n, rs in deep.items():
         out["cpu_h"][f"depletion_N{n}"] = sum(r["wall_time"] for r in rs) / 3600
     out["depletion"] = depletion_table(sat, deep, DEPLETION_THETAS)
@@ -515,11 +541,14 @@ def markdown(r: dict) -> str:
              "3 % (the precision stop) or the cap. q~ is the mean over the seeds alive at "
              "their end, its error the standard error over them.", ""]
     lines += ["## The saturated flux", "",
-              "| theta | runs | alive | q~ of the live runs | error | q~ of every run (dead: 0) "
-              "| CPU h |", "|---|---|---|---|---|---|---|"]
-    lines += [f"| {p['theta']:g} | {p['runs']} | {p['alive']} | {_fmt(p['q'])} | "
-              f"{_fmt(p['q_err'], 2)} | {_fmt(p['q_all'])} +- {_fmt(p['q_all_err'], 2)} | "
-              f"{p['cpu_h']:.2f} |" for p in r["points"]]
+              f"At each theta from the deepest bed with {LAW_SEEDS} runs or more there (a "
+              "strong wind empties the default bed of 500 grains: below, bed depletion); "
+              "the laws are fitted to these points.", "",
+              "| theta | grains | runs | alive | q~ of the live runs | error | q~ of every run "
+              "(dead: 0) | CPU h |", "|---|---|---|---|---|---|---|---|"]
+    lines += [f"| {p['theta']:g} | {p['n_grains']} | {p['runs']} | {p['alive']} | "
+              f"{_fmt(p['q'])} | {_fmt(p['q_err'], 2)} | {_fmt(p['q_all'])} +- "
+              f"{_fmt(p['q_all_err'], 2)} | {p['cpu_h']:.2f} |" for p in r["points"]]
     lines += ["", "## The laws", "",
               "Weighted least squares on the live runs' means above (theta with two live "
               "seeds or more), each weighted by the seeds' relative scatter pooled over the "
@@ -628,8 +657,12 @@ def figures(r: dict, folder: Path) -> list[Path]:
                                   gridspec_kw={"height_ratios": [3, 1.3]})
     if pts:
         th = np.array([p["theta"] for p in pts])
-        ax.errorbar(th, [p["q"] for p in pts], yerr=[p["q_err"] for p in pts], fmt="o",
-                    color="k", label="seed means (live runs)")
+        for n in sorted({p["n_grains"] for p in pts}):
+            mine = [p for p in pts if p["n_grains"] == n]
+            ax.errorbar([p["theta"] for p in mine], [p["q"] for p in mine],
+                        yerr=[p["q_err"] for p in mine], fmt="o" if n == DEFAULT_GRAINS
+                        else "s", color="k", mfc="k" if n == DEFAULT_GRAINS else "w",
+                        label=f"seed means (live runs), {n} grains")
         grid = np.linspace(th.min(), th.max(), 200)
         whole = [f for f in r["comparison"] if f["range"] == RANGES[0]]
         for f, colour in zip(whole, ("C0", "C3", "C1", "C2")):
@@ -645,7 +678,8 @@ def figures(r: dict, folder: Path) -> list[Path]:
     axr.set_ylabel("residual (%)")
     made.append(_save(fig, folder / "flux_law.png"))
 
-    fig, axes = plt.subplots(1, len(DEPLETION_THETAS), figsize=(10, 3.2), sharey=True)
+    fig, axes = plt.subplots(1, len(DEPLETION_THETAS), figsize=(3 * len(DEPLETION_THETAS), 3.2),
+                             sharey=True)
     for ax, theta in zip(axes, DEPLETION_THETAS):
         for n, records in sorted(r["depletion_records"].items()):
             for k, rec in enumerate([x for x in records if math.isclose(x["theta"], theta)

@@ -11,7 +11,9 @@ continuation:        # step theta down from the saltating state at theta = 0.02
   from_theta: 0.02
   thetas: [0.01, 0.0075, 0.005]
   duration: 1.0      # s per step
-strong_wind:         # figure 6
+# figure 6, on a bed of its own of 1000 grains (n_grains): this wind empties the default
+# bed of 500 (docs/flux_law.md, bed depletion)
+strong_wind:
   u_star: 1.4        # m/s
   duration: 0.5      # s
 parameters:

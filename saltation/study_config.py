@@ -13,6 +13,13 @@ from saltation import parameters
 from saltation.parameters import ConfigError
 from saltation.scenes import SCENES
 
+# The bed of the strong-wind run (figure 6, u* = 1.4 m/s, theta about 0.45): at theta = 0.45
+# a bed of 500 grains nearly empties (its surface falls from 2.9 D to 1.2 D) and gives 12 %
+# more flux than one of 1000, which is within 3 % of one of 2000 (docs/flux_law.md, bed
+# depletion); the default sweep's other runs (theta up to 0.1) keep the 500, where 1000
+# grains change the flux by 1 +- 1.4 %.
+STRONG_WIND_GRAINS = 1000
+
 
 def schema() -> dict:
     return {
@@ -67,6 +74,10 @@ def schema() -> dict:
                     "u_star": {"type": "number", "exclusiveMinimum": 0, "default": 1.4,
                                "description": "shear velocity (m/s); docs/model.md (figures): 1.4 m/s"},
                     "duration": {"type": "number", "exclusiveMinimum": 0, "default": 0.5},
+                    "n_grains": {"type": "integer", "minimum": 1, "default": STRONG_WIND_GRAINS,
+                                 "description": "mobile grains of this run's own bed (1): a "
+                                                "strong wind empties the default bed of 500 "
+                                                "(docs/flux_law.md, bed depletion)"},
                 }},
             "records": {
                 "type": "array", "uniqueItems": True, "default": ["rest", "saltating"],
@@ -214,6 +225,7 @@ def validate(config: dict) -> dict:
     if strong is not None:
         strong.setdefault("u_star", 1.4)
         strong.setdefault("duration", 0.5)
+        strong.setdefault("n_grains", STRONG_WIND_GRAINS)
     return config
 
 

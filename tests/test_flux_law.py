@@ -149,6 +149,21 @@ def test_field_points_are_in_grams_per_metre_second_and_pascal():
     assert p["Q_g_m_s"] == pytest.approx(61.9, rel=1e-3)
 
 
+def test_the_law_takes_each_theta_from_the_deepest_bed_with_enough_runs():
+    ref = [_record(t, s, 0.1) for t in (0.1, 0.3, 0.45) for s in range(1, 9)]
+    deep = {1000: [_record(t, s, 0.2, n_grains=1000) for t in (0.3, 0.45) for s in range(1, 9)]
+            + [_record(0.1, s, 0.2, n_grains=1000) for s in range(1, 5)],
+            2000: [_record(0.45, s, 0.3, n_grains=2000) for s in range(1, 5)]}
+    records, grains = fl.law_records(ref, deep, min_runs=8)
+    # 0.1: the 1000-grain bed has 4 runs only, so the default's; 0.45: 2000 has 4, so 1000's
+    assert grains == {0.1: 500, 0.3: 1000, 0.45: 1000}
+    assert len(records) == 24
+    assert {r["parameters"]["n_grains"] for r in records if r["theta"] == 0.45} == {1000}
+    # a theta only a deeper bed ran, with too few runs, is left out
+    _, grains = fl.law_records(ref, {1000: [_record(0.7, 1, 0.5, n_grains=1000)]})
+    assert 0.7 not in grains
+
+
 def test_the_report_says_what_is_missing_without_records(tmp_path):
     r = fl.collect(tmp_path / "none", {1000: tmp_path / "no"}, tmp_path / "f", tmp_path / "s")
     text = fl.markdown(r)

@@ -44,6 +44,8 @@ SEEDS = [int(s) for s in config["seeds"]]
 CONT = config.get("continuation")
 CONT_THETAS = [theta_label(t) for t in CONT["thetas"]] if CONT else []
 STRONG = config.get("strong_wind")
+# the strong-wind run's own bed depth (saltation.study_config.STRONG_WIND_GRAINS)
+STRONG_SETS = f" --set n_grains={STRONG['n_grains']}" if STRONG else ""
 LIFE = config.get("lifetime")
 LIFE_THETAS = [theta_label(t) for t in LIFE["thetas"]] if LIFE else []
 

@@ -1,5 +1,6 @@
 # Beds (one per seed), runs (one per theta, scene and seed), continuation runs that
-# step theta down from a saltating state, and one run at a strong wind (figure 6).
+# step theta down from a saltating state, and one run at a strong wind (figure 6) on its
+# own, deeper bed (strong_wind: n_grains).
 # Runs write checkpoints (saltation/checkpoint.py) and are started with --resume: a job
 # that was killed goes on from its last checkpoint when the workflow is run again.
 
@@ -106,14 +107,32 @@ rule lifetime:
         "--out {output.h5} --no-dump --resume {params.checkpoints} {params.sets} > {log} 2>&1"
 
 
+rule strong_bed:
+    output:
+        data="results/beds/strong_seed1.data",
+        meta="results/beds/strong_seed1.data.json",
+    params:
+        cli=SALTATION,
+        sets=set_args(BED_PARAMETERS) + STRONG_SETS,
+        fingerprint=fingerprint(BED_PARAMETERS),
+    log:
+        "results/logs/strong_bed_seed1.log",
+    benchmark:
+        "results/benchmarks/strong_bed_seed1.tsv"
+    conda:
+        "../envs/saltation.yaml"
+    shell:
+        "{params.cli} bed --seed 1 --out {output.data} {params.sets} 2> {log}"
+
+
 rule strong_wind:
     input:
-        bed="results/beds/bed_seed1.data",
+        bed="results/beds/strong_seed1.data",
     output:
         h5="results/strong/seed1.h5",
     params:
         cli=SALTATION,
-        sets=set_args(),
+        sets=set_args() + STRONG_SETS,
         fingerprint=fingerprint(),
         checkpoints=CHECKPOINTS,
         u_star=STRONG["u_star"] if STRONG else 0,
