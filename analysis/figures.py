@@ -21,10 +21,11 @@ from saltation.atomic import atomic_path  # noqa: E402
 from saltation.analysis.results import read_summary, sustained  # noqa: E402
 
 
-def _save(fig, out):
+def _save(fig, out, pdf=True):
+    """``fig`` to ``out`` (PNG) and, with ``pdf``, beside it as PDF, each written atomically."""
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    for path in (out, out.with_suffix(".pdf")):
+    for path in (out, out.with_suffix(".pdf")) if pdf else (out,):
         with atomic_path(path, keep_suffix=True) as tmp:
             # no creation date in the PDF: a rebuild from the same data is the same file
             fig.savefig(tmp, dpi=150, bbox_inches="tight",

@@ -762,14 +762,10 @@ def figures(r: dict, folder: Path) -> list[Path]:
 
 
 def _save(fig, out: Path) -> Path:
-    from saltation.atomic import atomic_path
+    from saltation.analysis.figures import _save as save
 
     fig.tight_layout()
-    with atomic_path(out) as tmp:
-        fig.savefig(tmp, dpi=130, format="png")
-    import matplotlib.pyplot as plt
-
-    plt.close(fig)
+    save(fig, out, pdf=False)
     return out
 
 
