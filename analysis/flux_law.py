@@ -448,6 +448,34 @@ def field_points(records: list[dict]) -> list[dict]:
     return out
 
 
+def field_linear_fit(points: list[dict]) -> dict:
+    """The field's linear law Q = C (tau - tau_it) fitted to the simulated points where
+    at least half of the runs live, their live runs' mean (Q in g/(m s), tau in Pa;
+    weighted by the seeds' errors): C
+    (g m^-1 s^-1 Pa^-1) and tau_it (Pa) with 1-sigma errors from the fit's covariance,
+    scaled up by sqrt(chi^2 / dof) where that exceeds 1 (as the site's fits are not), and
+    chi^2 / dof. Empty with fewer than three such points."""
+    pts = [p for p in points if p["runs"] and 2 * p["alive"] >= p["runs"]
+           and math.isfinite(p["Q_err_g_m_s"]) and p["Q_err_g_m_s"] > 0]
+    if len(pts) < 3:
+        return {}
+    tau = np.array([p["tau_Pa"] for p in pts])
+    q = np.array([p["Q_g_m_s"] for p in pts])
+    w = 1.0 / np.array([p["Q_err_g_m_s"] for p in pts]) ** 2
+    design = np.column_stack([np.ones_like(tau), tau])
+    cov = np.linalg.inv(design.T @ (design * w[:, None]))
+    a, b = cov @ (design.T @ (w * q))
+    chi2 = float(np.sum(w * (q - a - b * tau) ** 2))
+    dof = len(pts) - 2
+    cov = cov * max(1.0, chi2 / dof)
+    tau_it = -a / b
+    # tau_it = -a / b: its variance from the covariance of (a, b)
+    grad = np.array([-1.0 / b, a / b ** 2])
+    return {"C": float(b), "C_err": float(math.sqrt(cov[1, 1])), "tau_it_Pa": float(tau_it),
+            "tau_it_err_Pa": float(math.sqrt(grad @ cov @ grad)), "chi2_dof": chi2 / dof,
+            "n_points": len(pts), "tau_range_Pa": (float(tau.min()), float(tau.max()))}
+
+
 # --- the report ---------------------------------------------------------------------------
 
 RANGES = ((0.0, 1.0), (0.0, 0.1), (0.05, 1.0))  # theta: all, the letter's range, strong wind
@@ -494,6 +522,7 @@ def collect(saturated=SATURATED, depletion=None, field=FIELD,
     out["saturated_records"] = sat
     fr = read_flux_records(field)
     out["field"] = field_points(fr) if fr else []
+    out["field_fit"] = field_linear_fit(out["field"])
     out["cpu_h"]["field_site"] = sum(r["wall_time"] for r in fr) / 3600
     out["field_threshold"] = _field_threshold(field_saltating)
     return out
@@ -613,6 +642,16 @@ def markdown(r: dict) -> str:
         lines.append("Not yet: no records of `make field-site`.")
     ft = r["field_threshold"]
     site = field_data.flux_fits()[FIELD_SITE]
+    lf = r.get("field_fit") or {}
+    if lf:
+        lines += ["", f"The linear law Q = C (tau - tau_it) through the simulated points where "
+                  f"at least half of the runs live ({lf['n_points']} theta, tau = {lf['tau_range_Pa'][0]:.3f} - "
+                  f"{lf['tau_range_Pa'][1]:.3f} Pa): C = {lf['C']:.0f} +- {lf['C_err']:.0f} "
+                  f"g m^-1 s^-1 Pa^-1 and tau_it = {lf['tau_it_Pa']:.3f} +- "
+                  f"{lf['tau_it_err_Pa']:.3f} Pa (chi^2 / dof {lf['chi2_dof']:.1f}); the site's "
+                  f"(data/field_flux_fits.csv): C = {site['C_lin_g_per_m_s_Pa']:.0f} +- "
+                  f"{site['C_lin_err']:.0f} and tau_it = {site['tau_it_lin_Pa']:.3f} +- "
+                  f"{site['tau_it_lin_err_Pa']:.3f} Pa."]
     measured = next(t for t in field_data.field_thresholds() if t["site"] == FIELD_SITE)
     lines += ["", f"Simulated impact threshold (the saltating state's theta_50 at the cap, "
               f"{ft['runs']} runs): theta_50 = {_fmt(ft['theta_50'], 3)} "
@@ -749,6 +788,11 @@ def figures(r: dict, folder: Path) -> list[Path]:
                     yerr=[0 if not math.isfinite(p["Q_err_g_m_s"]) else p["Q_err_g_m_s"]
                           for p in r["field"]], fmt="o", color="C3",
                     label="model at d = 0.40 mm (seed means)")
+    lf = r.get("field_fit") or {}
+    if lf:
+        grid = np.linspace(lf["tau_it_Pa"], lf["tau_range_Pa"][1], 50)
+        ax.plot(grid, lf["C"] * (grid - lf["tau_it_Pa"]), color="C3", lw=0.8,
+                label=f"model: C (tau - tau_it), tau_it = {lf['tau_it_Pa']:.3f} Pa")
     if "tau_Pa" in r["field_threshold"]:
         ft = r["field_threshold"]
         ax.axvspan(ft["tau_low_Pa"], ft["tau_high_Pa"], color="C3", alpha=0.15,

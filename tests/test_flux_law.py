@@ -164,6 +164,21 @@ def test_the_law_takes_each_theta_from_the_deepest_bed_with_enough_runs():
     assert 0.7 not in grains
 
 
+def test_the_field_linear_law_is_recovered_and_needs_three_sustained_points():
+    def point(tau, runs=4, alive=4, err=0.5):
+        return {"tau_Pa": tau, "Q_g_m_s": 150.0 * (tau - 0.1), "Q_err_g_m_s": err,
+                "runs": runs, "alive": alive}
+    fit = fl.field_linear_fit([point(0.15), point(0.2), point(0.3), point(0.12, alive=1)])
+    # exact data: C and tau_it to rounding; the point where one run of four lives is left out
+    assert fit["n_points"] == 3
+    assert fit["C"] == pytest.approx(150.0, rel=1e-9)
+    assert fit["tau_it_Pa"] == pytest.approx(0.1, rel=1e-9)
+    # the errors of exact data are those of the weights alone: C's from the tau lever arm
+    tau = np.array([0.15, 0.2, 0.3])
+    assert fit["C_err"] == pytest.approx(0.5 / math.sqrt(np.sum((tau - tau.mean()) ** 2)))
+    assert fl.field_linear_fit([point(0.15), point(0.2)]) == {}
+
+
 def test_the_report_says_what_is_missing_without_records(tmp_path):
     r = fl.collect(tmp_path / "none", {1000: tmp_path / "no"}, tmp_path / "f", tmp_path / "s")
     text = fl.markdown(r)
