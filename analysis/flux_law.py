@@ -448,6 +448,25 @@ def field_points(records: list[dict]) -> list[dict]:
     return out
 
 
+def against_laws(points: list[dict], par: dict) -> list[dict]:
+    """Per theta with live runs: u* (m/s), the seed mean in kg/(m s) and, at the same u*,
+    each measured-flux law of data/flux_laws.csv (kg/(m s); figure 7)."""
+    from saltation import physics
+    from saltation.analysis import field as field_data
+
+    laws = field_data.read_table()
+    out = []
+    for p in points:
+        u = physics.u_star_from_theta(p["theta"], par)
+        row = {"theta": p["theta"], "u_star": u, "q_kg_m_s": p["q"] * physics.flux_scale(par),
+               "q_err_kg_m_s": p["q_err"] * physics.flux_scale(par)}
+        for law in laws:
+            row[law["name"]] = float(field_data.law_flux(law["name"], u, par, law["constant"],
+                                                         law["d_ref"] or None))
+        out.append(row)
+    return out
+
+
 def field_linear_fit(points: list[dict]) -> dict:
     """The field's linear law Q = C (tau - tau_it) fitted to the simulated points where
     at least half of the runs live, their live runs' mean (Q in g/(m s), tau in Pa;
@@ -521,6 +540,7 @@ def collect(saturated=SATURATED, depletion=None, field=FIELD,
                     if sat else {"height_mm": math.nan, "n_pairs": 0})
     out["saturated_records"] = sat
     fr = read_flux_records(field)
+    out["against_laws"] = against_laws(points, parameters_of(sat[0])) if sat else []
     out["field"] = field_points(fr) if fr else []
     out["field_fit"] = field_linear_fit(out["field"])
     out["cpu_h"]["field_site"] = sum(r["wall_time"] for r in fr) / 3600
@@ -631,6 +651,21 @@ def markdown(r: dict) -> str:
               f"pairwise crossings (of {fo.get('pairs', 0)} pairs; the others do not cross "
               "above 1 D) of the seed-mean wind profiles for theta above the lowest theta "
               "with live runs; the letter: about 5 mm."]
+    if r.get("against_laws"):
+        names = [k for k in r["against_laws"][0] if k not in
+                 ("theta", "u_star", "q_kg_m_s", "q_err_kg_m_s")]
+        lines += ["", "## Against the measured-flux laws (figure 7)", "",
+                  "Our grains' seed means in kg/(m s) beside the laws of data/flux_laws.csv "
+                  "at the same u* (Bagnold's threshold for the laws that have one), and "
+                  "their ratio to each law.", "",
+                  "| theta | u* (m/s) | simulated q (kg/(m s)) | "
+                  + " | ".join(f"{n} (ratio)" for n in names) + " |",
+                  "|---|---|---|" + "---|" * len(names)]
+        for a in r["against_laws"]:
+            lines.append(f"| {a['theta']:g} | {a['u_star']:.3f} | {_fmt(a['q_kg_m_s'], 3)} +- "
+                         f"{_fmt(a['q_err_kg_m_s'], 2)} | " + " | ".join(
+                             f"{_fmt(a[n], 3)} ({_fmt(a['q_kg_m_s'] / a[n], 3)})"
+                             if a[n] > 0 else "0" for n in names) + " |")
     lines += ["", f"## The field site ({FIELD_SITE}, d50 = 0.40 mm)", ""]
     if r["field"]:
         lines += ["| theta | u* (m/s) | tau (Pa) | runs | alive | Q (g/(m s)) |",
@@ -680,13 +715,16 @@ def csv_text(r: dict) -> str:
 
 
 def figures(r: dict, folder: Path) -> list[Path]:
-    """flux_law.png (the laws and residuals), flux_law_depletion.png, flux_law_profiles.png
-    (claims 5 and 6 with bands) and flux_law_field.png (the site's Q against tau)."""
+    """flux_law.png (the laws and residuals: figure 3a), flux_law_depletion.png,
+    flux_law_profiles.png (claims 5 and 6 with bands: figures 4 and 5), flux_law_laws.png
+    (figure 7: the flux in kg/(m s) beside the measured-flux laws) and flux_law_field.png
+    (the Oceano site's measured Q against tau beside the model's)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from saltation import physics
     from saltation.analysis import field as field_data
 
     folder.mkdir(parents=True, exist_ok=True)
@@ -775,6 +813,15 @@ def figures(r: dict, folder: Path) -> list[Path]:
     axu.legend(fontsize=6)
     fig.suptitle("Claims 5 and 6: seed means, bands one standard deviation")
     made.append(_save(fig, folder / "flux_law_profiles.png"))
+
+    # figure 7 of docs/model.md from the seeds: our grains' flux in kg/(m s) beside the
+    # measured-flux laws of data/flux_laws.csv
+    if pts and sat:
+        par = parameters_of(sat[0])
+        rows = [{"scene": "plain, seed means", "q_sat": p["q"], "q_sat_err": p["q_err"],
+                 "u_star": physics.u_star_from_theta(p["theta"], par)} for p in pts]
+        field_data.comparison_figure(rows, par, folder / "flux_law_laws.png")
+        made.append(folder / "flux_law_laws.png")
 
     fig, ax = plt.subplots(figsize=(6, 4.2))
     bins = field_data.flux_bins()[FIELD_SITE]

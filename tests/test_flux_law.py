@@ -179,6 +179,21 @@ def test_the_field_linear_law_is_recovered_and_needs_three_sustained_points():
     assert fl.field_linear_fit([point(0.15), point(0.2)]) == {}
 
 
+def test_against_laws_puts_the_seed_mean_and_each_law_at_the_same_u_star():
+    from saltation.analysis import field
+
+    par = parameters.defaults()
+    u = physics.u_star_from_theta(0.1, par)
+    bagnold = next(x for x in field.read_table() if x["name"] == "bagnold")
+    q_law = float(field.law_flux("bagnold", u, par, bagnold["constant"], bagnold["d_ref"] or None))
+    # a seed mean of exactly Bagnold's flux there, in the dimensionless unit
+    (row,) = fl.against_laws([{"theta": 0.1, "q": q_law / physics.flux_scale(par),
+                               "q_err": 0.0}], par)
+    assert row["u_star"] == pytest.approx(u)
+    assert row["q_kg_m_s"] == pytest.approx(row["bagnold"], rel=1e-12)
+    assert {"kawamura", "lettau"} <= set(row)
+
+
 def test_the_report_says_what_is_missing_without_records(tmp_path):
     r = fl.collect(tmp_path / "none", {1000: tmp_path / "no"}, tmp_path / "f", tmp_path / "s")
     text = fl.markdown(r)
