@@ -372,6 +372,12 @@ COUNTS = ("alive", "ignited", "deaths", "died", "failed", "ignited_deaths", "res
 TOTALS = ("runs", "kicks", "saltating_runs")
 
 
+def _sentences(text: str) -> list[str]:
+    text = re.sub(r"!\[[^]]*\]\([^)]*\)|\]\([^)]*\)", "", text)  # links, figures
+    text = re.sub(r"`[^`]*`", "", text)  # code: file names, commands
+    return [s for s in re.split(r"(?<=[.;:])\s+(?=[A-Z*(])", text) if not ONE_SEED.search(s)]
+
+
 def _checked_text(md: str) -> list[str]:
     """The sentences of the checked sections, claims 1-3 only of the claims (claims 4-8 are
     the one-seed study's), without those about the one-seed study."""
@@ -383,9 +389,7 @@ def _checked_text(md: str) -> list[str]:
         if head.startswith("## The claims"):
             part = part[:part.index("\n4. ")]
         parts.append(part)
-    text = re.sub(r"!\[[^]]*\]\([^)]*\)|\]\([^)]*\)", "", "\n".join(parts))  # links, figures
-    text = re.sub(r"`[^`]*`", "", text)  # code: file names, commands
-    return [s for s in re.split(r"(?<=[.;:])\s+(?=[A-Z*(])", text) if not ONE_SEED.search(s)]
+    return _sentences("\n".join(parts))
 
 
 def _values(num):
@@ -422,7 +426,7 @@ def _cited_numbers(sentence: str, root: Path) -> np.ndarray:
     return np.array(found)
 
 
-def quoted_but_missing(md: str, num: dict, root: Path = ROOT) -> list[str]:
+def quoted_but_missing(md: str, num: dict, root: Path = ROOT, sentences=None) -> list[str]:
     """The numbers the checked sentences of ``md`` quote that ``num`` does not hold: a
     decimal must be some value of num (or its magnitude, or 100 times it for a
     percentage) rounded to the decimals quoted; "k/n" a (count, total) pair of one of its
@@ -431,7 +435,7 @@ def quoted_but_missing(md: str, num: dict, root: Path = ROOT) -> list[str]:
     printed there, as printed."""
     values, pairs = _values(num)
     missing = []
-    for sentence in _checked_text(md):
+    for sentence in _checked_text(md) if sentences is None else sentences:
         cited = _cited_numbers(sentence, root)
         mags = np.r_[np.abs(values), cited]
         for k, n in re.findall(r"(?<![\w.])(?<!\^\()(\d+)/(\d+)(?![\w.])", sentence):
@@ -484,6 +488,31 @@ def test_results_md_quotes_only_numbers_the_generated_tables_hold():
     num = json.loads((ROOT / "docs/statistics/numbers.json").read_text())
     missing = quoted_but_missing(md, num)
     assert not missing, "docs/results.md quotes numbers numbers.json does not hold:\n" + \
+        "\n".join(missing)
+
+
+def _printed_numbers(*paths) -> list[float]:
+    found = []
+    for path in paths:
+        text = (ROOT / path).read_text()
+        found += [float(x) for x in re.findall(r"(?<![\w.])\d+(?:\.\d+)?(?:e-?\d+)?", text)]
+    return found
+
+
+def test_claims_4_to_6_and_the_field_comparison_quote_only_the_flux_law_report():
+    # claims 4-6 and "Comparison with measurements" of docs/results.md against what
+    # make flux-law-report printed (docs/flux_law.md), the data tables it reads and the
+    # statistics' numbers: a number in none of them is a sentence to fix (or the report to
+    # regenerate after new records)
+    md = (ROOT / "docs/results.md").read_text()
+    claims = md[md.index("\n4. **q_s"):md.index("\n7. **")]
+    start = md.index("## Comparison with measurements")
+    field = md[start:md.index("\n## ", start + 1)]
+    num = json.loads((ROOT / "docs/statistics/numbers.json").read_text())
+    num["printed"] = _printed_numbers("docs/flux_law.md", "data/flux_laws.csv",
+                                      "data/field_thresholds.csv", "data/field_flux_fits.csv")
+    missing = quoted_but_missing(md, num, sentences=_sentences(claims + "\n" + field))
+    assert not missing, "docs/results.md quotes numbers docs/flux_law.md does not hold:\n" + \
         "\n".join(missing)
 
 
