@@ -128,7 +128,7 @@ finite-size-report: setup
 # the flux law (issue 26): the saturated flux at ten theta and the bed-depletion check
 # (config/flux_law/), flux records in studies/flux_law/NAME/records/; after issue 24's
 # first step
-FLUX_LAW ?= saturated depletion_N1000 depletion_N2000
+FLUX_LAW ?= saturated depletion_N1000 depletion_N2000 scaled_d0.4
 flux-law: setup
 	status=0; for s in $(FLUX_LAW); do \
 		$(BIN)/snakemake records --cores $(CORES) --directory studies/flux_law/$$s \

@@ -47,6 +47,7 @@ from saltation.parameters import check_writable, exits_on_bad_input
 SATURATED = Path("studies/flux_law/saturated/records")
 DEPLETION = {1000: Path("studies/flux_law/depletion_N1000/records"),
              2000: Path("studies/flux_law/depletion_N2000/records")}
+SCALED = Path("studies/flux_law/scaled_d0.4/records")  # claim 7: grains of 0.4 mm, same numbers
 FIELD = Path("studies/field_site/oceano/records")
 FIELD_SALTATING = Path("studies/field_site/oceano_saltating/records")
 FIELD_SITE = "Oceano"
@@ -467,6 +468,31 @@ def against_laws(points: list[dict], par: dict) -> list[dict]:
     return out
 
 
+def invariance_table(reference: list[dict], scaled: list[dict]) -> dict:
+    """Claim 7 with seeds: per theta both studies ran, the dimensionless flux of the scaled
+    grains over the reference's (live runs' means, errors in quadrature), and the
+    inverse-variance weighted mean ratio over the theta with its error. {} without a
+    common theta."""
+    ref = {p["theta"]: p for p in per_theta(reference)}
+    rows = []
+    for p in per_theta(scaled):
+        r0 = ref.get(p["theta"])
+        if not r0 or not (p["alive"] and r0["alive"] and r0["q"] > 0):
+            continue
+        ratio = p["q"] / r0["q"]
+        err = ratio * math.hypot(p["q_err"] / p["q"], r0["q_err"] / r0["q"])
+        rows.append({"theta": p["theta"], "runs": p["runs"], "alive": p["alive"],
+                     "reference_runs": r0["runs"], "reference_alive": r0["alive"],
+                     "q": p["q"], "q_err": p["q_err"], "q_reference": r0["q"],
+                     "q_reference_err": r0["q_err"], "ratio": ratio, "ratio_err": err})
+    if not rows:
+        return {}
+    w = np.array([1.0 / r["ratio_err"] ** 2 for r in rows])
+    mean = float(np.sum(w * [r["ratio"] for r in rows]) / w.sum())
+    return {"rows": rows, "ratio": mean, "ratio_err": float(1.0 / math.sqrt(w.sum())),
+            "cpu_h": sum(r["wall_time"] for r in scaled) / 3600}
+
+
 def field_linear_fit(points: list[dict]) -> dict:
     """The field's linear law Q = C (tau - tau_it) fitted to the simulated points where
     at least half of the runs live, their live runs' mean (Q in g/(m s), tau in Pa;
@@ -509,7 +535,7 @@ def _fmt(x, digits=4):
 
 
 def collect(saturated=SATURATED, depletion=None, field=FIELD,
-            field_saltating=FIELD_SALTATING) -> dict:
+            field_saltating=FIELD_SALTATING, scaled=SCALED) -> dict:
     """Everything the report says, from the records present (empty parts where a study has
     no records yet)."""
     depletion = DEPLETION if depletion is None else depletion
@@ -540,6 +566,9 @@ def collect(saturated=SATURATED, depletion=None, field=FIELD,
                     if sat else {"height_mm": math.nan, "n_pairs": 0})
     out["saturated_records"] = sat
     fr = read_flux_records(field)
+    out["invariance"] = invariance_table(sat, read_flux_records(scaled))
+    if out["invariance"]:
+        out["cpu_h"]["scaled_d0.4"] = out["invariance"]["cpu_h"]
     out["against_laws"] = against_laws(points, parameters_of(sat[0])) if sat else []
     out["field"] = field_points(fr) if fr else []
     out["field_fit"] = field_linear_fit(out["field"])
@@ -651,6 +680,24 @@ def markdown(r: dict) -> str:
               f"pairwise crossings (of {fo.get('pairs', 0)} pairs; the others do not cross "
               "above 1 D) of the seed-mean wind profiles for theta above the lowest theta "
               "with live runs; the letter: about 5 mm."]
+    inv = r.get("invariance") or {}
+    lines += ["", "## Claim 7 with seeds: the same flux in other units", "",
+              "Grains of 0.4 mm with the defaults' Shields number, density ratio and Galileo "
+              "number (config/flux_law/scaled_d0.4.yaml: the viscosity up by 2^(3/2), every "
+              "time parameter and speed threshold by 2^(1/2)) against the saturated study's "
+              "500-grain runs at the same theta and seeds; the ratio of the dimensionless "
+              "fluxes (1 if the flux is invariant).", ""]
+    if inv:
+        lines += ["| theta | runs (alive), scaled | runs (alive), reference | q~ scaled | "
+                  "q~ reference | ratio |", "|---|---|---|---|---|---|"]
+        lines += [f"| {x['theta']:g} | {x['runs']} ({x['alive']}) | {x['reference_runs']} "
+                  f"({x['reference_alive']}) | {_fmt(x['q'])} +- {_fmt(x['q_err'], 2)} | "
+                  f"{_fmt(x['q_reference'])} +- {_fmt(x['q_reference_err'], 2)} | "
+                  f"{x['ratio']:.3f} +- {x['ratio_err']:.3f} |" for x in inv["rows"]]
+        lines += ["", f"Weighted mean ratio over the theta: {inv['ratio']:.4f} +- "
+                  f"{inv['ratio_err']:.4f}."]
+    else:
+        lines.append("Not yet: no records of config/flux_law/scaled_d0.4.yaml.")
     if r.get("against_laws"):
         names = [k for k in r["against_laws"][0] if k not in
                  ("theta", "u_star", "q_kg_m_s", "q_err_kg_m_s")]

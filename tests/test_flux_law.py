@@ -194,8 +194,27 @@ def test_against_laws_puts_the_seed_mean_and_each_law_at_the_same_u_star():
     assert {"kawamura", "lettau"} <= set(row)
 
 
+def test_invariance_is_the_ratio_of_the_live_means_weighted_over_theta():
+    ref = [_record(t, s, q) for t, qs in ((0.02, (0.004, 0.006)), (0.05, (0.016, 0.018)))
+           for s, q in enumerate(qs, 1)]
+    scaled = [_record(t, s, 1.1 * q, diameter=4e-4) for t, qs in
+              ((0.02, (0.004, 0.006)), (0.05, (0.016, 0.018)), (0.1, (0.04, 0.04)))
+              for s, q in enumerate(qs, 1)]
+    inv = fl.invariance_table(ref, scaled)
+    # 0.1 has no reference; at both others the scaled flux is 1.1 times the reference's
+    assert [x["theta"] for x in inv["rows"]] == [0.02, 0.05]
+    assert [x["ratio"] for x in inv["rows"]] == [pytest.approx(1.1), pytest.approx(1.1)]
+    assert inv["ratio"] == pytest.approx(1.1)
+    # the relative errors of both means add in quadrature (each SEM 0.001 at 0.02)
+    e = 1.1 * math.hypot(0.0011 / 0.0055, 0.001 / 0.005)
+    assert inv["rows"][0]["ratio_err"] == pytest.approx(e)
+    assert inv["ratio_err"] < e
+    assert fl.invariance_table(ref, []) == {}
+
+
 def test_the_report_says_what_is_missing_without_records(tmp_path):
-    r = fl.collect(tmp_path / "none", {1000: tmp_path / "no"}, tmp_path / "f", tmp_path / "s")
+    r = fl.collect(tmp_path / "none", {1000: tmp_path / "no"}, tmp_path / "f", tmp_path / "s",
+                   tmp_path / "sc")
     text = fl.markdown(r)
     assert "Not yet: fewer than four theta with two live seeds" in text and "Not yet: no records" in text
     assert fl.csv_text(r).splitlines() == [",".join(fl.CSV_COLUMNS)]
