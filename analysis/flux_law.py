@@ -230,8 +230,10 @@ def law_records(reference: list[dict], deeper: dict[int, list[dict]],
     """The records the law is fitted to: at each theta those of the deepest bed with at
     least ``min_runs`` runs there (the default bed's otherwise), since a strong wind
     empties a shallow bed and the flux it gives is then the floor's, not the bed's
-    (docs/flux_law.md, bed depletion). Returns the records and, per theta, the bed's
-    n_grains."""
+    (docs/flux_law.md, bed depletion). A theta that only deeper beds ran, none of them
+    ``min_runs`` times, is left out; where the default bed ran, its runs serve when no
+    deeper bed has ``min_runs`` (however few the default's). Theta are matched to within
+    rounding (math.isclose). Returns the records and, per theta, the bed's n_grains."""
     beds = {DEFAULT_GRAINS: reference, **deeper}
     thetas = sorted({float(r["theta"]) for rs in beds.values() for r in rs})
     chosen, grains = [], {}
@@ -405,14 +407,20 @@ def focus(records, theta_min: float, diameter: float, u_star_of, n_boot: int = 5
             "thetas": sorted(by_theta)}
 
 
-def profile_numbers(records: list[dict]) -> list[dict]:
+def profile_numbers(records: list[dict], concentration_records=None) -> list[dict]:
     """Per theta (live runs): seeds with profiles, the median (and range) over seeds of f's
     peak height above 1 D and how many seeds have one; the inflection height of ln c from
-    the seeds together (inflection_height)."""
-    groups = defaultdict(list)
-    for r in records:
-        if r["outcome"] == "alive" and r.get("profiles"):
-            groups[float(r["theta"])].append(r["profiles"])
+    the seeds together (inflection_height), from ``concentration_records`` where given
+    (the concentration needs dumps, which not every study writes)."""
+    def by_theta(rs):
+        groups = defaultdict(list)
+        for r in rs:
+            if r["outcome"] == "alive" and r.get("profiles"):
+                groups[float(r["theta"])].append(r["profiles"])
+        return groups
+
+    groups = by_theta(records)
+    with_dumps = by_theta(records if concentration_records is None else concentration_records)
     out = []
     for theta, profs in sorted(groups.items()):
         peaks = [transfer_peak(p["f_heights_D"], p["f_D_over_stress"]) for p in profs]
@@ -421,7 +429,7 @@ def profile_numbers(records: list[dict]) -> list[dict]:
         row["peak_seeds"] = len(xs)
         row["peak_D"] = float(np.median(xs)) if xs else math.nan
         row["peak_range_D"] = (min(xs), max(xs)) if xs else (math.nan, math.nan)
-        with_c = [p for p in profs if p["concentration"]]
+        with_c = [p for p in with_dumps.get(theta, []) if p["concentration"]]
         row["concentration_seeds"] = len(with_c)
         row["inflection_D"] = (inflection_height(
             with_c[0]["grain_heights_D"], [p["concentration"] for p in with_c])
@@ -469,15 +477,18 @@ def against_laws(points: list[dict], par: dict) -> list[dict]:
 
 
 def invariance_table(reference: list[dict], scaled: list[dict]) -> dict:
-    """Claim 7 with seeds: per theta both studies ran, the dimensionless flux of the scaled
-    grains over the reference's (live runs' means, errors in quadrature), and the
+    """Claim 7 with seeds: per theta both studies ran with two live seeds or more, the
+    dimensionless flux of the scaled grains over the reference's (live runs' means, errors
+    in quadrature), and the
     inverse-variance weighted mean ratio over the theta with its error. {} without a
     common theta."""
     ref = {p["theta"]: p for p in per_theta(reference)}
     rows = []
     for p in per_theta(scaled):
         r0 = ref.get(p["theta"])
-        if not r0 or not (p["alive"] and r0["alive"] and r0["q"] > 0):
+        # two live seeds on each side: a lone run's block error would pin the mean
+        if not r0 or not (p["alive"] >= 2 and r0["alive"] >= 2 and r0["q"] > 0
+                          and p["q_err"] > 0 and r0["q_err"] > 0):
             continue
         ratio = p["q"] / r0["q"]
         err = ratio * math.hypot(p["q_err"] / p["q"], r0["q_err"] / r0["q"])
@@ -493,14 +504,16 @@ def invariance_table(reference: list[dict], scaled: list[dict]) -> dict:
             "cpu_h": sum(r["wall_time"] for r in scaled) / 3600}
 
 
-def field_linear_fit(points: list[dict]) -> dict:
+def field_linear_fit(points: list[dict], min_alive: int = 2) -> dict:
     """The field's linear law Q = C (tau - tau_it) fitted to the simulated points where
-    at least half of the runs live, their live runs' mean (Q in g/(m s), tau in Pa;
-    weighted by the seeds' errors): C
-    (g m^-1 s^-1 Pa^-1) and tau_it (Pa) with 1-sigma errors from the fit's covariance,
-    scaled up by sqrt(chi^2 / dof) where that exceeds 1 (as the site's fits are not), and
-    chi^2 / dof. Empty with fewer than three such points."""
-    pts = [p for p in points if p["runs"] and 2 * p["alive"] >= p["runs"]
+    at least half of the runs and at least ``min_alive`` live (a lone run's block error
+    would pin the fit), their live runs' mean (Q in g/(m s), tau in Pa; weighted by the
+    seeds' errors): C (g m^-1 s^-1 Pa^-1) and tau_it (Pa) with 1-sigma errors from the
+    fit's covariance, scaled up by sqrt(chi^2 / dof) where that exceeds 1; tau_it's error
+    also as the site's fits give it (sigma of the intercept over C, without the
+    intercept's covariance with the slope: ``tau_it_err_site_rule_Pa``); chi^2 / dof. Empty
+    with fewer than three such points, or where the points give no rising law (C <= 0)."""
+    pts = [p for p in points if p["alive"] >= min_alive and 2 * p["alive"] >= p["runs"]
            and math.isfinite(p["Q_err_g_m_s"]) and p["Q_err_g_m_s"] > 0]
     if len(pts) < 3:
         return {}
@@ -513,12 +526,31 @@ def field_linear_fit(points: list[dict]) -> dict:
     chi2 = float(np.sum(w * (q - a - b * tau) ** 2))
     dof = len(pts) - 2
     cov = cov * max(1.0, chi2 / dof)
+    if b <= 0:
+        return {}
     tau_it = -a / b
     # tau_it = -a / b: its variance from the covariance of (a, b)
     grad = np.array([-1.0 / b, a / b ** 2])
     return {"C": float(b), "C_err": float(math.sqrt(cov[1, 1])), "tau_it_Pa": float(tau_it),
-            "tau_it_err_Pa": float(math.sqrt(grad @ cov @ grad)), "chi2_dof": chi2 / dof,
+            "tau_it_err_Pa": float(math.sqrt(grad @ cov @ grad)),
+            "tau_it_err_site_rule_Pa": float(math.sqrt(cov[0, 0]) / b), "chi2_dof": chi2 / dof,
             "n_points": len(pts), "tau_range_Pa": (float(tau.min()), float(tau.max()))}
+
+
+def site_fit_over(tau_range) -> dict:
+    """The linear law fitted the same way (field_linear_fit) to the site's binned fluxes
+    (data/field_fluxes.csv) within ``tau_range`` (Pa): the slope over the tau the model's
+    points span, beside the site's own fit over its whole range. {} without a range."""
+    from saltation.analysis import field as field_data
+
+    if not tau_range:
+        return {}
+    bins = field_data.flux_bins()[FIELD_SITE]
+    lo, hi = tau_range
+    pts = [{"tau_Pa": t, "Q_g_m_s": q, "Q_err_g_m_s": e, "runs": 1, "alive": 1}
+           for t, q, e in zip(bins["tau_Pa"], bins["Q_g_m_s"], bins["Q_err_g_m_s"])
+           if lo <= t <= hi]
+    return field_linear_fit(pts, min_alive=1)
 
 
 # --- the report ---------------------------------------------------------------------------
@@ -560,11 +592,14 @@ def collect(saturated=SATURATED, depletion=None, field=FIELD,
     out["depletion"] = depletion_table(sat, deep, DEPLETION_THETAS)
     out["depletion_records"] = {DEFAULT_GRAINS: [r for r in sat if r["theta"] in
                                                  DEPLETION_THETAS], **deep}
-    out["profiles"] = profile_numbers(sat)
+    # f and the wind from the law's records (the deepest bed), ln c from the saturated
+    # study's dumps (the deeper beds' studies write none)
+    out["profiles"] = profile_numbers(law, sat)
     onset = min((p["theta"] for p in points), default=math.nan)
-    out["focus"] = (focus(sat, onset, sat[0]["parameters"]["diameter"], _u_star_of)
+    out["focus"] = (focus(law, onset, sat[0]["parameters"]["diameter"], _u_star_of)
                     if sat else {"height_mm": math.nan, "n_pairs": 0})
     out["saturated_records"] = sat
+    out["law_records"] = law
     fr = read_flux_records(field)
     out["invariance"] = invariance_table(sat, read_flux_records(scaled))
     if out["invariance"]:
@@ -572,6 +607,7 @@ def collect(saturated=SATURATED, depletion=None, field=FIELD,
     out["against_laws"] = against_laws(points, parameters_of(sat[0])) if sat else []
     out["field"] = field_points(fr) if fr else []
     out["field_fit"] = field_linear_fit(out["field"])
+    out["site_fit_same_range"] = site_fit_over(out["field_fit"].get("tau_range_Pa"))
     out["cpu_h"]["field_site"] = sum(r["wall_time"] for r in fr) / 3600
     out["field_threshold"] = _field_threshold(field_saltating)
     return out
@@ -649,6 +685,18 @@ def markdown(r: dict) -> str:
             lines.append(f"| {f['range'][0]:g} - {min(f['range'][1], max(f['theta'])):g} | "
                          f"{FORMULAS[f['law']]} | {f['n_points']} | {params} | "
                          f"{f['chi2']:.1f} / {f['dof']} | {f['delta_aic']:.1f} | {res} |")
+        free = next((f for f in r["comparison"] if f["law"] == "letter"
+                     and f["range"] == RANGES[0]), None)
+        if free and math.isfinite(r.get("edge", math.nan)):
+            fun = r["laws"]["letter"][0]
+            zero = optimize.brentq(lambda t: fun(t, *free["params"].values()), 1e-6,
+                                   max(free["theta"])) \
+                if fun(1e-6, *free["params"].values()) < 0 else math.nan
+            lines += ["", f"The letter's law with theta_c free, over the whole range, at the "
+                      f"edge theta_50 = {_fmt(r['edge'], 3)}: q~ = "
+                      f"{_fmt(fun(r['edge'], *free['params'].values()), 3)}; it crosses zero "
+                      f"at theta = {_fmt(zero, 3)} (its theta_c and q_0 are no threshold and "
+                      "no jump: where q~ = 0 is what the curve says of the onset)."]
         lines.append("")
         lines.append("Bootstrap resamples fitted: " + ", ".join(
             f"{name} {b['fitted'][0]} of {b['fitted'][1]}" for name, b in
@@ -665,6 +713,9 @@ def markdown(r: dict) -> str:
               + f" | {_fmt(d['surface_start_D'], 3)} | {_fmt(d['surface_lowest_D'], 3)} |"
               for d in r["depletion"]]
     lines += ["", "## Momentum transfer, concentration and the Bagnold focus (claims 5 and 6)",
+              "", "f and the wind from the records of the law above (the deepest bed at each "
+              "theta), the concentration c from the saturated study's 500-grain runs (the "
+              "deeper beds' studies write no dumps).",
               "", "| theta | seeds | f's maximum above 1 D: seeds, median height (D) and range "
               "| inflection of ln c (D; from the seeds with profiles together, - for none "
               "decided) |", "|---|---|---|---|"]
@@ -730,10 +781,20 @@ def markdown(r: dict) -> str:
                   f"at least half of the runs live ({lf['n_points']} theta, tau = {lf['tau_range_Pa'][0]:.3f} - "
                   f"{lf['tau_range_Pa'][1]:.3f} Pa): C = {lf['C']:.0f} +- {lf['C_err']:.0f} "
                   f"g m^-1 s^-1 Pa^-1 and tau_it = {lf['tau_it_Pa']:.3f} +- "
-                  f"{lf['tau_it_err_Pa']:.3f} Pa (chi^2 / dof {lf['chi2_dof']:.1f}); the site's "
-                  f"(data/field_flux_fits.csv): C = {site['C_lin_g_per_m_s_Pa']:.0f} +- "
-                  f"{site['C_lin_err']:.0f} and tau_it = {site['tau_it_lin_Pa']:.3f} +- "
-                  f"{site['tau_it_lin_err_Pa']:.3f} Pa."]
+                  f"{lf['tau_it_err_Pa']:.3f} Pa (chi^2 / dof {lf['chi2_dof']:.1f}; tau_it's "
+                  f"error by the site's rule, without the intercept's covariance with the "
+                  f"slope: +- {lf['tau_it_err_site_rule_Pa']:.3f} Pa); the site's "
+                  f"(data/field_flux_fits.csv, its bins of 0.09 Pa up): C = "
+                  f"{site['C_lin_g_per_m_s_Pa']:.0f} +- {site['C_lin_err']:.0f} and tau_it = "
+                  f"{site['tau_it_lin_Pa']:.3f} +- {site['tau_it_lin_err_Pa']:.3f} Pa."]
+        sf = r.get("site_fit_same_range") or {}
+        if sf:
+            lines.append("")
+            lines.append(f"The same law through the site's bins over the model's range of tau "
+                         f"({sf['n_points']} bins, {sf['tau_range_Pa'][0]:.3f} - "
+                         f"{sf['tau_range_Pa'][1]:.3f} Pa): C = {sf['C']:.0f} +- "
+                         f"{sf['C_err']:.0f} g m^-1 s^-1 Pa^-1, tau_it = {sf['tau_it_Pa']:.3f} "
+                         f"+- {sf['tau_it_err_Pa']:.3f} Pa (chi^2 / dof {sf['chi2_dof']:.1f}).")
     measured = next(t for t in field_data.field_thresholds() if t["site"] == FIELD_SITE)
     lines += ["", f"Simulated impact threshold (the saltating state's theta_50 at the cap, "
               f"{ft['runs']} runs): theta_50 = {_fmt(ft['theta_50'], 3)} "
@@ -823,7 +884,8 @@ def figures(r: dict, folder: Path) -> list[Path]:
     grid = np.linspace(0.0, 30.0, 301)
     thetas = [p["theta"] for p in r["points"]]
     colour_of = dict(zip(thetas, plt.cm.viridis(np.linspace(0, 1, max(len(thetas), 1)))))
-    for th, (m, s, n) in profile_bands(sat, "f_D_over_stress", "f_heights_D", grid).items():
+    law = r["law_records"]
+    for th, (m, s, n) in profile_bands(law, "f_D_over_stress", "f_heights_D", grid).items():
         colour = colour_of[th]
         axf.plot(m, grid, color=colour, label=f"theta {th:g} ({n} seeds)")
         axf.fill_betweenx(grid, m - s, m + s, color=colour, alpha=0.2)
@@ -839,7 +901,7 @@ def figures(r: dict, folder: Path) -> list[Path]:
     axc.set_xlim(1e-5, 1)
     # the wind in m/s (figure 5 of the letter): the profiles for theta with live runs and
     # their focus
-    live = [x for x in sat if x["outcome"] == "alive" and x.get("profiles")]
+    live = [x for x in law if x["outcome"] == "alive" and x.get("profiles")]
     by = defaultdict(list)
     for x in live:
         by[float(x["theta"])].append(np.interp(grid, x["profiles"]["wind_heights_D"],

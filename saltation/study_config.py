@@ -17,7 +17,7 @@ from saltation.scenes import SCENES
 # a bed of 500 grains nearly empties (its surface falls from 2.9 D to 1.2 D) and gives 12 %
 # more flux than one of 1000, which is within 3 % of one of 2000 (docs/flux_law.md, bed
 # depletion); the default sweep's other runs (theta up to 0.1) keep the 500, where 1000
-# grains change the flux by 1 +- 1.4 %.
+# grains give 1.01 +- 0.012 times their flux. A study with a deeper bed keeps its own.
 STRONG_WIND_GRAINS = 1000
 
 
@@ -75,9 +75,10 @@ def schema() -> dict:
                                "description": "shear velocity (m/s); docs/model.md (figures): 1.4 m/s"},
                     "duration": {"type": "number", "exclusiveMinimum": 0, "default": 0.5},
                     "n_grains": {"type": "integer", "minimum": 1, "default": STRONG_WIND_GRAINS,
-                                 "description": "mobile grains of this run's own bed (1): a "
-                                                "strong wind empties the default bed of 500 "
-                                                "(docs/flux_law.md, bed depletion)"},
+                                 "description": "mobile grains of this run's own bed (1; "
+                                                "default: 1000 or the study's n_grains if "
+                                                "larger): a strong wind empties the default "
+                                                "bed of 500 (docs/flux_law.md, bed depletion)"},
                 }},
             "records": {
                 "type": "array", "uniqueItems": True, "default": ["rest", "saltating"],
@@ -225,7 +226,9 @@ def validate(config: dict) -> dict:
     if strong is not None:
         strong.setdefault("u_star", 1.4)
         strong.setdefault("duration", 0.5)
-        strong.setdefault("n_grains", STRONG_WIND_GRAINS)
+        # never shallower than the study's own bed
+        strong.setdefault("n_grains", max(STRONG_WIND_GRAINS,
+                                          parameters.resolve(config["parameters"])["n_grains"]))
     return config
 
 

@@ -179,6 +179,34 @@ def test_the_field_linear_law_is_recovered_and_needs_three_sustained_points():
     assert fl.field_linear_fit([point(0.15), point(0.2)]) == {}
 
 
+def test_the_field_linear_law_errors_follow_the_covariance_and_a_falling_law_is_refused():
+    # noisy points: tau_it's variance is (var_a + 2 tau_it cov_ab + tau_it^2 var_b) / b^2
+    # with the covariance of intercept a and slope b scaled by chi^2 / dof (> 1 here)
+    tau = np.array([0.15, 0.2, 0.25, 0.3])
+    q = 150.0 * (tau - 0.1) + np.array([0.8, -0.9, 0.7, -0.4])
+    err = np.array([0.5, 0.5, 0.6, 0.7])
+    pts = [{"tau_Pa": t, "Q_g_m_s": y, "Q_err_g_m_s": e, "runs": 4, "alive": 4}
+           for t, y, e in zip(tau, q, err)]
+    fit = fl.field_linear_fit(pts)
+    w = 1 / err ** 2
+    X = np.column_stack([np.ones(4), tau])
+    cov = np.linalg.inv(X.T @ (X * w[:, None]))
+    a, b = cov @ (X.T @ (w * q))
+    chi2 = float(np.sum(w * (q - a - b * tau) ** 2))
+    assert chi2 / 2 > 1  # the scaling is exercised
+    cov *= chi2 / 2
+    t0 = -a / b
+    var = (cov[0, 0] + 2 * t0 * cov[0, 1] + t0 ** 2 * cov[1, 1]) / b ** 2
+    assert fit["tau_it_Pa"] == pytest.approx(t0)
+    assert fit["tau_it_err_Pa"] == pytest.approx(math.sqrt(var), rel=1e-9)
+    assert fit["C_err"] == pytest.approx(math.sqrt(cov[1, 1]), rel=1e-9)
+    assert fit["tau_it_err_site_rule_Pa"] == pytest.approx(math.sqrt(cov[0, 0]) / b, rel=1e-9)
+    # a flux that falls with the stress has no threshold to give; a lone live run is no point
+    falling = [p | {"Q_g_m_s": 50.0 - 100 * p["tau_Pa"]} for p in pts]
+    assert fl.field_linear_fit(falling) == {}
+    assert fl.field_linear_fit([p | {"runs": 1, "alive": 1} for p in pts]) == {}
+
+
 def test_against_laws_puts_the_seed_mean_and_each_law_at_the_same_u_star():
     from saltation.analysis import field
 

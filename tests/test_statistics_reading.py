@@ -492,9 +492,11 @@ def test_results_md_quotes_only_numbers_the_generated_tables_hold():
 
 
 def _printed_numbers(*paths) -> list[float]:
+    """The numbers printed in the files (a data table's without its # header of sources)."""
     found = []
     for path in paths:
-        text = (ROOT / path).read_text()
+        text = "\n".join(line for line in (ROOT / path).read_text().splitlines()
+                         if not line.startswith("#"))
         found += [float(x) for x in re.findall(r"(?<![\w.])\d+(?:\.\d+)?(?:e-?\d+)?", text)]
     return found
 
@@ -503,7 +505,9 @@ def test_claims_4_to_6_and_the_field_comparison_quote_only_the_flux_law_report()
     # claims 4-6 and "Comparison with measurements" of docs/results.md against what
     # make flux-law-report printed (docs/flux_law.md), the data tables it reads and the
     # statistics' numbers: a number in none of them is a sentence to fix (or the report to
-    # regenerate after new records)
+    # regenerate after new records). Integers are not checked, nor is a one-digit
+    # decimal held to more than its rounding: the check catches a changed or mistyped
+    # number of two digits or more.
     md = (ROOT / "docs/results.md").read_text()
     claims = md[md.index("\n4. **q_s"):md.index("\n7. **")]
     start = md.index("## Comparison with measurements")

@@ -33,3 +33,17 @@ def test_the_records_of_every_recorded_study_are_kept_by_git(group):
         dropped = subprocess.run(["git", "check-ignore", "-q", result], cwd=ROOT).returncode == 0
         assert kept, f"{record} (study {name}) would be ignored by .gitignore: keep its records"
         assert dropped, f"{result} would be committed: .gitignore must drop a study's results"
+
+
+def test_the_strong_wind_run_gets_a_bed_deep_enough_for_its_wind():
+    # 1000 grains by default (docs/flux_law.md: 500 empty at theta 0.45), never fewer
+    # than the study's own bed, and what the config says where it says it
+    def strong(extra_parameters, **block):
+        config = {"name": "t", "thetas": [0.1], "seeds": [1], "duration": 1.0,
+                  "strong_wind": dict(block),
+                  "parameters": dict(extra_parameters)}
+        return study_config.validate(config)["strong_wind"]["n_grains"]
+
+    assert strong({}) == study_config.STRONG_WIND_GRAINS == 1000
+    assert strong({"n_grains": 2000}) == 2000
+    assert strong({}, n_grains=600) == 600
