@@ -89,9 +89,12 @@ SENSITIVITY ?= contact_time_2.0e-5 grain_stress_moving contact_time_1.0e-4 conta
 # and then the saltating state's searches of config/sensitivity_saltating/ (item 4: the
 # defaults' saltating state made as the others', at theta = 0.03)
 SENSITIVITY_SALTATING ?= defaults restitution_0.2 restitution_0.6 grain_stress_moving
+# and the combination of the choices that raise the onset (config/sensitivity_combination/)
+SENSITIVITY_COMBINATION ?= toward_the_letter
 sensitivity: setup
 	( printf 'config/sensitivity/%s.yaml\n' $(SENSITIVITY); \
-	  printf 'config/sensitivity_saltating/%s.yaml\n' $(SENSITIVITY_SALTATING) ) | \
+	  printf 'config/sensitivity_saltating/%s.yaml\n' $(SENSITIVITY_SALTATING); \
+	  printf 'config/sensitivity_combination/%s.yaml\n' $(SENSITIVITY_COMBINATION) ) | \
 		xargs -P $(CORES) -I{} $(BIN)/python -m saltation.analysis.onset_search run {}
 	$(MAKE) sensitivity-status sensitivity-report
 

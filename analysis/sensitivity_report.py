@@ -25,22 +25,35 @@ from saltation.atomic import write_text
 from saltation.parameters import check_writable, exits_on_bad_input
 
 DEFAULTS_FOLDER = Path("studies/statistics/normal_rest")
+COMBINATIONS = "sensitivity_combination"  # config/<this>/: several factors changed at once
 COLUMNS = ("factor", "value", "start", "theta_50", "lo", "hi", "runs", "q_above",
            "q_above_err", "q_above_theta", "cpu_h", "ign_50", "ign_lo", "ign_hi",
            "decay_theta", "decay_rate", "decay_lo", "decay_hi", "decay_runs", "search")
 ABOVE = 0.002  # the survivors' flux is taken this far above theta_50 (issue 24)
 
 
-def factor_of(config: dict) -> tuple[str, str]:
-    """(factor, value) of a one-factor config: its one parameter besides contact_model."""
+def _value(v) -> str:
+    return f"{v:g}" if isinstance(v, float) else str(v)
+
+
+def factor_of(config: dict, combination: bool = False) -> tuple[str, str]:
+    """(factor, value) of a one-factor config: its one parameter besides contact_model;
+    of a ``combination`` (config/sensitivity_combination/): ("combination", "name value,
+    ...") of all its parameters."""
     params = {k: v for k, v in config.get("parameters", {}).items() if k != "contact_model"}
+    if combination:
+        if len(params) < 2:
+            raise ValueError(f"a combination changes two parameters or more from the "
+                             f"defaults, this one {sorted(params) or 'none'}")
+        return "combination", ", ".join(f"{k} {_value(v)}" for k, v in params.items())
     if not params:
         return "defaults", "-"
     if len(params) != 1:
         raise ValueError(f"a sensitivity config changes one parameter from the defaults, "
-                         f"this one {sorted(params) or 'none'}")
+                         f"this one {sorted(params) or 'none'}: a run of several belongs "
+                         "in config/sensitivity_combination/")
     (name, value), = params.items()
-    return name, f"{value:g}" if isinstance(value, float) else str(value)
+    return name, _value(value)
 
 
 def summarise(rows: list[dict], factor: str, value: str, search: str = "",
@@ -108,7 +121,7 @@ def table(configs, defaults_folder=DEFAULTS_FOLDER) -> list[dict]:
         folder = onset_search.study_folder(path)
         if not (folder / "records").is_dir():
             continue
-        factor, value = factor_of(config)
+        factor, value = factor_of(config, Path(path).parent.name == COMBINATIONS)
         start = onset_search.start_of(config)
         outcomes = onset_search.read_outcomes(folder, start)
         why = onset_search.next_runs(config, outcomes)[1]

@@ -25,6 +25,12 @@ def test_a_config_names_its_one_factor():
                                                                           "moving")
     with pytest.raises(ValueError, match="one parameter"):
         sr.factor_of({"parameters": {"restitution": 0.2, "friction": 0.1}})
+    # a combination names all of its changes, and must have two or more
+    assert sr.factor_of({"parameters": {"contact_model": "normal", "restitution": 0.2,
+                                        "n_released": 0}}, combination=True) \
+        == ("combination", "restitution 0.2, n_released 0")
+    with pytest.raises(ValueError, match="two parameters or more"):
+        sr.factor_of({"parameters": {"restitution": 0.2}}, combination=True)
 
 
 def test_the_row_takes_theta_50_and_the_survivors_flux_two_steps_above():

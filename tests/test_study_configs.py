@@ -11,8 +11,8 @@ from saltation import study_config
 ROOT = Path(__file__).resolve().parents[1]
 CONFIGS = sorted(p.relative_to(ROOT) for p in (ROOT / "config").rglob("*.yaml"))
 # the study groups whose per-run records are committed (docs/model.md, "What a run measures")
-RECORDED = ("statistics", "sensitivity", "sensitivity_saltating", "finite_size", "flux_law",
-            "field_site")
+RECORDED = ("statistics", "sensitivity", "sensitivity_saltating", "sensitivity_combination",
+            "finite_size", "flux_law", "field_site")
 
 
 @pytest.mark.parametrize("path", CONFIGS, ids=str)
