@@ -501,20 +501,22 @@ def _printed_numbers(*paths) -> list[float]:
     return found
 
 
-def test_claims_4_to_6_and_the_field_comparison_quote_only_the_flux_law_report():
-    # claims 4-6 and "Comparison with measurements" of docs/results.md against what
-    # make flux-law-report printed (docs/flux_law.md), the data tables it reads and the
+def test_claims_4_to_7_and_the_field_comparison_quote_only_the_flux_law_report():
+    # claims 4-7 and "Comparison with measurements" of docs/results.md against what
+    # make flux-law-report printed (docs/flux_law.md; docs/claim7.md for the first claim-7
+    # test), the data tables it reads and the
     # statistics' numbers: a number in none of them is a sentence to fix (or the report to
     # regenerate after new records). Integers are not checked, nor is a one-digit
     # decimal held to more than its rounding: the check catches a changed or mistyped
     # number of two digits or more.
     md = (ROOT / "docs/results.md").read_text()
-    claims = md[md.index("\n4. **q_s"):md.index("\n7. **")]
+    claims = md[md.index("\n4. **q_s"):md.index("\n8. **")]
     start = md.index("## Comparison with measurements")
     field = md[start:md.index("\n## ", start + 1)]
     num = json.loads((ROOT / "docs/statistics/numbers.json").read_text())
-    num["printed"] = _printed_numbers("docs/flux_law.md", "data/flux_laws.csv",
-                                      "data/field_thresholds.csv", "data/field_flux_fits.csv")
+    num["printed"] = _printed_numbers("docs/flux_law.md", "docs/claim7.md",
+                                      "data/flux_laws.csv", "data/field_thresholds.csv",
+                                      "data/field_flux_fits.csv")
     missing = quoted_but_missing(md, num, sentences=_sentences(claims + "\n" + field))
     assert not missing, "docs/results.md quotes numbers docs/flux_law.md does not hold:\n" + \
         "\n".join(missing)
