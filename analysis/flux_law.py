@@ -610,6 +610,9 @@ def collect(saturated=SATURATED, depletion=None, field=FIELD,
     out["site_fit_same_range"] = site_fit_over(out["field_fit"].get("tau_range_Pa"))
     out["cpu_h"]["field_site"] = sum(r["wall_time"] for r in fr) / 3600
     out["field_threshold"] = _field_threshold(field_saltating)
+    out["cpu_h"]["field_site_saltating"] = sum(
+        json.loads(f.read_text()).get("wall_time", 0.0)
+        for f in Path(field_saltating).rglob("*.json")) / 3600
     return out
 
 
