@@ -780,9 +780,10 @@ def markdown(r: dict) -> str:
     site = field_data.flux_fits()[FIELD_SITE]
     lf = r.get("field_fit") or {}
     if lf:
+        lo, hi = lf["tau_range_Pa"]
         lines += ["", f"The linear law Q = C (tau - tau_it) through the simulated points where "
-                  f"at least half of the runs live ({lf['n_points']} theta, tau = {lf['tau_range_Pa'][0]:.3f} - "
-                  f"{lf['tau_range_Pa'][1]:.3f} Pa): C = {lf['C']:.0f} +- {lf['C_err']:.0f} "
+                  f"at least half of the runs live ({lf['n_points']} theta, tau = {lo:.3f} - "
+                  f"{hi:.3f} Pa): C = {lf['C']:.0f} +- {lf['C_err']:.0f} "
                   f"g m^-1 s^-1 Pa^-1 and tau_it = {lf['tau_it_Pa']:.3f} +- "
                   f"{lf['tau_it_err_Pa']:.3f} Pa (chi^2 / dof {lf['chi2_dof']:.1f}; tau_it's "
                   f"error by the site's rule, without the intercept's covariance with the "
