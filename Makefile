@@ -25,7 +25,7 @@ help:
 	@echo "make finite-size  the onset searches at box widths 125, 500 and 1000 D (config/finite_size/; on the defaults docs/model.md decides)"
 	@echo "make finite-size-long  the saltating state's lifetimes with 100 s caps at 250 D (config/finite_size/long_L*.yaml)"
 	@echo "make finite-size-report  docs/finite_size.md, .csv and figure from the records so far"
-	@echo "make flux-law  the saturated flux with seeds at ten theta and the bed-depletion check (config/flux_law/)"
+	@echo "make flux-law  the saturated flux with seeds at ten theta, the bed-depletion check and claim 7 in other units (config/flux_law/)"
 	@echo "make flux-law-report  docs/flux_law.md, .csv and figures (claims 4-7, the field site) from the flux records so far"
 	@echo "make field-site  the model at the Oceano field site's grain size (0.40 mm, real air): flux records and its impact threshold (config/field_site/)"
 	@echo "make report  the browsable Snakemake report of the last study: results/report.html"
