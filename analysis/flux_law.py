@@ -222,6 +222,20 @@ def compare_laws(points: list[dict], ranges, laws=LAWS) -> list[dict]:
 
 # --- bed depletion ------------------------------------------------------------------------
 
+def letter_at_onset(comparison: list[dict], edge: float, laws=LAWS) -> dict:
+    """The letter's law with theta_c free, fitted over the whole range: q~ at the edge
+    (theta_50 from rest) and the theta where it crosses zero (NaN if it is positive from
+    theta -> 0 on). {} without that fit or an edge."""
+    free = next((f for f in comparison if f["law"] == "letter" and f["range"] == RANGES[0]),
+                None)
+    if not free or not math.isfinite(edge):
+        return {}
+    fun, params = laws["letter"][0], tuple(free["params"].values())
+    zero = (optimize.brentq(lambda t: fun(t, *params), 1e-6, max(free["theta"]))
+            if fun(1e-6, *params) < 0 else math.nan)
+    return {"q_at_edge": float(fun(edge, *params)), "zero": float(zero)}
+
+
 LAW_SEEDS = 8  # a bed serves the law at a theta with at least this many runs (the issue's 8)
 
 
@@ -500,8 +514,7 @@ def invariance_table(reference: list[dict], scaled: list[dict]) -> dict:
         return {}
     w = np.array([1.0 / r["ratio_err"] ** 2 for r in rows])
     mean = float(np.sum(w * [r["ratio"] for r in rows]) / w.sum())
-    return {"rows": rows, "ratio": mean, "ratio_err": float(1.0 / math.sqrt(w.sum())),
-            "cpu_h": sum(r["wall_time"] for r in scaled) / 3600}
+    return {"rows": rows, "ratio": mean, "ratio_err": float(1.0 / math.sqrt(w.sum()))}
 
 
 def field_linear_fit(points: list[dict], min_alive: int = 2) -> dict:
@@ -587,6 +600,7 @@ def collect(saturated=SATURATED, depletion=None, field=FIELD,
     out["comparison"] = compare_laws(usable, RANGES, laws) if len(usable) >= 4 else []
     out["bootstrap"] = ({name: bootstrap_fits(usable, name, laws=laws) for name in laws}
                         if len(usable) >= 4 else {})
+    out["letter_at_onset"] = letter_at_onset(out["comparison"], out["edge"], laws)
     for n, rs in deep.items():
         out["cpu_h"][f"depletion_N{n}"] = sum(r["wall_time"] for r in rs) / 3600
     out["depletion"] = depletion_table(sat, deep, DEPLETION_THETAS)
@@ -601,18 +615,17 @@ def collect(saturated=SATURATED, depletion=None, field=FIELD,
     out["saturated_records"] = sat
     out["law_records"] = law
     fr = read_flux_records(field)
-    out["invariance"] = invariance_table(sat, read_flux_records(scaled))
-    if out["invariance"]:
-        out["cpu_h"]["scaled_d0.4"] = out["invariance"]["cpu_h"]
+    scaled_records = read_flux_records(scaled)
+    out["invariance"] = invariance_table(sat, scaled_records)
+    if scaled_records:
+        out["cpu_h"]["scaled_d0.4"] = sum(r["wall_time"] for r in scaled_records) / 3600
     out["against_laws"] = against_laws(points, parameters_of(sat[0])) if sat else []
     out["field"] = field_points(fr) if fr else []
     out["field_fit"] = field_linear_fit(out["field"])
     out["site_fit_same_range"] = site_fit_over(out["field_fit"].get("tau_range_Pa"))
     out["cpu_h"]["field_site"] = sum(r["wall_time"] for r in fr) / 3600
     out["field_threshold"] = _field_threshold(field_saltating)
-    out["cpu_h"]["field_site_saltating"] = sum(
-        json.loads(f.read_text()).get("wall_time", 0.0)
-        for f in Path(field_saltating).rglob("*.json")) / 3600
+    out["cpu_h"]["field_site_saltating"] = out["field_threshold"]["cpu_h"]
     return out
 
 
@@ -636,7 +649,7 @@ def _field_threshold(folder) -> dict:
     folder = Path(folder)
     rows = survival.read_records([folder]) if folder.exists() else []
     _, fit = survival.edge_of_records(rows, "saltating")
-    out = dict(fit) | {"runs": len(rows)}
+    out = dict(fit) | {"runs": len(rows), "cpu_h": sum(r["wall_time"] for r in rows) / 3600}
     if rows and math.isfinite(fit["theta_50"]):
         par = parameters_of(json.loads(next(folder.rglob("*.json")).read_text()))
         from saltation.analysis.field import shields_number
@@ -688,17 +701,12 @@ def markdown(r: dict) -> str:
             lines.append(f"| {f['range'][0]:g} - {min(f['range'][1], max(f['theta'])):g} | "
                          f"{FORMULAS[f['law']]} | {f['n_points']} | {params} | "
                          f"{f['chi2']:.1f} / {f['dof']} | {f['delta_aic']:.1f} | {res} |")
-        free = next((f for f in r["comparison"] if f["law"] == "letter"
-                     and f["range"] == RANGES[0]), None)
-        if free and math.isfinite(r.get("edge", math.nan)):
-            fun = r["laws"]["letter"][0]
-            zero = optimize.brentq(lambda t: fun(t, *free["params"].values()), 1e-6,
-                                   max(free["theta"])) \
-                if fun(1e-6, *free["params"].values()) < 0 else math.nan
+        onset = r.get("letter_at_onset")
+        if onset:
             lines += ["", f"The letter's law with theta_c free, over the whole range, at the "
                       f"edge theta_50 = {_fmt(r['edge'], 3)}: q~ = "
-                      f"{_fmt(fun(r['edge'], *free['params'].values()), 3)}; it crosses zero "
-                      f"at theta = {_fmt(zero, 3)} (its theta_c and q_0 are no threshold and "
+                      f"{_fmt(onset['q_at_edge'], 3)}; it crosses zero at theta = "
+                      f"{_fmt(onset['zero'], 3)} (its theta_c and q_0 are no threshold and "
                       "no jump: where q~ = 0 is what the curve says of the onset)."]
         lines.append("")
         lines.append("Bootstrap resamples fitted: " + ", ".join(

@@ -205,7 +205,7 @@ def validate(config: dict) -> dict:
         where = "/".join(str(p) for p in e.absolute_path) or "(top level)"
         raise ConfigError(f"config error at {where}: {e.message}")
     _check_no_repeats(config)
-    parameters.resolve(config["parameters"])  # cross-checks of the parameter table
+    resolved = parameters.resolve(config["parameters"])  # cross-checks of the table
     if config.get("continuation") is not None:
         cont = _check_start(config, "continuation", "the continuation starts from that run")
         cont.setdefault("duration", config["duration"])
@@ -218,7 +218,7 @@ def validate(config: dict) -> dict:
     if config.get("search") is not None:
         _check_search(config)
     lifetimes = [r for r in config["records"] if r in ("rest", "saltating")]
-    if lifetimes and parameters.resolve(config["parameters"])["flux_precision"] > 0:
+    if lifetimes and resolved["flux_precision"] > 0:
         raise ConfigError(f"config error at records: {lifetimes} records are samples of a "
                           "lifetime and need runs to their cap (flux_precision = 0); a study "
                           "of the saturated flux that stops at a precision records [flux]")
@@ -227,8 +227,7 @@ def validate(config: dict) -> dict:
         strong.setdefault("u_star", 1.4)
         strong.setdefault("duration", 0.5)
         # never shallower than the study's own bed
-        strong.setdefault("n_grains", max(STRONG_WIND_GRAINS,
-                                          parameters.resolve(config["parameters"])["n_grains"]))
+        strong.setdefault("n_grains", max(STRONG_WIND_GRAINS, resolved["n_grains"]))
     return config
 
 
