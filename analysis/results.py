@@ -6,6 +6,7 @@ import h5py
 import numpy as np
 
 from saltation.statistics import block_average, saturated_flux  # noqa: F401 (re-exported)
+from saltation.stopping import flux_threshold
 
 
 def summarise(path) -> dict:
@@ -26,7 +27,7 @@ def summarise(path) -> dict:
             "settle_time": float(a["settle_time"]), "settled": settled,
             # perturbations keep a run going to its end even where transport dies between
             # them: sustained means alive at the end with a saturated flux above threshold
-            "sustained": (not settled) and qs > float(a["settle_flux_threshold"]),
+            "sustained": (not settled) and qs > flux_threshold(a),
             "duration": float(a["duration_simulated"]),
             "lid_contact_share": float(a["health.lid_contact_share"]),
             "max_overlap": float(a["health.max_overlap"]),

@@ -19,6 +19,7 @@ import numpy as np
 from scipy import stats
 
 from saltation.atomic import write_text
+from saltation.stopping import flux_threshold
 from saltation.parameters import ADDED_LATER, check_writable, exits_on_bad_input
 
 COLUMNS = ("law", "start", "theta", "seed", "outcome", "lifetime", "cap", "q_sat", "q_sat_err")
@@ -109,7 +110,7 @@ def record(h5_path, start: str, start_h5=None) -> dict:
         if row["scene"] == "perturb":
             kicks = perturbation_outcomes(
                 h5["flux/time"][:], h5["flux/q"][:], h5["perturbations/time"][:],
-                config["perturb_period"], config["settle_flux_threshold"], row["duration"],
+                config["perturb_period"], flux_threshold(config), row["duration"],
                 bool(row["settled"]))
     died = bool(row["settled"])
     # a flux sample (start "flux") may stop once its flux is known to flux_precision; a

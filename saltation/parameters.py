@@ -209,7 +209,8 @@ PARAMETERS: tuple[Parameter, ...] = (
     _P("overlap_abort", 0.5, "d", "abort when an overlap exceeds this fraction of the pair's "
        "mean diameter", "choice: far above the 0.12 D of strong wind", positive=True, maximum=1.0),
     _P("stop_when_settled", True, "-", "stop the run once transport has died", "docs/model.md (what a run measures)"),
-    _P("settle_flux_threshold", 1.0e-4, "q~", "flux below which transport counts as stopped",
+    _P("settle_flux_threshold", 1.0e-4, "q~", "flux below which transport counts as stopped, "
+       "for a system one grain thick (divided by system_thickness: saltation/stopping.py)",
        "about one grain at 0.1 m/s", positive=True),
     _P("settle_speed", 0.05, "m/s", "no grain may move faster than this for transport to count "
        "as stopped", "about sqrt(g D)", positive=True),

@@ -25,7 +25,7 @@ from saltation.plugins.wind_fix import WindFix
 from saltation.progress import Progress
 from saltation.scenes import (SCENES, choose_perturbed, lift_clear, release_positions,
                               surface_grains)
-from saltation.stopping import flux_known, last_active_time, transport_died
+from saltation.stopping import flux_known, flux_threshold, last_active_time, transport_died
 from saltation.system import mobile_views, system_variables
 
 
@@ -390,7 +390,7 @@ def _loop(lmp, fix, spec, plan: Schedule, state: LoopState, rng, natoms, quiet, 
         _check_health(lmp, fix, natoms, state.step, dt)
         n = state.n_seen
         state.t_active = last_active_time(flux["time"][n:], flux["q"][n:], flux["vmax"][n:],
-                                          p["settle_flux_threshold"], p["settle_speed"],
+                                          flux_threshold(p), p["settle_speed"],
                                           since=state.t_active)
         state.n_seen = len(flux["time"])
         t = state.step * dt

@@ -8,6 +8,16 @@ import numpy as np
 from saltation.statistics import saturated_flux
 
 
+def flux_threshold(p) -> float:
+    """The flux q~ below which transport counts as stopped, for a run's parameters ``p``:
+    settle_flux_threshold is the q~ of about one grain at 0.1 m/s in a system one grain
+    thick, and q~ is the grains' momentum over the area A = L_x T (system_thickness T, in
+    D), so the same grains give q~ / T: the threshold scales with 1 / T and stands for the
+    same motion at every thickness (without it a bed at rest of T = 0.125 D, whose creep at
+    a few mm/s puts q~ above 1e-4, would count as transporting)."""
+    return float(p["settle_flux_threshold"]) / float(p.get("system_thickness", 1.0))
+
+
 def last_active_time(t, q, vmax, flux_threshold: float, speed: float, since: float) -> float:
     """The last time (s) among the samples (t, q~, fastest grain speed) at which transport
     was active, q~ > flux_threshold or a grain faster than speed (m/s); ``since`` if none
