@@ -157,6 +157,46 @@ def rigid_limit(rows, default_t_c: float = 3e-5) -> dict | None:
             "t_c": [float(x) for x in t]}
 
 
+LETTER_THETA_C = 0.048  # the letter's theta_c (docs/results.md, claim 1)
+
+
+def thickness_reaching(rows, target: float = LETTER_THETA_C) -> dict | None:
+    """The system thickness T (D) at which theta_50 from rest would be ``target``:
+    log theta_50 interpolated linearly in log T between the two measured thicknesses
+    (the defaults' row at T = 1 among them) that bracket it, and the T at which the
+    interpolations of the intervals' ends reach it (the range). Also the local exponent
+    b of theta_50 ~ T^-b between each pair of neighbours. None with fewer than two
+    thicknesses, or when none bracket ``target``."""
+    pts = sorted((1.0 if r["factor"] == "defaults" else float(r["value"]), r)
+                 for r in rows if r["start"] == "rest"
+                 and r["factor"] in ("defaults", "system_thickness")
+                 and math.isfinite(r["theta_50"]) and r["lo"] > 0 and r["hi"] > 0)
+    if len(pts) < 2:
+        return None
+    slopes = [{"from": a[0], "to": b[0],
+               "b": -math.log(b[1]["theta_50"] / a[1]["theta_50"]) / math.log(b[0] / a[0])}
+              for a, b in zip(pts, pts[1:])]
+    out = {"target": target, "slopes": slopes, "T": math.nan, "T_lo": math.nan,
+           "T_hi": math.nan, "between": None}
+
+    def cross(key, a, b):
+        ya, yb = math.log(a[1][key]), math.log(b[1][key])
+        if (ya - math.log(target)) * (yb - math.log(target)) > 0 or ya == yb:
+            return math.nan
+        f = (math.log(target) - ya) / (yb - ya)
+        return math.exp(math.log(a[0]) + f * (math.log(b[0]) - math.log(a[0])))
+
+    for a, b in zip(pts, pts[1:]):
+        t = cross("theta_50", a, b)
+        if math.isfinite(t):
+            ends = [cross("lo", a, b), cross("hi", a, b)]
+            out |= {"T": t, "between": (a[0], b[0]),
+                    "T_lo": min(ends) if all(map(math.isfinite, ends)) else math.nan,
+                    "T_hi": max(ends) if all(map(math.isfinite, ends)) else math.nan}
+            break
+    return out
+
+
 def reference(rows, row) -> dict | None:
     """The defaults' row of the same start as ``row`` (None: not measured yet)."""
     return next((r for r in rows if r["start"] == row["start"]
@@ -234,11 +274,28 @@ def markdown(rows) -> str:
                   f"theta_50 = {rigid['theta_50']:.4f} ({rigid['lo']:.4f} - "
                   f"{rigid['hi']:.4f}) at t_c -> 0: the defaults' {ref['theta_50']:.4f} lies "
                   + ("inside" if inside else "outside") + " that interval."]
+    thick = thickness_reaching(rows)
+    if thick is not None:
+        b = "; ".join(f"{x['b']:.2f} from {x['from']:g} to {x['to']:g} D"
+                      for x in thick["slopes"])
+        lines += ["", f"The system thickness: theta_50 from rest falls with T as T^-b, b = {b}"
+                  " (local exponents between measured thicknesses). "
+                  + (f"The letter's theta_c = {thick['target']:g} lies between the onsets at "
+                     f"T = {thick['between'][0]:g} and {thick['between'][1]:g} D: "
+                     f"interpolated in log-log at T = {thick['T']:.3f} D"
+                     + (f" ({thick['T_lo']:.3f} - {thick['T_hi']:.3f} from the intervals' "
+                        "ends)" if math.isfinite(thick["T_lo"]) else "") + "."
+                     if thick["between"] else
+                     f"No two measured thicknesses bracket the letter's theta_c = "
+                     f"{thick['target']:g}.")]
     searches = rows[1:]  # the first is the statistics study's
     spent = sum(r["cpu_h"] for r in searches)
     lines += ["", f"CPU time of the searches so far: {spent:.1f} core-hours "
               f"({sum(r['runs'] for r in searches)} runs).", ""]
     return "\n".join(lines)
+
+
+LINEAR = 0.004  # the tornado's linear range of shifts (Shields number)
 
 
 def tornado(rows, out) -> None:
@@ -260,7 +317,7 @@ def tornado(rows, out) -> None:
                       *shift(r, ref)))
     ref = rows[0]
     items.sort(key=lambda it: abs(it[1]))
-    fig, ax = plt.subplots(figsize=(7, 0.45 * max(len(items), 3) + 1.6))
+    fig, ax = plt.subplots(figsize=(8, 0.45 * max(len(items), 3) + 2.2))
     y = np.arange(len(items))
     for i, (label, d, lo, hi) in enumerate(items):
         ax.barh(i, d, height=0.6, color="tab:blue" if d < 0 else "tab:red", alpha=0.6)
@@ -268,11 +325,26 @@ def tornado(rows, out) -> None:
     ax.axvline(0, color="k", lw=0.8)
     ax.axvspan(ref["lo"] - ref["theta_50"], ref["hi"] - ref["theta_50"], color="0.85",
                zorder=0, label="the defaults' 95 % interval (from rest)")
+    ax.axvline(LETTER_THETA_C - ref["theta_50"], color="tab:green", ls="--",
+               label=f"the letter's theta_c = {LETTER_THETA_C:g}")
     ax.set_yticks(y, [it[0] for it in items])
-    ax.set_xlabel("shift of theta_50 from the defaults' of the same start (from rest "
-                  f"{ref['theta_50']:.4f}; Shields number)")
+    label = ("shift of theta_50 from the defaults' of the same start (from rest "
+             f"{ref['theta_50']:.4f}; Shields number)")
+    # shifts of a few thousandths beside the system thickness's several hundredths: linear
+    # within +-LINEAR, logarithmic beyond (the ticks say the shift)
+    if max(abs(v) for it in items for v in it[1:]) > LINEAR:
+        ax.set_xscale("symlog", linthresh=LINEAR, linscale=1)
+        ticks = [-0.03, -0.01, -0.002, 0, 0.002, 0.01, 0.03, 0.1]
+        lo_x = min(-2 * LINEAR, 1.5 * min(it[2] for it in items))
+        hi_x = max(2 * LINEAR, 1.5 * max(it[3] for it in items),
+                   1.2 * (LETTER_THETA_C - ref["theta_50"]))
+        ax.set_xlim(lo_x, hi_x)
+        ax.set_xticks([t for t in ticks if lo_x <= t <= hi_x],
+                      [f"{t:+g}" if t else "0" for t in ticks if lo_x <= t <= hi_x])
+        label += f"\nlinear within +-{LINEAR:g}, logarithmic beyond"
+    ax.set_xlabel(label)
     ax.set_title("What moves the onset from rest (10 s cap, 250 D box)")
-    ax.legend(loc="lower right", fontsize=8)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), fontsize=8, ncol=2)
     fig.tight_layout()
     _save(fig, out)
 

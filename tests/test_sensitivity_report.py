@@ -73,6 +73,28 @@ def test_the_rigid_limit_is_the_weighted_line_through_the_contact_times():
     assert lim["lo"] < 0.012 < lim["hi"] and lim["dof"] == 1
 
 
+def test_the_thickness_that_reaches_a_target_is_interpolated_in_log_log():
+    # theta_50 = 0.015 T^-0.8 exactly at T = 1 (the defaults), 0.5 and 0.125, with intervals
+    # of +-10 %: the exponent is 0.8 between every pair, the target 0.048 is reached at
+    # T = (0.048 / 0.015)^(-1/0.8) = 0.2336 D, inside the interval ends' range, between
+    # 0.125 and 0.5 D; a target no pair brackets gives no T. Exact to rounding (power law)
+    def row(factor, value, T):
+        t50 = 0.015 * T ** -0.8
+        return {"start": "rest", "factor": factor, "value": value, "theta_50": t50,
+                "lo": 0.9 * t50, "hi": 1.1 * t50}
+    rows = [row("defaults", "-", 1.0), row("system_thickness", "0.5", 0.5),
+            row("system_thickness", "0.125", 0.125), row("restitution", "0.2", 0.3)]
+    got = sr.thickness_reaching(rows, 0.048)
+    assert [x["b"] for x in got["slopes"]] == pytest.approx([0.8, 0.8], rel=1e-9)
+    assert got["between"] == (0.125, 0.5)
+    assert got["T"] == pytest.approx((0.048 / 0.015) ** (-1 / 0.8), rel=1e-9)
+    assert got["T_lo"] < got["T"] < got["T_hi"]
+    # the hi end (1.1 theta_50) reaches 0.048 at a larger T: T (1.1)^(1/0.8)
+    assert got["T_hi"] == pytest.approx(got["T"] * 1.1 ** (1 / 0.8), rel=1e-9)
+    assert sr.thickness_reaching(rows, 0.2)["between"] is None
+    assert sr.thickness_reaching(rows[:1], 0.048) is None
+
+
 def test_the_row_has_the_ignition_edge_and_the_decay_rate_at_theta_50():
     # ignition: every start ignites from 0.014 on, none below (deaths at 0.3 s): theta_ign,50
     # in the gap 0.013 - 0.014; at 0.014 (nearest theta_50) two of four ignited starts died,
