@@ -522,6 +522,25 @@ def test_claims_4_to_7_and_the_field_comparison_quote_only_the_flux_law_report()
         "\n".join(missing)
 
 
+def test_claim_8_and_what_sets_the_onset_quote_only_the_sensitivity_report():
+    # claim 8 and "What sets the onset" (with "Why our onset is not the letter's") of
+    # docs/results.md against what make sensitivity-report printed (docs/sensitivity.md,
+    # .csv), the field numbers of docs/flux_law.md and the statistics' numbers: a number in
+    # none of them is a sentence to fix, or the report to regenerate after new records. As
+    # above, integers are not checked and a one-digit decimal only to its rounding.
+    md = (ROOT / "docs/results.md").read_text()
+    start = md.index("\n8. **")
+    claim8 = md[start:md.index("\n## ", start)]
+    start = md.index("## What sets the onset")
+    section = md[start:md.index("\n## ", start + 1)]
+    num = json.loads((ROOT / "docs/statistics/numbers.json").read_text())
+    num["printed"] = _printed_numbers("docs/sensitivity.md", "docs/sensitivity.csv",
+                                      "docs/flux_law.md")
+    missing = quoted_but_missing(md, num, sentences=_sentences(claim8 + "\n" + section))
+    assert not missing, ("docs/results.md quotes numbers docs/sensitivity.md does not "
+                         "hold:\n" + "\n".join(missing))
+
+
 def test_the_hysteresis_control_is_tested_against_the_own_state_and_the_starts_from_rest():
     # outcomes drawn from logistics of width 0.0007: the normal law's own saltating state
     # and its starts from rest at theta_50 = 0.0140, the control's states at 0.0160; 40 runs

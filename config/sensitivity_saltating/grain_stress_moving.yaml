@@ -14,7 +14,9 @@ dump: false
 records: [saltating]
 lifetime:
   from_theta: 0.03
-  thetas: [0.01, 0.012, 0.014, 0.016, 0.018, 0.02]
+  # around the onset from rest under this rule (theta_50 = 0.0050, docs/sensitivity.md), not
+  # the defaults' band: the coarse pass there would be 24 runs alive to the cap
+  thetas: [0.002, 0.003, 0.004, 0.005, 0.006, 0.007]
   duration: 10.0  # s, the cap
 search: {}
 parameters:
