@@ -414,7 +414,7 @@ def _values(num):
 
 
 # a sentence that names a generated benchmark table may quote that table's numbers
-CITED = re.compile(r"docs/benchmarks/\w+\.md")
+CITED = re.compile(r"docs/benchmarks/[\w.]+?\.md")
 
 
 def _cited_numbers(sentence: str, root: Path) -> np.ndarray:
