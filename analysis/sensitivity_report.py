@@ -332,12 +332,12 @@ def tornado(rows, out) -> None:
              f"{ref['theta_50']:.4f}; Shields number)")
     # shifts of a few thousandths beside the system thickness's several hundredths: linear
     # within +-LINEAR, logarithmic beyond (the ticks say the shift)
-    if max(abs(v) for it in items for v in it[1:]) > LINEAR:
+    ends = [v for it in items for v in it[1:] if math.isfinite(v)]  # open intervals: nan
+    if ends and max(map(abs, ends)) > LINEAR:
         ax.set_xscale("symlog", linthresh=LINEAR, linscale=1)
         ticks = [-0.03, -0.01, -0.002, 0, 0.002, 0.01, 0.03, 0.1]
-        lo_x = min(-2 * LINEAR, 1.5 * min(it[2] for it in items))
-        hi_x = max(2 * LINEAR, 1.5 * max(it[3] for it in items),
-                   1.2 * (LETTER_THETA_C - ref["theta_50"]))
+        lo_x = min(-2 * LINEAR, 1.5 * min(ends))
+        hi_x = max(2 * LINEAR, 1.5 * max(ends), 1.2 * (LETTER_THETA_C - ref["theta_50"]))
         ax.set_xlim(lo_x, hi_x)
         ax.set_xticks([t for t in ticks if lo_x <= t <= hi_x],
                       [f"{t:+g}" if t else "0" for t in ticks if lo_x <= t <= hi_x])

@@ -106,3 +106,17 @@ def test_the_row_has_the_ignition_edge_and_the_decay_rate_at_theta_50():
     assert (row["decay_theta"], row["decay_runs"]) == (0.014, 4)
     assert row["decay_rate"] == pytest.approx(1 / 18, rel=1e-12)
     assert row["decay_lo"] < 1 / 18 < row["decay_hi"]
+
+
+def test_the_tornado_draws_large_shifts_and_open_intervals(tmp_path):
+    # a shift of +0.07 (a thin system) beside one of 0.001 puts the axis on a symmetric-log
+    # scale; a search whose interval is still open on one side (nan) must not break it
+    def row(factor, value, t50, lo, hi):
+        return {"start": "rest", "factor": factor, "value": value, "theta_50": t50,
+                "lo": lo, "hi": hi, "runs": 40}
+    rows = [row("defaults", "-", 0.0146, 0.0142, 0.0149),
+            row("system_thickness", "0.125", 0.085, 0.083, 0.098),
+            row("restitution", "0.2", 0.0152, 0.0146, 0.0157),
+            row("n_released", "40", 0.018, math.nan, 0.021)]
+    sr.tornado(rows, tmp_path / "t.png")
+    assert (tmp_path / "t.png").stat().st_size > 10_000
