@@ -376,6 +376,7 @@ def _loop(lmp, fix, spec, plan: Schedule, state: LoopState, rng, natoms, quiet, 
     precise = None  # time at which the saturated flux reached flux_precision
     # with perturbations, transport must stay dead across one perturbation to count as died
     hold = p["settle_hold"] + (p["perturb_period"] if plan.period else 0.0)
+    threshold = flux_threshold(p)  # q~ of one grain at 0.1 m/s at this system's thickness
     progress = Progress(spec.duration, f"{spec.scene} theta={spec.theta:.4g}", quiet=quiet)
     flux = fix.records.flux
     while state.step < plan.total:
@@ -390,7 +391,7 @@ def _loop(lmp, fix, spec, plan: Schedule, state: LoopState, rng, natoms, quiet, 
         _check_health(lmp, fix, natoms, state.step, dt)
         n = state.n_seen
         state.t_active = last_active_time(flux["time"][n:], flux["q"][n:], flux["vmax"][n:],
-                                          flux_threshold(p), p["settle_speed"],
+                                          threshold, p["settle_speed"],
                                           since=state.t_active)
         state.n_seen = len(flux["time"])
         t = state.step * dt
