@@ -1,7 +1,7 @@
 # Finite-size scaling of the onset (issue 25): box width L = 500 D with n_grains = 2 L/D = 1000
 # (the same bed depth as the defaults' 250 D and 500 grains; the same grains released per length), starts from rest, the adaptive
 # onset search (analysis/onset_search.py): the coarse pass below, then rounds of 4 runs where
-# they decide theta_50 (at least 40 runs, at most 80). Made with the defaults as the
+# they decide theta_50 (at least 60 runs here, at most 80). Made with the defaults as the
 # sensitivity study (issue 24) leaves them; the 250 D point is studies/statistics/normal_rest.
 #   make finite-size
 name: rest_L500
@@ -11,7 +11,7 @@ seeds: [1, 2, 3, 4]
 duration: 10.0   # s, the cap
 dump: false
 records: [rest]
-search: {}
+search: {min_runs: 60}   # issue 25 asks theta_50 from >= 60 runs at each width
 parameters:
   contact_model: normal
   box_width: 500.0
