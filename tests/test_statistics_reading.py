@@ -378,6 +378,13 @@ def _sentences(text: str) -> list[str]:
     return [s for s in re.split(r"(?<=[.;:])\s+(?=[A-Z*(])", text) if not ONE_SEED.search(s)]
 
 
+def _between(md: str, start: str, end: str = "\n## ") -> str:
+    """The text of md from the first ``start`` to the next ``end`` after it (a section of
+    docs/results.md: to the next heading of its level by default)."""
+    i = md.index(start)
+    return md[i:md.index(end, i + 1)]
+
+
 def _checked_text(md: str) -> list[str]:
     """The sentences of the checked sections, claims 1-3 only of the claims (claims 4-8 are
     the one-seed study's), without those about the one-seed study."""
@@ -510,9 +517,8 @@ def test_claims_4_to_7_and_the_field_comparison_quote_only_the_flux_law_report()
     # decimal held to more than its rounding: the check catches a changed or mistyped
     # number of two digits or more.
     md = (ROOT / "docs/results.md").read_text()
-    claims = md[md.index("\n4. **q_s"):md.index("\n8. **")]
-    start = md.index("## Comparison with measurements")
-    field = md[start:md.index("\n## ", start + 1)]
+    claims = _between(md, "\n4. **q_s", "\n8. **")
+    field = _between(md, "## Comparison with measurements")
     num = json.loads((ROOT / "docs/statistics/numbers.json").read_text())
     num["printed"] = _printed_numbers("docs/flux_law.md", "docs/claim7.md",
                                       "data/flux_laws.csv", "data/field_thresholds.csv",
@@ -529,10 +535,8 @@ def test_claim_8_and_what_sets_the_onset_quote_only_the_sensitivity_report():
     # none of them is a sentence to fix, or the report to regenerate after new records. As
     # above, integers are not checked and a one-digit decimal only to its rounding.
     md = (ROOT / "docs/results.md").read_text()
-    start = md.index("\n8. **")
-    claim8 = md[start:md.index("\n## ", start)]
-    start = md.index("## What sets the onset")
-    section = md[start:md.index("\n## ", start + 1)]
+    claim8 = _between(md, "\n8. **")
+    section = _between(md, "## What sets the onset")
     num = json.loads((ROOT / "docs/statistics/numbers.json").read_text())
     num["printed"] = _printed_numbers("docs/sensitivity.md", "docs/sensitivity.csv",
                                       "docs/flux_law.md")
