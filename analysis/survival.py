@@ -535,6 +535,12 @@ def fit_share(theta, alive, clusters=None, bootstrap: int = 200, seed: int = 0):
     return out
 
 
+# profile_interval's answer where the outcomes do not bound an edge (all alive, all dead, none)
+NO_EDGE = {"theta_50": math.nan, "low": math.nan, "high": math.nan, "width": math.nan,
+           "width_low": math.nan, "width_high": math.nan,
+           "open_low": True, "open_high": True, "at_end": False}
+
+
 def profile_interval(theta, alive, confidence: float = 0.95, step: float = 2.5e-5) -> dict:
     """theta_50 of the logistic P(alive) = 1 / (1 + exp(-(theta - theta_50) / w)) with
     its profile-likelihood interval: the theta_50 whose best width w leaves -log L within
@@ -543,16 +549,16 @@ def profile_interval(theta, alive, confidence: float = 0.95, step: float = 2.5e-
     likelihood is then flat over the gap and the interval reaches past it). Scanned on a
     grid of ``step`` across the thetas run (plus 0.005 each side), w on a grid from 1e-5
     to 0.05.
-    Returns {theta_50, low, high, width (w at the optimum), open_low, open_high (the
-    interval reaches the scan's end: not bounded by the data), at_end ("low" or "high": the
-    optimum itself is at that end of the scan, theta_50 is then no estimate, only a bound;
-    False otherwise)}."""
+    Returns {theta_50, low, high, width (w at the optimum), width_low, width_high (w's own
+    profile-likelihood interval, theta_50 free; width_low at the grid's 1e-5 when the
+    outcomes separate completely; it covers about 88 % rather than 95 % when the thetas
+    run are 3 w apart, tests/test_onset_search.py), open_low, open_high (the interval reaches the scan's
+    end: not bounded by the data), at_end ("low" or "high": the optimum itself is at that
+    end of the scan, theta_50 is then no estimate, only a bound; False otherwise)}."""
     theta = np.asarray(theta, dtype=float)
     alive = np.asarray(alive, dtype=bool)
-    nan = {"theta_50": math.nan, "low": math.nan, "high": math.nan, "width": math.nan,
-           "open_low": True, "open_high": True, "at_end": False}
     if not (alive.any() and (~alive).any()):
-        return nan
+        return dict(NO_EDGE)
     grid = np.round(np.arange(theta.min() - 0.005, theta.max() + 0.005 + step / 2, step), 9)
     widths = np.geomspace(1e-5, 0.05, 120)  # 7 % apart: the profile's minimum to < 0.1 %
     # -log L on the (theta_50, width) grid, the runs of each theta taken together:
@@ -564,9 +570,13 @@ def profile_interval(theta, alive, confidence: float = 0.95, step: float = 2.5e-
     nll = logistic_nll(z, n_alive, n_dead, axis=2)
     prof = nll.min(axis=1)
     best = int(np.argmin(prof))
-    inside = np.flatnonzero(prof <= prof[best] + stats.chi2.ppf(confidence, 1) / 2)
+    cut = stats.chi2.ppf(confidence, 1) / 2
+    inside = np.flatnonzero(prof <= prof[best] + cut)
+    prof_w = nll.min(axis=0)  # -log L of each width at its best theta_50
+    inside_w = np.flatnonzero(prof_w <= prof_w.min() + cut)
     return {"theta_50": float(grid[best]), "low": float(grid[inside[0]]),
             "high": float(grid[inside[-1]]), "width": float(widths[np.argmin(nll[best])]),
+            "width_low": float(widths[inside_w[0]]), "width_high": float(widths[inside_w[-1]]),
             "open_low": bool(inside[0] == 0), "open_high": bool(inside[-1] == grid.size - 1),
             "at_end": "low" if best == 0 else "high" if best == grid.size - 1 else False}
 
@@ -594,8 +604,7 @@ def edge_of_records(rows: list[dict], start: str) -> tuple[list[dict], dict]:
     (all NaN where there are none): the theta_50 of one study's records."""
     rows = [r for r in rows if r["start"] == start and r.get("scene", "plain") == "plain"]
     if not rows:
-        return rows, {"theta_50": math.nan, "low": math.nan, "high": math.nan,
-                      "width": math.nan, "open_low": True, "open_high": True, "at_end": False}
+        return rows, dict(NO_EDGE)
     theta = np.array([r["theta"] for r in rows], dtype=float)
     alive = np.array([r["outcome"] == "alive" for r in rows], dtype=bool)
     return rows, profile_interval(theta, alive)

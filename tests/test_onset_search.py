@@ -105,6 +105,24 @@ def test_the_profile_interval_covers_the_truth_about_95_percent_of_the_time():
     assert 0.88 <= covered / 200 <= 1.0
 
 
+@pytest.mark.slow  # 200 fits: about 8 s idle
+def test_the_width_interval_covers_the_true_width_nearly_95_percent_of_the_time():
+    # as above for w, theta_50 free (what the finite-size report compares across box
+    # widths), 200 grids of 6 theta x 16 seeds. A likelihood-ratio interval of a scale
+    # undercovers when the thetas are 3 w apart: measured 86 - 89 % (seeds 11 - 13), so
+    # the bounds are 80 - 97 %: the chi2 cut not halved (a 99.5 % interval) covers 99 %,
+    # a 68 % cut 63 %, and both fail
+    rng = np.random.default_rng(11)
+    theta = np.repeat(np.array(CONFIG["thetas"]), 16)
+    p = 1.0 / (1.0 + np.exp(-(theta - TRUE_T50) / TRUE_W))
+    covered = 0
+    for _ in range(200):
+        fit = survival.profile_interval(theta, rng.random(theta.size) < p)
+        assert fit["width_low"] <= fit["width"] <= fit["width_high"]
+        covered += fit["width_low"] <= TRUE_W <= fit["width_high"]
+    assert 0.80 <= covered / 200 <= 0.97
+
+
 def test_separated_outcomes_never_stop_the_search():
     # every start below 0.014 died, every one from 0.014 on lived: the width of the
     # transition is unknown (the likelihood is best for a width of 0), so the interval,
