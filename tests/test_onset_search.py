@@ -89,19 +89,23 @@ def test_the_search_reaches_the_target_within_its_budget_and_covers_the_truth():
     assert done >= 4 and covered >= 4
 
 
+def _profile_fits(seeds_per_theta: int, seed: int, n: int = 200):
+    """n profile fits of fixed grids (CONFIG's thetas x seeds_per_theta) drawn from the
+    logistic law with TRUE_T50 and TRUE_W."""
+    rng = np.random.default_rng(seed)
+    theta = np.repeat(np.array(CONFIG["thetas"]), seeds_per_theta)
+    p = 1.0 / (1.0 + np.exp(-(theta - TRUE_T50) / TRUE_W))
+    return [survival.profile_interval(theta, rng.random(theta.size) < p) for _ in range(n)]
+
+
 @pytest.mark.slow  # 200 fits: about 8 s idle
 def test_the_profile_interval_covers_the_truth_about_95_percent_of_the_time():
     # 200 fixed grids of 6 theta x 8 seeds from the logistic law: the profile-likelihood
     # interval should cover the true theta_50 in 95 % of them; 200 samples give a standard
     # error of 1.5 points, so 88 - 100 % passes and a 68 % interval (chi2 1.0 instead of
     # 3.84) or the per-theta bootstrap's narrowness on few seeds would fail
-    rng = np.random.default_rng(7)
-    theta = np.repeat(np.array(CONFIG["thetas"]), 8)
-    p = 1.0 / (1.0 + np.exp(-(theta - TRUE_T50) / TRUE_W))
-    covered = 0
-    for _ in range(200):
-        fit = survival.profile_interval(theta, rng.random(theta.size) < p)
-        covered += fit["low"] <= TRUE_T50 <= fit["high"]
+    fits = _profile_fits(8, seed=7)
+    covered = sum(f["low"] <= TRUE_T50 <= f["high"] for f in fits)
     assert 0.88 <= covered / 200 <= 1.0
 
 
@@ -112,14 +116,9 @@ def test_the_width_interval_covers_the_true_width_nearly_95_percent_of_the_time(
     # undercovers when the thetas are 3 w apart: measured 86 - 89 % (seeds 11 - 13), so
     # the bounds are 80 - 97 %: the chi2 cut not halved (a 99.5 % interval) covers 99 %,
     # a 68 % cut 63 %, and both fail
-    rng = np.random.default_rng(11)
-    theta = np.repeat(np.array(CONFIG["thetas"]), 16)
-    p = 1.0 / (1.0 + np.exp(-(theta - TRUE_T50) / TRUE_W))
-    covered = 0
-    for _ in range(200):
-        fit = survival.profile_interval(theta, rng.random(theta.size) < p)
-        assert fit["width_low"] <= fit["width"] <= fit["width_high"]
-        covered += fit["width_low"] <= TRUE_W <= fit["width_high"]
+    fits = _profile_fits(16, seed=11)
+    assert all(f["width_low"] <= f["width"] <= f["width_high"] for f in fits)
+    covered = sum(f["width_low"] <= TRUE_W <= f["width_high"] for f in fits)
     assert 0.80 <= covered / 200 <= 0.97
 
 
