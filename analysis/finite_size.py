@@ -11,6 +11,8 @@ delay (survival_models.delay_hazard, ignited starts and saltating states; 1/s, 9
 interval). What scaling tells: a sharp transition has a theta_50 that converges and a w
 that shrinks as L grows, and above it a decay rate that falls with L (roughly
 exponentially for a stable saltating phase); below it the rate does not depend on L.
+`scaling` turns these into the verdict of docs/finite_size.md ("Verdict"): a sharp
+transition with or without a jump, a crossover that sharpens with L, or no sign of either.
 
     python -m saltation.analysis.finite_size config/finite_size/*.yaml
     make finite-size-report
@@ -50,6 +52,7 @@ def point(rows: list[dict], width: float, start: str) -> dict:
     rows, fit = survival.edge_of_records(rows, start)
     out = {"L": width, "start": start, "runs": len(rows), "theta_50": fit["theta_50"],
            "lo": fit["low"], "hi": fit["high"], "w": fit["width"],
+           "w_lo": fit["width_low"], "w_hi": fit["width_high"],
            "cpu_h": sum(r["wall_time"] for r in rows
                         if math.isfinite(r.get("wall_time", math.nan))) / 3600,
            "n_grains": next((r.get("n_grains") for r in rows), None)}
@@ -68,6 +71,10 @@ def point(rows: list[dict], width: float, start: str) -> dict:
     cost = [r["wall_time"] / r["lifetime"] for r in rows if r["lifetime"] > 2.0
             and math.isfinite(r.get("wall_time", math.nan))]
     out["cpu_s_per_s"] = float(np.median(cost)) if cost else math.nan
+    # standard error of the log of that median (1.25 sd / sqrt(n), the median's of a
+    # normal sample), for the cost's slope against the grains
+    out["cpu_log_se"] = (1.2533 * float(np.std(np.log(cost), ddof=1)) / math.sqrt(len(cost))
+                         if len(cost) > 1 else math.nan)
     return out
 
 
@@ -83,7 +90,8 @@ def decay_rates(rows: list[dict], width: float, start: str) -> list[dict]:
             continue
         out.append({"L": width, "start": start, "theta": theta, "runs": fit["runs"],
                     "deaths": fit["deaths"], "rate": fit["rate"], "rate_lo": fit["rate_low"],
-                    "rate_hi": fit["rate_high"]})
+                    "rate_hi": fit["rate_high"], "counted": fit["deaths_after_delay"],
+                    "exposure": fit["exposure"]})
     return out
 
 
@@ -106,6 +114,182 @@ def collect(configs, references=REFERENCES) -> tuple[list[dict], list[dict]]:
         points.append(point(rows, width, start))
         rates += decay_rates(rows, width, start)
     return points, rates
+
+
+Z95 = 1.959964  # the normal 97.5 % quantile: a 95 % interval is +- Z95 standard errors
+
+
+def weighted_line(x, y, sigma) -> dict | None:
+    """y = a + b x by weighted least squares with the standard errors ``sigma`` of y (points
+    with a non-finite value or sigma <= 0 left out). Above two points the errors are
+    scaled up by sqrt(chi2 / dof) where the points scatter more than their errors say (never
+    down). Returns {a, a_se, b, b_se, n} or None below two points."""
+    x, y, sigma = (np.asarray(v, dtype=float) for v in (x, y, sigma))
+    ok = np.isfinite(x) & np.isfinite(y) & np.isfinite(sigma) & (sigma > 0)
+    x, y, sigma = x[ok], y[ok], sigma[ok]
+    if x.size < 2 or np.ptp(x) == 0:
+        return None
+    design = np.column_stack([np.ones_like(x), x])
+    weight = 1.0 / sigma**2
+    cov = np.linalg.inv(design.T @ (design * weight[:, None]))
+    a, b = cov @ design.T @ (weight * y)
+    if x.size > 2:
+        chi2 = float(np.sum(weight * (y - a - b * x) ** 2))
+        cov = cov * max(1.0, chi2 / (x.size - 2))
+    return {"a": float(a), "a_se": float(math.sqrt(cov[0, 0])), "b": float(b),
+            "b_se": float(math.sqrt(cov[1, 1])), "n": int(x.size)}
+
+
+RATE_SLOPES = np.linspace(-0.03, 0.03, 2401)  # 1/D: e^(-0.03 x 875 D) = 4e-12 end to end
+
+
+def rate_slope(rows: list[dict], confidence: float = 0.95) -> dict | None:
+    """How the decay rate at one theta changes with the box width: the counted deaths of
+    each width (decay_rates' ``counted`` over its ``exposure``, s) as Poisson counts of a
+    rate r0 exp(b L). b (1/D) by maximum likelihood with its profile-likelihood interval
+    (r0 profiled out: -log L(b) = C log(sum_i E_i e^(b L_i)) - b sum_i c_i L_i + const), on
+    RATE_SLOPES; widths without deaths count (a rate that falls to no death at the largest
+    box pulls b down, bounded by the scan). Returns {theta, widths, deaths, b, b_lo, b_hi,
+    open_lo, open_hi} or None where fewer than two widths have exposure or no death was
+    counted."""
+    rows = [r for r in rows if r.get("exposure", 0) > 0]
+    if len({r["L"] for r in rows}) < 2 or sum(r["counted"] for r in rows) == 0:
+        return None
+    L = np.array([r["L"] for r in rows], dtype=float)
+    c = np.array([r["counted"] for r in rows], dtype=float)
+    E = np.array([r["exposure"] for r in rows], dtype=float)
+    b = RATE_SLOPES
+    expo = b[:, None] * L[None, :]
+    shift = expo.max(axis=1, keepdims=True)  # log-sum-exp
+    nll = c.sum() * (np.log(np.sum(E * np.exp(expo - shift), axis=1)) + shift[:, 0]) \
+        - b * float(np.sum(c * L))
+    best = int(np.argmin(nll))
+    from scipy import stats
+
+    inside = np.flatnonzero(nll <= nll[best] + stats.chi2.ppf(confidence, 1) / 2)
+    return {"theta": rows[0]["theta"], "widths": sorted({float(x) for x in L}),
+            "deaths": int(c.sum()), "b": float(b[best]), "b_lo": float(b[inside[0]]),
+            "b_hi": float(b[inside[-1]]), "open_lo": bool(inside[0] == 0),
+            "open_hi": bool(inside[-1] == b.size - 1)}
+
+
+MIN_WIDTHS = 3  # a verdict needs theta_50 at this many box widths at least
+
+
+def _interval(fit, z=Z95):
+    return (fit["b"] - z * fit["b_se"], fit["b"] + z * fit["b_se"])
+
+
+def scaling(points, rates) -> dict:
+    """The finite-size verdict from the points and decay rates (collect): per start,
+    theta_50 against 1/L (a straight line; its intercept is the infinite box's theta_50),
+    the logistic width w against L (log-log slope: a sharp transition has w shrinking, < 0),
+    the survivors' flux at theta_50 + 0.002 against L (log-log slope: a jump that survives
+    has it not falling), and at every theta run at two widths or more the rate slope b
+    (rate_slope), each theta marked above the edge (above every width's 95 % interval of
+    theta_50), below it, or between. The rule (docs/finite_size.md, "Verdict"): w shrinks
+    and the decay above the edge falls with L: a sharp transition, with a jump if the
+    survivors' flux does not fall with L, without one if it does; w shrinks and the decay
+    above does not fall: a crossover that sharpens with L; neither: no sign of a sharp
+    transition in these boxes. Intervals are 95 %; "shrinks", "falls" mean the whole
+    interval below 0. Also the CPU time per simulated second against the grains (log-log
+    slope; 1 is linear). Returns {start: {...}, "cost": fit or None}."""
+    out = {}
+    for start in ("rest", "saltating"):
+        ps = sorted((p for p in points if p["start"] == start and math.isfinite(p["theta_50"])),
+                    key=lambda p: p["L"])
+        L = np.array([p["L"] for p in ps], dtype=float)
+        res = {"widths": [float(x) for x in L],
+               "theta_inf": weighted_line(1 / L, [p["theta_50"] for p in ps],
+                                          [(p["hi"] - p["lo"]) / (2 * Z95) for p in ps]),
+               "w_slope": weighted_line(np.log(L), [math.log(p["w"]) for p in ps],
+                                        [(math.log(p["w_hi"]) - math.log(p["w_lo"]))
+                                         / (2 * Z95) for p in ps]),
+               "q_slope": weighted_line(
+                   np.log(L), [math.log(p["q_above"]) if p["q_above"] > 0 else math.nan
+                               for p in ps],
+                   [p["q_above_err"] / p["q_above"] if p["q_above"] > 0 else math.nan
+                    for p in ps])}
+        top = max((p["hi"] for p in ps), default=math.nan)
+        bottom = min((p["lo"] for p in ps), default=math.nan)
+        res["rates"] = []
+        for theta in sorted({r["theta"] for r in rates if r["start"] == start}):
+            fit = rate_slope([r for r in rates if r["start"] == start and r["theta"] == theta])
+            if fit is not None:
+                fit["side"] = ("above" if theta > top else "below" if theta < bottom
+                               else "between")
+                res["rates"].append(fit)
+        res["verdict"], res["why"] = _verdict(res)
+        out[start] = res
+    cost = [p for p in points if p.get("n_grains") and math.isfinite(p["cpu_s_per_s"])]
+    out["cost"] = weighted_line([math.log(p["n_grains"]) for p in cost],
+                                [math.log(p["cpu_s_per_s"]) for p in cost],
+                                [p.get("cpu_log_se", math.nan) for p in cost])
+    return out
+
+
+def _verdict(res) -> tuple[str, list[str]]:
+    n = len(res["widths"])
+    if n < MIN_WIDTHS:
+        return "undecided", [f"theta_50 at {n} box width(s); the verdict needs {MIN_WIDTHS}"]
+    why = []
+    w = res["w_slope"]
+    lo, hi = _interval(w)
+    w_shrinks = hi < 0
+    why.append(f"w ~ L^{w['b']:.2f} ({lo:.2f} to {hi:.2f}): "
+               + ("shrinks" if w_shrinks else "grows" if lo > 0 else "no trend resolved"))
+    above = [r for r in res["rates"] if r["side"] == "above"]
+    falls = bool(above) and any(r["b_hi"] < 0 for r in above) and not any(
+        r["b_lo"] > 0 for r in above)
+    for r in above:
+        why.append(f"decay rate at theta {r['theta']:g} (above the edge, {r['deaths']} deaths "
+                   f"at L = {', '.join(f'{x:g}' for x in r['widths'])} D): x "
+                   f"{math.exp(100 * r['b']):.2g} per 100 D ({math.exp(100 * r['b_lo']):.2g}"
+                   f" to {math.exp(100 * r['b_hi']):.2g})")
+    if not above:
+        why.append("no decay rate above the edge at two widths or more")
+    q = res["q_slope"]
+    q_falls = q is not None and _interval(q)[1] < 0
+    if q is not None:
+        qlo, qhi = _interval(q)
+        why.append(f"survivors' q~ at theta_50 + {ABOVE:g} ~ L^{q['b']:.2f} ({qlo:.2f} to "
+                   f"{qhi:.2f}): " + ("falls" if q_falls else "does not fall"))
+    if w_shrinks and falls:
+        return ("a sharp transition without a jump" if q_falls else
+                "a sharp transition with a jump"), why
+    if w_shrinks:
+        return "a crossover that sharpens with L", why
+    if above and not falls:
+        return "no sign of a sharp transition in these boxes", why
+    return "undecided", why
+
+
+def _scaling_markdown(sc) -> list[str]:
+    lines = ["", "## Verdict", "",
+             "The rule (analysis/finite_size.py, `scaling`): the logistic width w shrinks "
+             "with L and the decay rate above the edge falls with L: a sharp transition, with "
+             "a jump if the survivors' flux at theta_50 + 0.002 does not fall with L, without "
+             "one if it does; w shrinks but the decay above does not fall: a crossover that "
+             f"sharpens with L. It needs theta_50 at {MIN_WIDTHS} widths or more; every "
+             "interval 95 %.", ""]
+    for start in ("rest", "saltating"):
+        res = sc[start]
+        t = res["theta_inf"]
+        inf = (f"theta_50 in an infinite box (a line in 1/L): {t['a']:.4f} "
+               f"({t['a'] - Z95 * t['a_se']:.4f} - {t['a'] + Z95 * t['a_se']:.4f})"
+               if t else "theta_50 in an infinite box: needs two widths")
+        lines += [f"From {start if start == 'rest' else 'the saltating state'} (L = "
+                  f"{', '.join(f'{x:g}' for x in res['widths']) or 'none'} D): "
+                  f"**{res['verdict']}**. {inf}.", ""]
+        lines += [f"- {w}" for w in res["why"]] + [""]
+    c = sc["cost"]
+    if c is not None:
+        lo, hi = _interval(c)
+        lines += [f"Cost: CPU s per simulated s ~ grains^{c['b']:.2f} ({lo:.2f} to {hi:.2f}; "
+                  f"1 is linear) over {c['n']} points: "
+                  + ("linear within the interval" if lo <= 1 <= hi else
+                     "steeper than linear" if lo > 1 else "less than linear") + ".", ""]
+    return lines
 
 
 def long_caps(rows: list[dict], shorter: list[dict], width: float, sims: int = 200) -> dict:
@@ -213,11 +397,12 @@ def markdown(points, rates) -> str:
              "theta_50: half of the starts alive at the 10 s cap, with its 95 % "
              "profile-likelihood interval and the logistic width w; the decay rate r "
              "(1/s) of transport after its delay, with its 95 % interval (Poisson, given the delay).", "",
-             "| start | L (D) | runs | theta_50 | 95 % interval | w | share ignited | CPU h |",
+             "| start | L (D) | runs | theta_50 | 95 % interval | w (95 %) | share ignited | CPU h |",
              "|---|---|---|---|---|---|---|---|"]
     for p in points:
         lines.append(f"| {p['start']} | {p['L']:g} | {p['runs']} | {_f(p['theta_50'])} | "
-                     f"{_f(p['lo'])} - {_f(p['hi'])} | {_f(p['w'], '.5f')} | "
+                     f"{_f(p['lo'])} - {_f(p['hi'])} | {_f(p['w'], '.5f')} ({_f(p['w_lo'], '.5f')} - "
+                     f"{_f(p['w_hi'], '.5f')}) | "
                      f"{_f(p.get('share_ignited', math.nan), '.2f')} | {p['cpu_h']:.1f} |")
     lines += ["", "The survivors' flux a step above the edge, the median lifetime (Kaplan-Meier, "
               "s; inf: more than half alive at the cap) at fixed theta, and the cost:", "",
@@ -252,7 +437,8 @@ def markdown(points, rates) -> str:
 
 
 def csv_text(points) -> str:
-    cols = ("start", "L", "runs", "theta_50", "lo", "hi", "w", "share_ignited", "cpu_h")
+    cols = ("start", "L", "n_grains", "runs", "theta_50", "lo", "hi", "w", "w_lo", "w_hi",
+            "share_ignited", "q_above", "q_above_err", "cpu_s_per_s", "cpu_h")
     lines = [",".join(cols)]
     for p in points:
         lines.append(",".join(str(p.get(c, "")) if not isinstance(p.get(c), float)
@@ -260,7 +446,7 @@ def csv_text(points) -> str:
     return "\n".join(lines) + "\n"
 
 
-def figure(points, rates, out) -> None:
+def figure(points, rates, out, sc=None) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -280,7 +466,9 @@ def figure(points, rates, out) -> None:
                          [p["hi"] - p["theta_50"] for p in ps]],
                    marker=marker, capsize=3, label=f"from {start}" if start == "rest"
                    else "saltating state")
-        b.plot(L, [p["w"] for p in ps], marker=marker, label=start)
+        b.errorbar(L, [p["w"] for p in ps], yerr=[[p["w"] - p["w_lo"] for p in ps],
+                                                   [p["w_hi"] - p["w"] for p in ps]],
+                   marker=marker, capsize=3, label=start)
         for theta in sorted({r["theta"] for r in rates if r["start"] == start}):
             rs = [r for r in rates if r["start"] == start and r["theta"] == theta
                   and math.isfinite(r["rate"]) and r["rate"] > 0]
@@ -304,11 +492,19 @@ def figure(points, rates, out) -> None:
         h.plot([p.get("n_grains") or math.nan for p in ps], [p["cpu_s_per_s"] for p in ps],
                marker=marker, label=start)
     g.axis("off")
+    if sc is not None:  # the verdict where people look
+        text = []
+        for start in ("rest", "saltating"):
+            text.append(f"from {start}: {sc[start]['verdict']}")
+            text += ["  " + w[:60] for w in sc[start]["why"]]
+        g.text(0.0, 1.0, "\n".join(text), va="top", ha="left", fontsize=7, wrap=True,
+               transform=g.transAxes)
     for ax in (a, b, c, d, e, f):
         ax.set_xscale("log")
         ax.set_xlabel("box width L (D)")
     a.set_ylabel("theta_50 (10 s cap)")
-    b.set_ylabel("logistic width w")
+    b.set_ylabel("logistic width w (95 %)")
+    b.set_yscale("log")
     c.set_ylabel("decay rate after the delay (1/s)")
     c.set_yscale("log")
     d.set_ylabel("share ignited")
@@ -339,9 +535,11 @@ def main(argv=None) -> int:
         check_writable(path, "finite-size report's file")
     points, rates = collect(args.configs)
     longs = collect_long(args.configs)
-    write_text(outs[0], markdown(points, rates) + "\n".join(_long_markdown(longs)))
+    sc = scaling(points, rates)
+    write_text(outs[0], markdown(points, rates) + "\n".join(_scaling_markdown(sc))
+               + "\n".join(_long_markdown(longs)))
     write_text(outs[1], csv_text(points))
-    figure(points, rates, outs[2])
+    figure(points, rates, outs[2], sc)
     print(outs[0].read_text())
     return 0
 

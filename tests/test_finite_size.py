@@ -101,3 +101,91 @@ def test_long_caps_tabulate_lifetimes_and_fit_the_divergence_with_the_short_caps
     assert g["fit"]["theta_c"] == pytest.approx(0.0165, abs=0.002)
     assert g["sims"] > 0 and 0 <= g["power"] <= 1
     assert "long caps" in "\n".join(fs._long_markdown([g | {"config": "long_L250"}])).lower()
+
+
+def test_the_weighted_line_is_exact_on_a_line_and_scales_its_errors_by_the_scatter():
+    # theta_50 = 0.014 + 0.5 / L at three widths, errors 1e-4: intercept 0.014 and slope 0.5
+    # to rounding; its standard errors those of (X^T W X)^-1 (the points do not scatter)
+    import numpy as np
+
+    x = 1 / np.array([125.0, 250.0, 500.0])
+    fit = fs.weighted_line(x, 0.014 + 0.5 * x, [1e-4] * 3)
+    assert fit["a"] == pytest.approx(0.014, abs=1e-12)
+    assert fit["b"] == pytest.approx(0.5, rel=1e-9)
+    X = np.column_stack([np.ones(3), x])
+    cov = np.linalg.inv(X.T @ X / 1e-8)
+    assert fit["a_se"] == pytest.approx(cov[0, 0] ** 0.5, rel=1e-9)
+    # the same points moved off the line by +-3 errors: chi2 / dof > 1 scales the errors
+    # up (by sqrt(chi2 / dof)), never down
+    off = fs.weighted_line(x, 0.014 + 0.5 * x + np.array([3e-4, -3e-4, 3e-4]), [1e-4] * 3)
+    assert off["a_se"] > 2 * fit["a_se"]
+    assert fs.weighted_line([250.0], [0.0145], [1e-4]) is None
+
+
+def test_the_rate_slope_of_two_widths_is_the_log_ratio_of_their_rates():
+    # two widths: the model has two parameters, so the maximum-likelihood b is exactly
+    # ln(r2 / r1) / (L2 - L1): rates 12 / 60 and 3 / 90 per s at 250 and 500 D give
+    # ln((1/30) / (1/5)) / 250 = -0.007167 /D, to the scan's step (2.5e-5 /D); 15 deaths
+    # bound it below 0
+    import math
+
+    rates = [{"L": 250.0, "theta": 0.016, "counted": 12, "exposure": 60.0},
+             {"L": 500.0, "theta": 0.016, "counted": 3, "exposure": 90.0}]
+    r = fs.rate_slope(rates)
+    assert r["b"] == pytest.approx(math.log((3 / 90) / (12 / 60)) / 250, abs=2.5e-5)
+    assert r["b_lo"] < r["b"] < r["b_hi"] < 0 and not (r["open_lo"] or r["open_hi"])
+    # no death at 500 D: b goes to the scan's end, but its upper bound is still below 0
+    r0 = fs.rate_slope([rates[0], rates[1] | {"counted": 0}])
+    assert r0["open_lo"] and r0["b_hi"] < 0
+    # equal rates: b within its interval of 0
+    flat = fs.rate_slope([rates[0], {"L": 500.0, "theta": 0.016, "counted": 24,
+                                     "exposure": 120.0}])
+    assert flat["b_lo"] < 0 < flat["b_hi"] and flat["b"] == pytest.approx(0, abs=2.5e-5)
+    assert fs.rate_slope(rates[:1]) is None
+
+
+def _scene(w_power, rate_fall, q_power, widths=(125.0, 250.0, 500.0, 1000.0)):
+    """Synthetic points and decay rates: w = 0.0007 (L / 250)^w_power with a 10 % error,
+    theta_50 = 0.0145 + 0.25 / L (+- 2e-4), survivors' q~ 0.003 (L / 250)^q_power +- 3 %,
+    and at theta 0.02 (above the edge) 40 deaths' worth of rate 0.1 exp(-rate_fall L) /s at
+    every width (exposure 400 s, counted deaths rounded), grains 2 L, cost 0.05 grains."""
+    import math
+
+    points, rates = [], []
+    for L in widths:
+        w = 0.0007 * (L / 250) ** w_power
+        t50 = 0.0145 + 0.25 / L
+        q = 0.003 * (L / 250) ** q_power
+        points.append({"L": L, "start": "rest", "theta_50": t50, "lo": t50 - 2e-4,
+                       "hi": t50 + 2e-4, "w": w, "w_lo": w * math.exp(-0.196),
+                       "w_hi": w * math.exp(0.196), "q_above": q, "q_above_err": 0.03 * q,
+                       "n_grains": 2 * L, "cpu_s_per_s": 0.05 * 2 * L, "cpu_log_se": 0.05})
+        rates.append({"L": L, "start": "rest", "theta": 0.02, "exposure": 400.0,
+                      "counted": round(40 * math.exp(-rate_fall * (L - 125)))})
+    return points, rates
+
+
+@pytest.mark.parametrize("w_power, rate_fall, q_power, verdict", [
+    (-1.0, 0.004, 0.0, "a sharp transition with a jump"),
+    (-1.0, 0.004, -0.5, "a sharp transition without a jump"),
+    (-1.0, 0.0, 0.0, "a crossover that sharpens with L"),
+    (0.0, 0.0, 0.0, "no sign of a sharp transition in these boxes"),
+])
+def test_the_verdict_follows_the_width_the_decay_above_and_the_flux(w_power, rate_fall,
+                                                                     q_power, verdict):
+    # each synthetic scene built to one answer of the rule; a rule that ignored one of
+    # the three observables would give two scenes the same verdict
+    sc = fs.scaling(*_scene(w_power, rate_fall, q_power))
+    assert sc["rest"]["verdict"] == verdict
+    # theta_50 = 0.0145 + 0.25 / L: the infinite box's theta_50 is 0.0145 (the points lie
+    # on the line, so to rounding), and the cost is linear in the grains
+    assert sc["rest"]["theta_inf"]["a"] == pytest.approx(0.0145, abs=1e-9)
+    assert sc["cost"]["b"] == pytest.approx(1.0, abs=1e-9)
+    md = "\n".join(fs._scaling_markdown(sc))
+    assert f"**{verdict}**" in md and "linear within the interval" in md
+
+
+def test_two_widths_leave_the_verdict_undecided():
+    sc = fs.scaling(*_scene(-1.0, 0.004, 0.0, widths=(250.0, 500.0)))
+    assert sc["rest"]["verdict"] == "undecided"
+    assert sc["saltating"]["verdict"] == "undecided" and sc["saltating"]["widths"] == []
