@@ -116,8 +116,8 @@ finite-size: setup
 	$(MAKE) finite-size-report
 
 # the long caps of the saltating state (issue 25: 100 s at 250 D, fixed designs, one run per
-# core): make finite-size-long [LONG=long_L250]
-LONG ?= long_L250
+# core; 30 s at 1000 D): make finite-size-long [LONG="long_L250 long_L1000"]
+LONG ?= long_L250 long_L1000
 finite-size-long: setup
 	status=0; for s in $(LONG); do \
 		$(BIN)/snakemake records --cores $(CORES) --directory studies/finite_size/$$s \
