@@ -11,6 +11,7 @@ from collections import defaultdict
 import numpy as np
 
 from saltation.analysis.results import sustained
+from saltation.statistics import weighted_line
 
 
 def by_theta(rows, scene, start="rest"):
@@ -111,16 +112,10 @@ def fit_flux(theta, q, q_err, theta_c):
     theta, q, q_err = (np.asarray(a, dtype=float) for a in (theta, q, q_err))
     if theta.size < 3:
         raise ValueError(f"the flux fit needs at least 3 sustained points, got {theta.size}")
-    w = 1.0 / np.maximum(q_err, 1e-3 * np.abs(q).max() + 1e-12) ** 2
-    X = np.c_[np.ones_like(theta), (theta - theta_c) * np.sqrt(theta)]
-    cov = np.linalg.inv(X.T @ (w[:, None] * X))
-    beta = cov @ X.T @ (w * q)
-    resid = q - X @ beta
-    dof = max(theta.size - 2, 1)
-    chi2 = float(np.sum(w * resid**2) / dof)
-    cov = cov * max(chi2, 1.0)
-    return {"q0": float(beta[0]), "q0_err": float(math.sqrt(cov[0, 0])), "A": float(beta[1]),
-            "A_err": float(math.sqrt(cov[1, 1])), "chi2_red": chi2, "theta_c": theta_c,
+    fit = weighted_line((theta - theta_c) * np.sqrt(theta), q,
+                        np.maximum(q_err, 1e-3 * np.abs(q).max() + 1e-12))
+    return {"q0": fit["a"], "q0_err": fit["a_se"], "A": fit["b"], "A_err": fit["b_se"],
+            "chi2_red": fit["chi2"] / fit["dof"], "theta_c": theta_c,
             "n_points": int(theta.size)}
 
 

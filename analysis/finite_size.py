@@ -27,6 +27,7 @@ import numpy as np
 
 from saltation.analysis import onset_search, survival, survival_models
 from saltation.atomic import write_text
+from saltation.statistics import weighted_line
 from saltation.parameters import check_writable, exits_on_bad_input
 
 REFERENCES = {"rest": Path("studies/statistics/normal_rest"),
@@ -117,27 +118,6 @@ def collect(configs, references=REFERENCES) -> tuple[list[dict], list[dict]]:
 
 
 Z95 = 1.959964  # the normal 97.5 % quantile: a 95 % interval is +- Z95 standard errors
-
-
-def weighted_line(x, y, sigma) -> dict | None:
-    """y = a + b x by weighted least squares with the standard errors ``sigma`` of y (points
-    with a non-finite value or sigma <= 0 left out). Above two points the errors are
-    scaled up by sqrt(chi2 / dof) where the points scatter more than their errors say (never
-    down). Returns {a, a_se, b, b_se, n} or None below two points."""
-    x, y, sigma = (np.asarray(v, dtype=float) for v in (x, y, sigma))
-    ok = np.isfinite(x) & np.isfinite(y) & np.isfinite(sigma) & (sigma > 0)
-    x, y, sigma = x[ok], y[ok], sigma[ok]
-    if x.size < 2 or np.ptp(x) == 0:
-        return None
-    design = np.column_stack([np.ones_like(x), x])
-    weight = 1.0 / sigma**2
-    cov = np.linalg.inv(design.T @ (design * weight[:, None]))
-    a, b = cov @ design.T @ (weight * y)
-    if x.size > 2:
-        chi2 = float(np.sum(weight * (y - a - b * x) ** 2))
-        cov = cov * max(1.0, chi2 / (x.size - 2))
-    return {"a": float(a), "a_se": float(math.sqrt(cov[0, 0])), "b": float(b),
-            "b_se": float(math.sqrt(cov[1, 1])), "n": int(x.size)}
 
 
 RATE_SLOPES = np.linspace(-0.03, 0.03, 2401)  # 1/D: e^(-0.03 x 875 D) = 4e-12 end to end

@@ -43,6 +43,7 @@ from saltation.analysis import survival
 from saltation.analysis.aggregate import crossings
 from saltation.atomic import write_text
 from saltation.parameters import check_writable, exits_on_bad_input
+from saltation.statistics import weighted_line
 
 SATURATED = Path("studies/flux_law/saturated/records")
 DEPLETION = {1000: Path("studies/flux_law/depletion_N1000/records"),
@@ -531,22 +532,17 @@ def field_linear_fit(points: list[dict], min_alive: int = 2) -> dict:
     if len(pts) < 3:
         return {}
     tau = np.array([p["tau_Pa"] for p in pts])
-    q = np.array([p["Q_g_m_s"] for p in pts])
-    w = 1.0 / np.array([p["Q_err_g_m_s"] for p in pts]) ** 2
-    design = np.column_stack([np.ones_like(tau), tau])
-    cov = np.linalg.inv(design.T @ (design * w[:, None]))
-    a, b = cov @ (design.T @ (w * q))
-    chi2 = float(np.sum(w * (q - a - b * tau) ** 2))
-    dof = len(pts) - 2
-    cov = cov * max(1.0, chi2 / dof)
+    fit = weighted_line(tau, [p["Q_g_m_s"] for p in pts], [p["Q_err_g_m_s"] for p in pts])
+    a, b = fit["a"], fit["b"]
     if b <= 0:
         return {}
     tau_it = -a / b
     # tau_it = -a / b: its variance from the covariance of (a, b)
     grad = np.array([-1.0 / b, a / b ** 2])
-    return {"C": float(b), "C_err": float(math.sqrt(cov[1, 1])), "tau_it_Pa": float(tau_it),
+    cov = np.array([[fit["a_se"] ** 2, fit["cov_ab"]], [fit["cov_ab"], fit["b_se"] ** 2]])
+    return {"C": float(b), "C_err": fit["b_se"], "tau_it_Pa": float(tau_it),
             "tau_it_err_Pa": float(math.sqrt(grad @ cov @ grad)),
-            "tau_it_err_site_rule_Pa": float(math.sqrt(cov[0, 0]) / b), "chi2_dof": chi2 / dof,
+            "tau_it_err_site_rule_Pa": fit["a_se"] / b, "chi2_dof": fit["chi2"] / fit["dof"],
             "n_points": len(pts), "tau_range_Pa": (float(tau.min()), float(tau.max()))}
 
 

@@ -22,6 +22,7 @@ import numpy as np
 
 from saltation.analysis import onset_search, survival
 from saltation.atomic import write_text
+from saltation.statistics import weighted_line
 from saltation.parameters import check_writable, exits_on_bad_input
 
 DEFAULTS_FOLDER = Path("studies/statistics/normal_rest")
@@ -124,9 +125,9 @@ def table(configs, defaults_folder=DEFAULTS_FOLDER) -> list[dict]:
         factor, value = factor_of(config, Path(path).parent.name == COMBINATIONS)
         start = onset_search.start_of(config)
         outcomes = onset_search.read_outcomes(folder, start)
-        why = onset_search.next_runs(config, outcomes)[1]
+        left, why = onset_search.next_runs(config, outcomes)
         found.append(summarise(survival.read_records([folder / "records"]), factor, value,
-                               why, start))
+                               why, start) | {"finished": not left})
     # the defaults of each start first, then its factors in the order given
     for start in ("rest", "saltating"):
         mine = [r for r in found if r["start"] == start]
@@ -136,24 +137,21 @@ def table(configs, defaults_folder=DEFAULTS_FOLDER) -> list[dict]:
 
 def rigid_limit(rows, default_t_c: float = 3e-5) -> dict | None:
     """theta_50 from rest against the contact time t_c (the defaults' row at
-    ``default_t_c``, s), extrapolated to t_c -> 0 by a straight line fitted with weights
-    1/sigma^2 (sigma: the interval's half-width / 1.96), with the extrapolation's 95 %
-    interval. None with fewer than three contact times measured."""
+    ``default_t_c``, s) of the finished searches, extrapolated to t_c -> 0 by a straight
+    line (survival.weighted_line, sigma: the interval's half-width / 1.96), with the
+    extrapolation's 95 % interval. None with fewer than three contact times measured."""
     pts = [(default_t_c if r["factor"] == "defaults" else float(r["value"]), r)
            for r in rows if r["start"] == "rest" and r["factor"] in ("defaults", "contact_time")
+           and r.get("finished", True)
            and math.isfinite(r["theta_50"]) and math.isfinite(r["hi"] - r["lo"])]
     if len(pts) < 3:
         return None
-    t = np.array([p[0] for p in pts])
-    y = np.array([p[1]["theta_50"] for p in pts])
-    sig = np.array([max((p[1]["hi"] - p[1]["lo"]) / 2 / 1.96, 1e-6) for p in pts])
-    A = np.vstack([np.ones_like(t), t]).T / sig[:, None]
-    cov = np.linalg.inv(A.T @ A)
-    coef = cov @ (A.T @ (y / sig))
-    chi2 = float(np.sum(((A @ coef) - y / sig) ** 2))
-    err = 1.96 * math.sqrt(cov[0, 0])
-    return {"theta_50": float(coef[0]), "lo": float(coef[0] - err), "hi": float(coef[0] + err),
-            "slope": float(coef[1]), "chi2": chi2, "dof": len(pts) - 2,
+    t = [p[0] for p in pts]
+    fit = weighted_line(t, [p[1]["theta_50"] for p in pts],
+                                 [max((p[1]["hi"] - p[1]["lo"]) / 2 / 1.96, 1e-6) for p in pts])
+    err = 1.96 * fit["a_se"]
+    return {"theta_50": fit["a"], "lo": fit["a"] - err, "hi": fit["a"] + err,
+            "slope": fit["b"], "chi2": fit["chi2"], "dof": fit["dof"],
             "t_c": [float(x) for x in t]}
 
 
@@ -313,7 +311,8 @@ def tornado(rows, out) -> None:
         if ref is None or ref is r or not math.isfinite(r["theta_50"]):
             continue
         tag = "" if r["start"] == "rest" else ", saltating state"
-        items.append((f"{r['factor']} = {r['value']}{tag} ({r['runs']} runs)",
+        running = "" if r.get("finished", True) else ", running"
+        items.append((f"{r['factor']} = {r['value']}{tag} ({r['runs']} runs{running})",
                       *shift(r, ref)))
     ref = rows[0]
     items.sort(key=lambda it: abs(it[1]))

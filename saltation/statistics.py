@@ -1,5 +1,6 @@
 """The statistics a run and its analysis share: block averages and the saturated-flux
-rule (used by the precision stop during a run and by the study tables after it)."""
+rule (used by the precision stop during a run and by the study tables after it), and
+the weighted straight line the analysis fits its laws with."""
 from __future__ import annotations
 
 import math
@@ -27,3 +28,28 @@ def saturated_flux(t: np.ndarray, q: np.ndarray, steady_fraction: float = 0.5,
     t0 = t[0] + (1.0 - steady_fraction) * (t[-1] - t[0])
     mean, err = block_average(np.asarray(q)[t >= t0], n_blocks)
     return mean, err, float(t0)
+
+
+def weighted_line(x, y, sigma) -> dict | None:
+    """y = a + b x by weighted least squares with the standard errors ``sigma`` of y (points
+    with a non-finite value or sigma <= 0 left out). Above two points the errors are
+    scaled up by sqrt(chi2 / dof) where the points scatter more than their errors say (never
+    down). Returns {a, a_se, b, b_se, cov_ab (the covariance of a and b), n, chi2, dof} or
+    None below two points. (The reports of the onset searches, the finite-size scaling and
+    the flux laws fit their lines with it.)"""
+    x, y, sigma = (np.asarray(v, dtype=float) for v in (x, y, sigma))
+    ok = np.isfinite(x) & np.isfinite(y) & np.isfinite(sigma) & (sigma > 0)
+    x, y, sigma = x[ok], y[ok], sigma[ok]
+    if x.size < 2 or np.ptp(x) == 0:
+        return None
+    design = np.column_stack([np.ones_like(x), x])
+    weight = 1.0 / sigma**2
+    cov = np.linalg.inv(design.T @ (design * weight[:, None]))
+    a, b = cov @ design.T @ (weight * y)
+    chi2 = float(np.sum(weight * (y - a - b * x) ** 2))
+    if x.size > 2:
+        cov = cov * max(1.0, chi2 / (x.size - 2))
+    return {"a": float(a), "a_se": float(math.sqrt(cov[0, 0])), "b": float(b),
+            "b_se": float(math.sqrt(cov[1, 1])), "cov_ab": float(cov[0, 1]),
+            "n": int(x.size), "chi2": chi2,
+            "dof": int(x.size) - 2}

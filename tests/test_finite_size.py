@@ -103,25 +103,6 @@ def test_long_caps_tabulate_lifetimes_and_fit_the_divergence_with_the_short_caps
     assert "long caps" in "\n".join(fs._long_markdown([g | {"config": "long_L250"}])).lower()
 
 
-def test_the_weighted_line_is_exact_on_a_line_and_scales_its_errors_by_the_scatter():
-    # theta_50 = 0.014 + 0.5 / L at three widths, errors 1e-4: intercept 0.014 and slope 0.5
-    # to rounding; its standard errors those of (X^T W X)^-1 (the points do not scatter)
-    import numpy as np
-
-    x = 1 / np.array([125.0, 250.0, 500.0])
-    fit = fs.weighted_line(x, 0.014 + 0.5 * x, [1e-4] * 3)
-    assert fit["a"] == pytest.approx(0.014, abs=1e-12)
-    assert fit["b"] == pytest.approx(0.5, rel=1e-9)
-    X = np.column_stack([np.ones(3), x])
-    cov = np.linalg.inv(X.T @ X / 1e-8)
-    assert fit["a_se"] == pytest.approx(cov[0, 0] ** 0.5, rel=1e-9)
-    # the same points moved off the line by +-3 errors: chi2 / dof > 1 scales the errors
-    # up (by sqrt(chi2 / dof)), never down
-    off = fs.weighted_line(x, 0.014 + 0.5 * x + np.array([3e-4, -3e-4, 3e-4]), [1e-4] * 3)
-    assert off["a_se"] > 2 * fit["a_se"]
-    assert fs.weighted_line([250.0], [0.0145], [1e-4]) is None
-
-
 def test_the_rate_slope_of_two_widths_is_the_log_ratio_of_their_rates():
     # two widths: the model has two parameters, so the maximum-likelihood b is exactly
     # ln(r2 / r1) / (L2 - L1): rates 12 / 60 and 3 / 90 per s at 250 and 500 D give

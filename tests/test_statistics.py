@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from saltation import statistics
 from saltation.statistics import block_average, saturated_flux
 
 # eight block means with a known spread: mean 4.5, sample standard deviation sqrt(6)
@@ -58,3 +59,21 @@ def test_saturated_flux_window_is_measured_from_the_first_sample():
     q_sat, err, start = saturated_flux(t, q)
     assert start == pytest.approx(6.0, abs=1e-9)
     assert q_sat == 2.0 and err == 0.0
+
+
+def test_the_weighted_line_is_exact_on_a_line_and_scales_its_errors_by_the_scatter():
+    # theta_50 = 0.014 + 0.5 / L at three widths, errors 1e-4: intercept 0.014 and slope 0.5
+    # to rounding; its standard errors those of (X^T W X)^-1 (the points do not scatter)
+    x = 1 / np.array([125.0, 250.0, 500.0])
+    fit = statistics.weighted_line(x, 0.014 + 0.5 * x, [1e-4] * 3)
+    assert fit["a"] == pytest.approx(0.014, abs=1e-12)
+    assert fit["b"] == pytest.approx(0.5, rel=1e-9)
+    X = np.column_stack([np.ones(3), x])
+    cov = np.linalg.inv(X.T @ X / 1e-8)
+    assert fit["a_se"] == pytest.approx(cov[0, 0] ** 0.5, rel=1e-9)
+    assert fit["cov_ab"] == pytest.approx(cov[0, 1], rel=1e-9) and fit["chi2"] < 1e-12
+    # the same points moved off the line by +-3 errors: chi2 / dof > 1 scales the errors
+    # up (by sqrt(chi2 / dof)), never down
+    off = statistics.weighted_line(x, 0.014 + 0.5 * x + np.array([3e-4, -3e-4, 3e-4]), [1e-4] * 3)
+    assert off["a_se"] > 2 * fit["a_se"]
+    assert statistics.weighted_line([250.0], [0.0145], [1e-4]) is None
