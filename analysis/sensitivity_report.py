@@ -342,8 +342,9 @@ def tornado(rows, out) -> None:
                       [f"{t:+g}" if t else "0" for t in ticks if lo_x <= t <= hi_x])
         label += f"\nlinear within +-{LINEAR:g}, logarithmic beyond"
     ax.set_xlabel(label)
-    ax.set_title("What moves the onset from rest (10 s cap, 250 D box)")
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), fontsize=8, ncol=2)
+    ax.set_title("What moves the onset (10 s cap, 250 D box)")
+    # the smallest shifts are at the bottom: their right side is free for the legend
+    ax.legend(loc="lower right", fontsize=8)
     fig.tight_layout()
     _save(fig, out)
 
