@@ -39,7 +39,7 @@ from common import DOCS, ROOT, WORK, saltating_state, sh, table, write_doc
 
 from saltation.atomic import atomic_path
 from saltation.provenance import MODEL_VERSION, versions
-from saltation.statistics import saturated_flux
+from saltation.statistics import saturated_flux, weighted_line
 
 RECORDS = ROOT / "studies" / "flux_accuracy" / "records"
 BIN = 0.5  # s: the width of the binned flux series a record keeps
@@ -60,16 +60,19 @@ SETTINGS = {
         BASE, callback_interval=40, wind_update_interval=520),
     "t_c 4e-5 s, dt_fraction 0.15": dict(BASE, contact_time=4e-5),
     "t_c 2e-5 s, dt_fraction 0.15": dict(BASE, contact_time=2e-5),
+    "t_c 1e-5 s, dt_fraction 0.15": dict(BASE, contact_time=1e-5),
     "t_c 3e-5 s, dt_fraction 0.05, pair granular (the old defaults)": dict(
         BASE, dt_fraction=0.05, restitution_correction=False, pair_backend="granular"),
 }
 # which settings run at which theta (theta = 0.02 is the expensive one: fewer settings)
 # (at 0.02, t_c 2e-5 s at the default step splits the defaults' deviation into the part of
-# the contact time and the part of the step)
-AT = {0.1: [k for k in SETTINGS if k != "t_c 2e-5 s, dt_fraction 0.15"],
+# the contact time and the part of the step; 1e-5 s adds a third contact time at that step,
+# for the flux's rigid limit t_c -> 0)
+AT = {0.1: [k for k in SETTINGS if k not in ("t_c 2e-5 s, dt_fraction 0.15",
+                                              "t_c 1e-5 s, dt_fraction 0.15")],
       0.02: ["reference (t_c 2e-5 s, dt_fraction 0.05)", "t_c 3e-5 s, dt_fraction 0.1",
              "t_c 3e-5 s, dt_fraction 0.15", "t_c 3e-5 s, dt_fraction 0.2",
-             "t_c 2e-5 s, dt_fraction 0.15"]}
+             "t_c 2e-5 s, dt_fraction 0.15", "t_c 1e-5 s, dt_fraction 0.15"]}
 
 
 def key_of(overrides):
@@ -300,10 +303,31 @@ def _contact_time_part(recs):
     if not recs.get(soft) or not recs.get(stiff):
         return ""
     dev, err = _deviation(list(recs[soft].values()), list(recs[stiff].values()))
-    return (f"The contact time's part: the defaults (t_c 3e-5 s, {len(recs[soft])} runs) "
-            f"against t_c 2e-5 s at the same dt_fraction 0.15 ({len(recs[stiff])} runs): "
-            f"**{100 * dev:+.2f} +- {100 * err:.2f} %**; the rest of the defaults' deviation "
-            "from the reference is the step's.\n\n")
+    out = (f"The contact time's part: the defaults (t_c 3e-5 s, {len(recs[soft])} runs) "
+           f"against t_c 2e-5 s at the same dt_fraction 0.15 ({len(recs[stiff])} runs): "
+           f"**{100 * dev:+.2f} +- {100 * err:.2f} %**; the rest of the defaults' deviation "
+           "from the reference is the step's.\n\n")
+    # the rigid limit: q_sat against t_c at dt_fraction 0.15, a weighted line to t_c -> 0
+    at = {t_c: recs.get(f"t_c {label} s, dt_fraction 0.15")
+          for t_c, label in ((1e-5, "1e-5"), (2e-5, "2e-5"), (3e-5, "3e-5"))}
+    at = {t_c: list(r.values()) for t_c, r in at.items() if r}
+    if len(at) < 3:
+        return out + ("The rigid limit of the flux (t_c -> 0): needs t_c 1e-5, 2e-5 and "
+                      "3e-5 s at dt_fraction 0.15.\n\n")
+    means = {t_c: _mean_flux(r) for t_c, r in at.items()}
+    fit = weighted_line(list(means), [m for m, _ in means.values()],
+                        [e for _, e in means.values()])
+    q0, q0_err = fit["a"], 1.96 * fit["a_se"]
+    qd = means[3e-5][0]
+    return out + (
+        "The rigid limit of the flux: a weighted straight line in t_c through q_sat at "
+        + ", ".join(f"{t_c:g} s ({m:.5f} +- {e:.5f}, {len(at[t_c])} runs)"
+                    for t_c, (m, e) in sorted(means.items()))
+        + f" (dt_fraction 0.15; chi2 {fit['chi2']:.1f} for {fit['dof']} degree of freedom) "
+        f"gives q_sat = {q0:.5f} ({q0 - q0_err:.5f} - {q0 + q0_err:.5f}) at t_c -> 0: the "
+        f"defaults' flux is {100 * (qd / q0 - 1):+.1f} % from it "
+        f"({100 * (qd / (q0 + q0_err) - 1):+.1f} to {100 * (qd / (q0 - q0_err) - 1):+.1f} %)."
+        "\n\n")
 
 
 def _ranges(seeds):

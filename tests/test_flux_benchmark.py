@@ -91,3 +91,19 @@ def test_the_contact_time_part_is_the_defaults_against_the_stiffer_contacts():
     text = flux_accuracy._contact_time_part(recs)
     assert "**-4.00 +- 1.39 %**" in text and "(2 runs)" in text
     assert flux_accuracy._contact_time_part({soft: recs[soft], stiff: {}}) == ""
+
+
+def test_the_flux_rigid_limit_is_the_line_through_three_contact_times():
+    """q_sat = 0.0050 - 20 t_c exactly (runs of equal flux, block errors 1 %) at t_c = 1, 2
+    and 3e-5 s: the page's line gives 0.00500 at t_c -> 0 and the defaults' (3e-5 s)
+    0.00440 as -12.0 % from it; with only two contact times it says what is missing."""
+    def runs(t_c):
+        return {s: {"q": 0.0050 - 20 * t_c, "err": 0.01 * (0.0050 - 20 * t_c)}
+                for s in range(1, 5)}
+    recs = {f"t_c {label} s, dt_fraction 0.15": runs(t)
+            for t, label in ((1e-5, "1e-5"), (2e-5, "2e-5"), (3e-5, "3e-5"))}
+    assert set(recs) <= set(flux_accuracy.AT[0.02])  # the labels the benchmark runs at 0.02
+    text = flux_accuracy._contact_time_part(recs)
+    assert "q_sat = 0.00500 (" in text and "flux is -12.0 % from it" in text
+    del recs["t_c 1e-5 s, dt_fraction 0.15"]
+    assert "needs t_c 1e-5, 2e-5 and 3e-5 s" in flux_accuracy._contact_time_part(recs)
