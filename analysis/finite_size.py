@@ -24,11 +24,12 @@ import math
 from pathlib import Path
 
 import numpy as np
+from scipy import stats
 
 from saltation.analysis import onset_search, survival, survival_models
 from saltation.atomic import write_text
-from saltation.statistics import weighted_line
 from saltation.parameters import check_writable, exits_on_bad_input
+from saltation.statistics import weighted_line
 
 REFERENCES = {"rest": Path("studies/statistics/normal_rest"),
               "saltating": Path("studies/sensitivity_saltating/defaults/records")}
@@ -144,8 +145,6 @@ def rate_slope(rows: list[dict], confidence: float = 0.95) -> dict | None:
     nll = c.sum() * (np.log(np.sum(E * np.exp(expo - shift), axis=1)) + shift[:, 0]) \
         - b * float(np.sum(c * L))
     best = int(np.argmin(nll))
-    from scipy import stats
-
     inside = np.flatnonzero(nll <= nll[best] + stats.chi2.ppf(confidence, 1) / 2)
     return {"theta": rows[0]["theta"], "widths": sorted({float(x) for x in L}),
             "deaths": int(c.sum()), "b": float(b[best]), "b_lo": float(b[inside[0]]),

@@ -22,8 +22,8 @@ import numpy as np
 
 from saltation.analysis import onset_search, survival
 from saltation.atomic import write_text
-from saltation.statistics import weighted_line
 from saltation.parameters import check_writable, exits_on_bad_input
+from saltation.statistics import weighted_line
 
 DEFAULTS_FOLDER = Path("studies/statistics/normal_rest")
 COMBINATIONS = "sensitivity_combination"  # config/<this>/: several factors changed at once
