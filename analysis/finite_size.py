@@ -98,22 +98,25 @@ def decay_rates(rows: list[dict], width: float, start: str) -> list[dict]:
 
 
 def collect(configs, references=REFERENCES) -> tuple[list[dict], list[dict]]:
-    """(points, decay rows) of every config whose study has records, and the references."""
+    """(points, decay rows) of every config whose study has records, and the references;
+    each point says whether its search has finished (``finished``; the references have)."""
     from saltation.study_config import load_and_validate
 
-    sources = [(DEFAULT_WIDTH, start, folder) for start, folder in references.items()
+    sources = [(DEFAULT_WIDTH, start, folder, True) for start, folder in references.items()
                if folder.exists()]
     for path in configs:
         config = load_and_validate(path)
         if "search" not in config:
             continue  # the long caps' fixed designs (long_L*.yaml): lifetimes, not an edge
-        folder = onset_search.study_folder(path) / "records"
-        if folder.is_dir():
-            sources.append((width_of(config), onset_search.start_of(config), folder))
+        study = onset_search.study_folder(path)
+        if (study / "records").is_dir():
+            start = onset_search.start_of(config)
+            left, _ = onset_search.next_runs(config, onset_search.read_outcomes(study, start))
+            sources.append((width_of(config), start, study / "records", not left))
     points, rates = [], []
-    for width, start, folder in sorted(sources, key=lambda s: (s[1], s[0])):
+    for width, start, folder, finished in sorted(sources, key=lambda s: (s[1], s[0])):
         rows = survival.read_records([folder])
-        points.append(point(rows, width, start))
+        points.append(point(rows, width, start) | {"finished": finished})
         rates += decay_rates(rows, width, start)
     return points, rates
 
@@ -172,11 +175,12 @@ def scaling(points, rates) -> dict:
     above does not fall: a crossover that sharpens with L; neither: no sign of a sharp
     transition in these boxes. Intervals are 95 %; "shrinks", "falls" mean the whole
     interval below 0. Also the CPU time per simulated second against the grains (log-log
-    slope; 1 is linear). Returns {start: {...}, "cost": fit or None}."""
+    slope; 1 is linear). Points of searches still running are left out. Returns {start:
+    {...}, "cost": fit or None}."""
     out = {}
     for start in ("rest", "saltating"):
-        ps = sorted((p for p in points if p["start"] == start and math.isfinite(p["theta_50"])),
-                    key=lambda p: p["L"])
+        ps = sorted((p for p in points if p["start"] == start and p.get("finished", True)
+                     and math.isfinite(p["theta_50"])), key=lambda p: p["L"])
         L = np.array([p["L"] for p in ps], dtype=float)
         res = {"widths": [float(x) for x in L],
                "theta_inf": weighted_line(1 / L, [p["theta_50"] for p in ps],
@@ -379,7 +383,8 @@ def markdown(points, rates) -> str:
              "| start | L (D) | runs | theta_50 | 95 % interval | w (95 %) | share ignited | CPU h |",
              "|---|---|---|---|---|---|---|---|"]
     for p in points:
-        lines.append(f"| {p['start']} | {p['L']:g} | {p['runs']} | {_f(p['theta_50'])} | "
+        runs = f"{p['runs']}" + ("" if p.get("finished", True) else " (running)")
+        lines.append(f"| {p['start']} | {p['L']:g} | {runs} | {_f(p['theta_50'])} | "
                      f"{_f(p['lo'])} - {_f(p['hi'])} | {_f(p['w'], '.5f')} ({_f(p['w_lo'], '.5f')} - "
                      f"{_f(p['w_hi'], '.5f')}) | "
                      f"{_f(p.get('share_ignited', math.nan), '.2f')} | {p['cpu_h']:.1f} |")

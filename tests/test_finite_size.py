@@ -170,3 +170,18 @@ def test_two_widths_leave_the_verdict_undecided():
     sc = fs.scaling(*_scene(-1.0, 0.004, 0.0, widths=(250.0, 500.0)))
     assert sc["rest"]["verdict"] == "undecided"
     assert sc["saltating"]["verdict"] == "undecided" and sc["saltating"]["widths"] == []
+
+
+def test_a_search_still_running_is_left_out_of_the_verdict():
+    # the 1000 D search has not finished: its theta_50 is no estimate yet, so the verdict
+    # stands on the three other widths (and the table says it is running)
+    points, rates = _scene(-1.0, 0.004, 0.0)
+    points[-1] |= {"finished": False, "runs": 14, "cpu_h": 0.1, "share_ignited": 0.5}
+    sc = fs.scaling(points, rates)
+    assert sc["rest"]["widths"] == [125.0, 250.0, 500.0]
+    assert sc["rest"]["verdict"] == "a sharp transition with a jump"
+    for p in points[:-1]:
+        p |= {"runs": 60, "cpu_h": 1.0, "share_ignited": 0.6}
+    for p in points:
+        p["q_above_theta"] = p["theta_50"] + 0.002
+    assert "| rest | 1000 | 14 (running) |" in fs.markdown(points, [])
