@@ -110,9 +110,8 @@ def collect(configs, references=REFERENCES) -> tuple[list[dict], list[dict]]:
             continue  # the long caps' fixed designs (long_L*.yaml): lifetimes, not an edge
         study = onset_search.study_folder(path)
         if (study / "records").is_dir():
-            start = onset_search.start_of(config)
-            left, _ = onset_search.next_runs(config, onset_search.read_outcomes(study, start))
-            sources.append((width_of(config), start, study / "records", not left))
+            sources.append((width_of(config), onset_search.start_of(config),
+                            study / "records", not onset_search.plan(config, study)))
     points, rates = [], []
     for width, start, folder, finished in sorted(sources, key=lambda s: (s[1], s[0])):
         rows = survival.read_records([folder])

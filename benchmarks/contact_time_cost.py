@@ -55,11 +55,11 @@ def main(argv=None) -> int:
             print(f"round {k + 1}/{args.rounds}: t_c {t:g} s, "
                   f"{runs[t][-1]['wall'] / runs[t][-1]['simulated']:.1f} CPU s per simulated s",
                   file=sys.stderr)
+    cost = {t: [r["wall"] / r["simulated"] for r in rs] for t, rs in runs.items()}
     rows = []
     for t in sorted(args.contact_times):
-        cost = [r["wall"] / r["simulated"] for r in runs[t]]
-        ratio = [a / b for a, b in zip(cost, (r["wall"] / r["simulated"] for r in runs[DEFAULT]))]
-        rows.append([f"{t:g}", f"{runs[t][0]['dt'] * 1e6:.3f}", f"{median(cost):.1f}",
+        ratio = [a / b for a, b in zip(cost[t], cost[DEFAULT])]
+        rows.append([f"{t:g}", f"{runs[t][0]['dt'] * 1e6:.3f}", f"{median(cost[t]):.1f}",
                      f"{median(ratio):.2f} ({min(ratio):.2f} - {max(ratio):.2f})",
                      f"{DEFAULT / t:.2f}"])
     body = (f"From the saltating state of seed {args.seed} (theta = 0.1, 0.4 s from rest), "

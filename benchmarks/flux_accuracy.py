@@ -73,6 +73,9 @@ AT = {0.1: [k for k in SETTINGS if k not in ("t_c 2e-5 s, dt_fraction 0.15",
       0.02: ["reference (t_c 2e-5 s, dt_fraction 0.05)", "t_c 3e-5 s, dt_fraction 0.1",
              "t_c 3e-5 s, dt_fraction 0.15", "t_c 3e-5 s, dt_fraction 0.2",
              "t_c 2e-5 s, dt_fraction 0.15", "t_c 1e-5 s, dt_fraction 0.15"]}
+# the flux's rigid limit: the settings at 0.02 that differ from BASE in the contact time only
+RIGID_SERIES = [label for label in AT[0.02]
+                if SETTINGS[label] == dict(BASE, contact_time=SETTINGS[label]["contact_time"])]
 
 
 def key_of(overrides):
@@ -308,9 +311,8 @@ def _contact_time_part(recs):
            f"**{100 * dev:+.2f} +- {100 * err:.2f} %**; the rest of the defaults' deviation "
            "from the reference is the step's.\n\n")
     # the rigid limit: q_sat against t_c at dt_fraction 0.15, a weighted line to t_c -> 0
-    at = {t_c: recs.get(f"t_c {label} s, dt_fraction 0.15")
-          for t_c, label in ((1e-5, "1e-5"), (2e-5, "2e-5"), (3e-5, "3e-5"))}
-    at = {t_c: list(r.values()) for t_c, r in at.items() if r}
+    at = {SETTINGS[label]["contact_time"]: list(recs[label].values())
+          for label in RIGID_SERIES if recs.get(label)}
     if len(at) < 3:
         return out + ("The rigid limit of the flux (t_c -> 0): needs t_c 1e-5, 2e-5 and "
                       "3e-5 s at dt_fraction 0.15.\n\n")
