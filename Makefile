@@ -23,7 +23,7 @@ help:
 	@echo "make sensitivity-status  where each search of config/sensitivity/ stands"
 	@echo "make sensitivity-report  docs/sensitivity.md, .csv and the tornado figure from the records so far"
 	@echo "make finite-size  the onset searches at box widths 125, 500 and 1000 D (config/finite_size/; on the defaults docs/model.md decides)"
-	@echo "make finite-size-long  the saltating state's lifetimes with 100 s caps at 250 D (config/finite_size/long_L*.yaml)"
+	@echo "make finite-size-long  the saltating state's lifetimes with long caps (100 s at 250 D, 30 s at 1000 D: config/finite_size/long_L*.yaml)"
 	@echo "make finite-size-report  docs/finite_size.md, .csv and figure from the records so far"
 	@echo "make flux-law  the saturated flux with seeds at ten theta, the bed-depletion check and claim 7 in other units (config/flux_law/)"
 	@echo "make flux-law-report  docs/flux_law.md, .csv and figures (claims 4-7, the field site) from the flux records so far"

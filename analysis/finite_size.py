@@ -29,7 +29,7 @@ from scipy import stats
 from saltation.analysis import onset_search, survival, survival_models
 from saltation.atomic import write_text
 from saltation.parameters import check_writable, exits_on_bad_input
-from saltation.statistics import weighted_line
+from saltation.statistics import Z95, weighted_line
 
 REFERENCES = {"rest": Path("studies/statistics/normal_rest"),
               "saltating": Path("studies/sensitivity_saltating/defaults/records")}
@@ -118,9 +118,6 @@ def collect(configs, references=REFERENCES) -> tuple[list[dict], list[dict]]:
         points.append(point(rows, width, start) | {"finished": finished})
         rates += decay_rates(rows, width, start)
     return points, rates
-
-
-Z95 = 1.959964  # the normal 97.5 % quantile: a 95 % interval is +- Z95 standard errors
 
 
 RATE_SLOPES = np.linspace(-0.03, 0.03, 2401)  # 1/D: e^(-0.03 x 875 D) = 4e-12 end to end
@@ -444,14 +441,20 @@ def figure(points, rates, out, sc=None) -> None:
         if not ps:
             continue
         L = [p["L"] for p in ps]
-        a.errorbar(L, [p["theta_50"] for p in ps],
+        ta = a.errorbar(L, [p["theta_50"] for p in ps],
                    yerr=[[p["theta_50"] - p["lo"] for p in ps],
                          [p["hi"] - p["theta_50"] for p in ps]],
                    marker=marker, capsize=3, label=f"from {start}" if start == "rest"
                    else "saltating state")
-        b.errorbar(L, [p["w"] for p in ps], yerr=[[p["w"] - p["w_lo"] for p in ps],
-                                                   [p["w_hi"] - p["w"] for p in ps]],
-                   marker=marker, capsize=3, label=start)
+        wb = b.errorbar(L, [p["w"] for p in ps], yerr=[[p["w"] - p["w_lo"] for p in ps],
+                                                        [p["w_hi"] - p["w"] for p in ps]],
+                        marker=marker, capsize=3, label=start)
+        running = [p for p in ps if not p.get("finished", True)]
+        if running:  # open markers: the search has not reached its precision or max_runs
+            for ax, key, drawn in ((a, "theta_50", ta), (b, "w", wb)):
+                ax.plot([p["L"] for p in running], [p[key] for p in running], marker,
+                        ls="none", mfc="white", color=drawn.lines[0].get_color(), zorder=3,
+                        label=f"{start}: search running" if ax is a else None)
         for theta in sorted({r["theta"] for r in rates if r["start"] == start}):
             rs = [r for r in rates if r["start"] == start and r["theta"] == theta
                   and math.isfinite(r["rate"]) and r["rate"] > 0]
@@ -467,9 +470,10 @@ def figure(points, rates, out, sc=None) -> None:
             d.plot(L, [p.get("share_ignited", math.nan) for p in ps], marker=marker,
                    label="starts from rest")
         for t in FIXED_THETAS:
-            m = [p.get(f"median_{t:g}", (math.nan,))[0] for p in ps]
-            e.plot(L, [x if math.isfinite(x) else 10.0 for x in m], marker=marker,
-                   label=f"{start}, theta {t:g} (10: more than half alive)")
+            # not run at t: left out; run, with more than half alive at the cap: drawn at 10
+            m = [p[f"median_{t:g}"][0] if f"median_{t:g}" in p else None for p in ps]
+            e.plot(L, [math.nan if x is None else x if math.isfinite(x) else 10.0 for x in m],
+                   marker=marker, label=f"{start}, theta {t:g} (10: more than half alive)")
         f.errorbar(L, [p["q_above"] for p in ps], yerr=[p["q_above_err"] for p in ps],
                    marker=marker, capsize=3, label=start)
         h.plot([p.get("n_grains") or math.nan for p in ps], [p["cpu_s_per_s"] for p in ps],
@@ -482,8 +486,17 @@ def figure(points, rates, out, sc=None) -> None:
             text += ["  " + w[:60] for w in sc[start]["why"]]
         g.text(0.0, 1.0, "\n".join(text), va="top", ha="left", fontsize=7, wrap=True,
                transform=g.transAxes)
+    from matplotlib.ticker import NullFormatter, ScalarFormatter
+
+    widths = sorted({p["L"] for p in points})
+    grains = sorted({p["n_grains"] for p in points if p.get("n_grains")})
+    for ax, ticks in ((a, widths), (b, widths), (c, widths), (d, widths), (e, widths),
+                      (f, widths), (h, grains)):
+        ax.set_xscale("log")  # ticks at the boxes measured, in plain numbers
+        ax.set_xticks(ticks)
+        ax.xaxis.set_major_formatter(ScalarFormatter())
+        ax.xaxis.set_minor_formatter(NullFormatter())
     for ax in (a, b, c, d, e, f):
-        ax.set_xscale("log")
         ax.set_xlabel("box width L (D)")
     a.set_ylabel("theta_50 (10 s cap)")
     b.set_ylabel("logistic width w (95 %)")
@@ -493,7 +506,6 @@ def figure(points, rates, out, sc=None) -> None:
     d.set_ylabel("share ignited")
     e.set_ylabel("median lifetime (s, Kaplan-Meier)")
     f.set_ylabel("survivors' q~ at theta_50 + 0.002")
-    h.set_xscale("log")
     h.set_yscale("log")
     h.set_xlabel("grains")
     h.set_ylabel("CPU s per simulated s")

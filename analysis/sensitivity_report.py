@@ -23,7 +23,7 @@ import numpy as np
 from saltation.analysis import onset_search, survival
 from saltation.atomic import write_text
 from saltation.parameters import check_writable, exits_on_bad_input
-from saltation.statistics import weighted_line
+from saltation.statistics import Z95, weighted_line
 
 DEFAULTS_FOLDER = Path("studies/statistics/normal_rest")
 COMBINATIONS = "sensitivity_combination"  # config/<this>/: several factors changed at once
@@ -138,7 +138,7 @@ def table(configs, defaults_folder=DEFAULTS_FOLDER) -> list[dict]:
 def rigid_limit(rows, default_t_c: float = 3e-5) -> dict | None:
     """theta_50 from rest against the contact time t_c (the defaults' row at
     ``default_t_c``, s) of the finished searches, extrapolated to t_c -> 0 by a straight
-    line (saltation.statistics.weighted_line, sigma: the interval's half-width / 1.96), with the
+    line (saltation.statistics.weighted_line, sigma: the interval's half-width / Z95), with the
     extrapolation's 95 % interval. None with fewer than three contact times measured."""
     pts = [(default_t_c if r["factor"] == "defaults" else float(r["value"]), r)
            for r in rows if r["start"] == "rest" and r["factor"] in ("defaults", "contact_time")
@@ -148,8 +148,8 @@ def rigid_limit(rows, default_t_c: float = 3e-5) -> dict | None:
         return None
     t = [p[0] for p in pts]
     fit = weighted_line(t, [p[1]["theta_50"] for p in pts],
-                        [max((p[1]["hi"] - p[1]["lo"]) / 2 / 1.96, 1e-6) for p in pts])
-    err = 1.96 * fit["a_se"]
+                        [max((p[1]["hi"] - p[1]["lo"]) / 2 / Z95, 1e-6) for p in pts])
+    err = Z95 * fit["a_se"]
     return {"theta_50": fit["a"], "lo": fit["a"] - err, "hi": fit["a"] + err,
             "slope": fit["b"], "chi2": fit["chi2"], "dof": fit["dof"],
             "t_c": [float(x) for x in t]}

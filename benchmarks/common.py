@@ -32,13 +32,16 @@ def bed(seed=1, sets=()):
     return out
 
 
-def saltating_state(theta=0.1, duration=0.4, seed=1):
-    """The final state of a run at theta (grains in flight), made once, reused."""
-    out = WORK / f"state_theta{theta}_seed{seed}.data"
+def saltating_state(theta=0.1, duration=0.4, seed=1, sets=()):
+    """The final state of a run at theta (grains in flight), made once, reused; ``sets``
+    are parameter overrides (NAME=VALUE) of the bed and the run."""
+    tag = "_".join(s.replace("=", "") for s in sets)
+    out = WORK / f"state_theta{theta}_seed{seed}{'_' + tag if tag else ''}.data"
     if not out.exists():
-        b = bed(seed)
+        b = bed(seed, sets)
         sh(["run", "--bed", b, "--theta", theta, "--duration", duration, "--seed", seed,
-            "--out", out.with_suffix(".h5"), "--no-dump", "--final-state", out, "--quiet"])
+            "--out", out.with_suffix(".h5"), "--no-dump", "--final-state", out, "--quiet",
+            *[a for s in sets for a in ("--set", s)]])
     return out
 
 

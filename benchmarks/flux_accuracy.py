@@ -39,7 +39,7 @@ from common import DOCS, ROOT, WORK, saltating_state, sh, table, write_doc
 
 from saltation.atomic import atomic_path
 from saltation.provenance import MODEL_VERSION, versions
-from saltation.statistics import saturated_flux, weighted_line
+from saltation.statistics import Z95, saturated_flux, weighted_line
 
 RECORDS = ROOT / "studies" / "flux_accuracy" / "records"
 BIN = 0.5  # s: the width of the binned flux series a record keeps
@@ -319,7 +319,7 @@ def _contact_time_part(recs):
     means = {t_c: _mean_flux(r) for t_c, r in at.items()}
     fit = weighted_line(list(means), [m for m, _ in means.values()],
                         [e for _, e in means.values()])
-    q0, q0_err = fit["a"], 1.96 * fit["a_se"]
+    q0, q0_err = fit["a"], Z95 * fit["a_se"]
     qd = means[3e-5][0]
     return out + (
         "The rigid limit of the flux: a weighted straight line in t_c through q_sat at "

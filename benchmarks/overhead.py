@@ -31,6 +31,7 @@ import time
 
 from saltation import parameters, physics  # first: it keeps numpy's BLAS to one thread
 from saltation.simulation import check_run, open_system
+from saltation.statistics import Z95
 
 import numpy as np
 from common import DOCS, Timer, median, saltating_state, table, write_doc
@@ -111,7 +112,7 @@ def describe(state):
         return f"transport alive after {a['duration_simulated']:.1f} s"
 
 
-def median_ci(xs, z=1.96):
+def median_ci(xs, z=Z95):
     """Median and its 95 % confidence interval from order statistics (n >= 6)."""
     xs = sorted(xs)
     n = len(xs)

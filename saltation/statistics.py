@@ -7,6 +7,9 @@ import math
 
 import numpy as np
 
+# the normal distribution's 97.5 % quantile: a 95 % interval is +- Z95 standard errors
+Z95 = 1.959964
+
 
 def block_average(x: np.ndarray, n_blocks: int = 8) -> tuple[float, float]:
     """Mean and its standard error from ``n_blocks`` contiguous block means."""
