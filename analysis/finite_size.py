@@ -5,8 +5,9 @@ docs/figures/finite_size.png from the onset searches at other box widths
 config/sensitivity_saltating/defaults.yaml).
 
 Per box width L (in D) and start: theta_50 with its 95 % profile-likelihood interval and
-the logistic width w (survival.profile_interval), the share ignited (starts from rest,
-survival_models.ignited), and at every theta run the decay rate r of transport after its
+the logistic width w (survival.profile_interval), from rest theta_ign,50 where half
+ignite (survival_models.ignition_edge) and the share ignited at fixed theta, and at every
+theta run the decay rate r of transport after its
 delay (survival_models.delay_hazard, ignited starts and saltating states; 1/s, 95 %
 interval). What scaling tells: a sharp transition has a theta_50 that converges and a w
 that shrinks as L grows, and above it a decay rate that falls with L (roughly
@@ -47,7 +48,8 @@ ABOVE = 0.002  # the survivors' flux is taken this far above theta_50 (as in sen
 
 
 def point(rows: list[dict], width: float, start: str) -> dict:
-    """theta_50, its interval and the logistic width of one box width and start; the
+    """theta_50, its interval and the logistic width of one box width and start; from rest
+    theta_ign,50 (half ignite) and the share ignited at FIXED_THETAS where run; the
     survivors' flux at theta_50 + ABOVE; the Kaplan-Meier median lifetime (s, with its
     interval) at FIXED_THETAS where run; the CPU time per simulated second (the median over
     the runs that lived past 2 s, in which transport ran most of the time) and the grains."""
@@ -58,9 +60,13 @@ def point(rows: list[dict], width: float, start: str) -> dict:
            "cpu_h": sum(r["wall_time"] for r in rows
                         if math.isfinite(r.get("wall_time", math.nan))) / 3600,
            "n_grains": next((r.get("n_grains") for r in rows), None)}
-    if start == "rest" and rows:
-        ign = np.array([bool(survival_models.ignited(r)) for r in rows])
-        out["share_ignited"] = float(ign.mean())
+    if start == "rest":
+        out |= survival_models.ignition_edge(rows)
+        for theta in FIXED_THETAS:  # the share ignited where every width ran
+            sel = [r for r in rows if math.isclose(r["theta"], theta)]
+            if sel:
+                out[f"ignited_{theta:g}"] = (sum(bool(survival_models.ignited(r)) for r in sel),
+                                             len(sel))
     above = survival.survivors_flux_above(rows, fit["theta_50"], ABOVE)
     out |= {"q_above": above["q"], "q_above_err": above["q_err"],
             "q_above_theta": above["theta"]}
@@ -376,14 +382,20 @@ def markdown(points, rates) -> str:
              "theta_50: half of the starts alive at the 10 s cap, with its 95 % "
              "profile-likelihood interval and the logistic width w; the decay rate r "
              "(1/s) of transport after its delay, with its 95 % interval (Poisson, given the delay).", "",
-             "| start | L (D) | runs | theta_50 | 95 % interval | w (95 %) | share ignited | CPU h |",
-             "|---|---|---|---|---|---|---|---|"]
+             "| start | L (D) | runs | theta_50 | 95 % interval | w (95 %) | theta_ign,50 (half ignite, 95 %) | "
+             + " | ".join(f"ignited at {t:g}" for t in FIXED_THETAS) + " | CPU h |",
+             "|---|---|---|---|---|---|---|---|" + "---|" * len(FIXED_THETAS)]
     for p in points:
+        ign = [f"{p[f'ignited_{t:g}'][0]}/{p[f'ignited_{t:g}'][1]}"
+               if f"ignited_{t:g}" in p else "" for t in FIXED_THETAS]
         runs = f"{p['runs']}" + ("" if p.get("finished", True) else " (running)")
         lines.append(f"| {p['start']} | {p['L']:g} | {runs} | {_f(p['theta_50'])} | "
                      f"{_f(p['lo'])} - {_f(p['hi'])} | {_f(p['w'], '.5f')} ({_f(p['w_lo'], '.5f')} - "
                      f"{_f(p['w_hi'], '.5f')}) | "
-                     f"{_f(p.get('share_ignited', math.nan), '.2f')} | {p['cpu_h']:.1f} |")
+                     + (f"{_f(p['ign_50'])} ({_f(p['ign_lo'])} - {_f(p['ign_hi'])})"
+                        if math.isfinite(p.get("ign_50", math.nan)) else "")
+                     + " | " + " | ".join(ign)
+                     + f" | {p['cpu_h']:.1f} |")
     lines += ["", "The survivors' flux a step above the edge, the median lifetime (Kaplan-Meier, "
               "s; inf: more than half alive at the cap) at fixed theta, and the cost:", "",
               "| start | L (D) | grains | q~ at theta_50 + 0.002 (theta) | "
@@ -418,7 +430,7 @@ def markdown(points, rates) -> str:
 
 def csv_text(points) -> str:
     cols = ("start", "L", "n_grains", "runs", "theta_50", "lo", "hi", "w", "w_lo", "w_hi",
-            "share_ignited", "q_above", "q_above_err", "cpu_s_per_s", "cpu_h")
+            "ign_50", "ign_lo", "ign_hi", "q_above", "q_above_err", "cpu_s_per_s", "cpu_h")
     lines = [",".join(cols)]
     for p in points:
         lines.append(",".join(str(p.get(c, "")) if not isinstance(p.get(c), float)
@@ -466,9 +478,15 @@ def figure(points, rates, out, sc=None) -> None:
         if not ps:
             continue
         L = [p["L"] for p in ps]
-        if start == "rest":
-            d.plot(L, [p.get("share_ignited", math.nan) for p in ps], marker=marker,
-                   label="starts from rest")
+        if start == "rest":  # where the starts ignite, beside where they live to the cap
+            ign = [p for p in ps if math.isfinite(p.get("ign_50", math.nan))]
+            d.errorbar([p["L"] for p in ign], [p["ign_50"] for p in ign],
+                       yerr=[[p["ign_50"] - p["ign_lo"] for p in ign],
+                             [p["ign_hi"] - p["ign_50"] for p in ign]],
+                       marker=marker, capsize=3, label="theta_ign,50 (half ignite)")
+            live = [p for p in ps if math.isfinite(p["theta_50"])]
+            d.plot([p["L"] for p in live], [p["theta_50"] for p in live], marker=marker,
+                   ls=":", color="grey", label="theta_50 (half live to the cap)")
         for t in FIXED_THETAS:
             # not run at t: left out; run, with more than half alive at the cap: drawn at 10
             m = [p[f"median_{t:g}"][0] if f"median_{t:g}" in p else None for p in ps]
@@ -503,7 +521,7 @@ def figure(points, rates, out, sc=None) -> None:
     b.set_yscale("log")
     c.set_ylabel("decay rate after the delay (1/s)")
     c.set_yscale("log")
-    d.set_ylabel("share ignited")
+    d.set_ylabel("theta where half of the starts from rest ignite")
     e.set_ylabel("median lifetime (s, Kaplan-Meier)")
     f.set_ylabel("survivors' q~ at theta_50 + 0.002")
     h.set_yscale("log")

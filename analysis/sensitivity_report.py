@@ -79,16 +79,11 @@ def ignition_and_decay(rows: list[dict], start: str, theta_50: float) -> dict:
     saltating states) at the theta run nearest theta_50, with its runs."""
     from saltation.analysis import survival_models as models
 
-    out = {"ign_50": math.nan, "ign_lo": math.nan, "ign_hi": math.nan,
-           "decay_theta": math.nan, "decay_rate": math.nan, "decay_lo": math.nan,
+    out = {"decay_theta": math.nan, "decay_rate": math.nan, "decay_lo": math.nan,
            "decay_hi": math.nan, "decay_runs": 0}
+    out |= models.ignition_edge(rows if start == "rest" else [])
     if not rows:
         return out
-    if start == "rest":
-        ign = survival.profile_interval([r["theta"] for r in rows],
-                                        [bool(models.ignited(r)) for r in rows])
-        if not ign["at_end"]:  # (at the scan's end it is a bound, not an estimate)
-            out |= {"ign_50": ign["theta_50"], "ign_lo": ign["low"], "ign_hi": ign["high"]}
     if math.isfinite(theta_50):
         levels = np.unique([r["theta"] for r in rows])
         theta = float(levels[np.argmin(np.abs(levels - theta_50))])

@@ -37,6 +37,22 @@ def ignited(row, t_ign: float = IGNITION_TIME):
     return row["outcome"] == "alive" or row["lifetime"] > t_ign
 
 
+def ignition_edge(rows, t_ign: float = IGNITION_TIME) -> dict:
+    """theta_ign,50, where half of the starts from rest of ``rows`` ignite, with its 95 %
+    profile-likelihood interval (survival.profile_interval): {"ign_50", "ign_lo",
+    "ign_hi"}, NaN where no edge is found or the optimum sits at the scan's end (a bound,
+    not an estimate). Unlike a share pooled over the runs it does not depend on where an
+    adaptive search put them (near its theta_50)."""
+    out = {"ign_50": math.nan, "ign_lo": math.nan, "ign_hi": math.nan}
+    rest = [r for r in rows if r["start"] == "rest"]
+    if rest:
+        ign = survival.profile_interval([r["theta"] for r in rest],
+                                        [bool(ignited(r, t_ign)) for r in rest])
+        if math.isfinite(ign["theta_50"]) and not ign["at_end"]:
+            out = {"ign_50": ign["theta_50"], "ign_lo": ign["low"], "ign_hi": ign["high"]}
+    return out
+
+
 def ignition_gap(rows, t_ign: float = IGNITION_TIME) -> dict:
     """Per law, the gap the ignition rule sits in: the longest death time at or below
     ``t_ign`` and the shortest above it among the starts from rest (s)."""

@@ -29,7 +29,23 @@ def test_starts_from_rest_that_never_ignited_are_left_out_of_the_decay():
     (r,) = fs.decay_rates(rows, 250.0, "rest")
     assert r["runs"] == 2 and r["deaths"] == 1
     p = fs.point(rows, 250.0, "rest")
-    assert p["share_ignited"] == 0.5 and p["cpu_h"] == pytest.approx(0.4)
+    assert p["ignited_0.014"] == (2, 4) and p["cpu_h"] == pytest.approx(0.4)
+
+
+def test_where_half_ignite_does_not_depend_on_where_the_search_put_its_runs():
+    # starts from rest that ignite (live past 0.75 s) from theta 0.013 up: theta_ign,50
+    # lies in the gap 0.012 - 0.013 whether the runs crowd below it or above it (a
+    # share pooled over the runs would read 0.2 and 0.8)
+    def runs(counts):
+        return [{"start": "rest", "scene": "plain", "theta": t, "seed": i + 1,
+                 "outcome": "died", "lifetime": 0.2 if t < 0.0125 else 3.0, "cap": 10.0,
+                 "q_sat": 0.0, "wall_time": 10.0, "n_grains": 500}
+                for t, n in counts.items() for i in range(n)]
+    for counts in ({0.011: 8, 0.012: 8, 0.013: 2, 0.014: 2}, {0.011: 2, 0.012: 2, 0.013: 8,
+                                                              0.014: 8}):
+        p = fs.point(runs(counts), 250.0, "rest")
+        # completely separated outcomes: the interval spans the gap and a little past it
+        assert 0.012 <= p["ign_50"] <= 0.013 and p["ign_lo"] < 0.0125 < p["ign_hi"]
 
 
 def test_the_table_sets_widths_side_by_side():
@@ -176,12 +192,30 @@ def test_a_search_still_running_is_left_out_of_the_verdict():
     # the 1000 D search has not finished: its theta_50 is no estimate yet, so the verdict
     # stands on the three other widths (and the table says it is running)
     points, rates = _scene(-1.0, 0.004, 0.0)
-    points[-1] |= {"finished": False, "runs": 14, "cpu_h": 0.1, "share_ignited": 0.5}
+    points[-1] |= {"finished": False, "runs": 14, "cpu_h": 0.1}
     sc = fs.scaling(points, rates)
     assert sc["rest"]["widths"] == [125.0, 250.0, 500.0]
     assert sc["rest"]["verdict"] == "a sharp transition with a jump"
     for p in points[:-1]:
-        p |= {"runs": 60, "cpu_h": 1.0, "share_ignited": 0.6}
+        p |= {"runs": 60, "cpu_h": 1.0}
     for p in points:
         p["q_above_theta"] = p["theta_50"] + 0.002
     assert "| rest | 1000 | 14 (running) |" in fs.markdown(points, [])
+
+
+def test_every_table_row_has_its_header_s_cells():
+    # a separator or a row with a cell too few or too many breaks the table on the page
+    rest = [dict(r, theta=t, seed=r["seed"] + 10 * k) for k, t in enumerate((0.014, 0.016))
+            for r in _rows([0.2, 3.0, 12.0, 12.0], start="rest")]
+    points = [fs.point(rest, 250.0, "rest"), fs.point(_rows([1.0, 12.0]), 125.0, "saltating")]
+    rates = (fs.decay_rates(rest, 125.0, "rest") + fs.decay_rates(rest, 250.0, "rest"))
+    tables, block = [], []
+    for line in fs.markdown(points, rates).splitlines() + [""]:
+        if line.startswith("|"):
+            block.append(line)
+        elif block:
+            tables.append(block)
+            block = []
+    assert len(tables) == 3
+    for t in tables:
+        assert len({row.count("|") for row in t}) == 1, t
