@@ -79,10 +79,6 @@ def point(rows: list[dict], width: float, start: str) -> dict:
     cost = [r["wall_time"] / r["lifetime"] for r in rows if r["lifetime"] > 2.0
             and math.isfinite(r.get("wall_time", math.nan))]
     out["cpu_s_per_s"] = float(np.median(cost)) if cost else math.nan
-    # standard error of the log of that median (1.25 sd / sqrt(n), the median's of a
-    # normal sample), for the cost's slope against the grains
-    out["cpu_log_se"] = (1.2533 * float(np.std(np.log(cost), ddof=1)) / math.sqrt(len(cost))
-                         if len(cost) > 1 else math.nan)
     return out
 
 
@@ -176,9 +172,8 @@ def scaling(points, rates) -> dict:
     survivors' flux does not fall with L, without one if it does; w shrinks and the decay
     above does not fall: a crossover that sharpens with L; neither: no sign of a sharp
     transition in these boxes. Intervals are 95 %; "shrinks", "falls" mean the whole
-    interval below 0. Also the CPU time per simulated second against the grains (log-log
-    slope; 1 is linear). Points of searches still running are left out. Returns {start:
-    {...}, "cost": fit or None}."""
+    interval below 0. Points of searches still running are left out. Returns {start:
+    {...}}."""
     out = {}
     for start in ("rest", "saltating"):
         ps = sorted((p for p in points if p["start"] == start and p.get("finished", True)
@@ -206,11 +201,23 @@ def scaling(points, rates) -> dict:
                 res["rates"].append(fit)
         res["verdict"], res["why"] = _verdict(res)
         out[start] = res
-    cost = [p for p in points if p.get("n_grains") and math.isfinite(p["cpu_s_per_s"])]
-    out["cost"] = weighted_line([math.log(p["n_grains"]) for p in cost],
-                                [math.log(p["cpu_s_per_s"]) for p in cost],
-                                [p.get("cpu_log_se", math.nan) for p in cost])
     return out
+
+
+COST_BENCHMARK = Path("docs/benchmarks/box_cost.csv")  # benchmarks/box_cost.py writes it
+
+
+def measured_cost(path=COST_BENCHMARK) -> list[dict]:
+    """The cost against the box width measured side by side (benchmarks/box_cost.py): its
+    rows (state, box_width, n_grains, cpu_s_per_s, ratio to 250 D's and range, the state's
+    exponent in the grains and its range over the rounds), [] where not measured. The
+    records' own CPU times are not compared across widths: they come from other sessions
+    under other loads (3 - 15 CPU s per simulated s at one box)."""
+    path = Path(path)
+    if not path.exists():
+        return []
+    head, *body = [line.split(",") for line in path.read_text().splitlines() if line]
+    return [{k: (v if k == "state" else float(v)) for k, v in zip(head, row)} for row in body]
 
 
 def _verdict(res) -> tuple[str, list[str]]:
@@ -267,14 +274,27 @@ def _scaling_markdown(sc) -> list[str]:
                   f"{', '.join(f'{x:g}' for x in res['widths']) or 'none'} D): "
                   f"**{res['verdict']}**. {inf}.", ""]
         lines += [f"- {w}" for w in res["why"]] + [""]
-    c = sc["cost"]
-    if c is not None:
-        lo, hi = _interval(c)
-        lines += [f"Cost: CPU s per simulated s ~ grains^{c['b']:.2f} ({lo:.2f} to {hi:.2f}; "
-                  f"1 is linear) over {c['n']} points: "
-                  + ("linear within the interval" if lo <= 1 <= hi else
-                     "steeper than linear" if lo > 1 else "less than linear") + ".", ""]
     return lines
+
+
+def _cost_markdown(cost) -> list[str]:
+    """The cost paragraph from the side-by-side measurement (measured_cost)."""
+    if not cost:
+        return ["Cost against the grains: not measured yet (`python benchmarks/box_cost.py`).",
+                ""]
+    parts = []
+    for state in dict.fromkeys(r["state"] for r in cost):
+        rs = sorted((r for r in cost if r["state"] == state), key=lambda r: r["n_grains"])
+        lo, hi = rs[0]["exponent_lo"], rs[0]["exponent_hi"]
+        reading = ("linear" if lo <= 1 <= hi else "steeper than linear" if lo > 1
+                   else "less than linear")
+        parts.append(f"{state}: ~ grains^{rs[0]['exponent']:.2f} (rounds {lo:.2f} - {hi:.2f}), "
+                     f"{reading}; " + ", ".join(f"{r['cpu_s_per_s']:.1f}" for r in rs)
+                     + " CPU s per simulated s at " + ", ".join(f"{r['n_grains']:.0f}" for r in rs)
+                     + " grains")
+    return ["Cost against the grains (measured side by side, "
+            "[benchmarks/box_cost.md](benchmarks/box_cost.md); 1 is linear): "
+            + "; ".join(parts) + ".", ""]
 
 
 def long_caps(rows: list[dict], shorter: list[dict], width: float, sims: int = 200) -> dict:
@@ -400,7 +420,7 @@ def markdown(points, rates) -> str:
               "s; inf: more than half alive at the cap) at fixed theta, and the cost:", "",
               "| start | L (D) | grains | q~ at theta_50 + 0.002 (theta) | "
               + " | ".join(f"median lifetime at {t:g} (runs)" for t in FIXED_THETAS)
-              + " | CPU s per simulated s |", "|---|---|---|---|" + "---|" * len(FIXED_THETAS)
+              + " | CPU s per simulated s (its records) |", "|---|---|---|---|" + "---|" * len(FIXED_THETAS)
               + "---|"]
     for p in points:
         med = []
@@ -438,7 +458,7 @@ def csv_text(points) -> str:
     return "\n".join(lines) + "\n"
 
 
-def figure(points, rates, out, sc=None) -> None:
+def figure(points, rates, out, sc=None, cost=()) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -494,8 +514,16 @@ def figure(points, rates, out, sc=None) -> None:
                    marker=marker, label=f"{start}, theta {t:g} (10: more than half alive)")
         f.errorbar(L, [p["q_above"] for p in ps], yerr=[p["q_above_err"] for p in ps],
                    marker=marker, capsize=3, label=start)
-        h.plot([p.get("n_grains") or math.nan for p in ps], [p["cpu_s_per_s"] for p in ps],
-               marker=marker, label=start)
+    for state, marker in (("saltating", "s"), ("rest", "o")):  # side by side (box_cost)
+        rs = sorted((r for r in cost if r["state"] == state), key=lambda r: r["n_grains"])
+        if rs:
+            h.plot([r["n_grains"] for r in rs], [r["cpu_s_per_s"] for r in rs], marker=marker,
+                   label=f"{state}, side by side (~ grains^{rs[0]['exponent']:.2f})")
+    if cost:
+        g0 = min(r["n_grains"] for r in cost)
+        ref = min(r["cpu_s_per_s"] for r in cost if r["n_grains"] == g0)
+        gs = np.array(sorted({r["n_grains"] for r in cost}))
+        h.plot(gs, ref * gs / g0, "k:", lw=1, label="linear")
     g.axis("off")
     if sc is not None:  # the verdict where people look
         text = []
@@ -507,7 +535,7 @@ def figure(points, rates, out, sc=None) -> None:
     from matplotlib.ticker import NullFormatter, ScalarFormatter
 
     widths = sorted({p["L"] for p in points})
-    grains = sorted({p["n_grains"] for p in points if p.get("n_grains")})
+    grains = sorted({r["n_grains"] for r in cost}) or [250]
     for ax, ticks in ((a, widths), (b, widths), (c, widths), (d, widths), (e, widths),
                       (f, widths), (h, grains)):
         ax.set_xscale("log")  # ticks at the boxes measured, in plain numbers
@@ -526,7 +554,7 @@ def figure(points, rates, out, sc=None) -> None:
     f.set_ylabel("survivors' q~ at theta_50 + 0.002")
     h.set_yscale("log")
     h.set_xlabel("grains")
-    h.set_ylabel("CPU s per simulated s")
+    h.set_ylabel("CPU s per simulated s (benchmarks/box_cost.py)")
     for ax in (a, b, c, d, e, f, h):
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=7)
@@ -549,10 +577,11 @@ def main(argv=None) -> int:
     points, rates = collect(args.configs)
     longs = collect_long(args.configs)
     sc = scaling(points, rates)
+    cost = measured_cost(docs / "benchmarks" / "box_cost.csv")
     write_text(outs[0], markdown(points, rates) + "\n".join(_scaling_markdown(sc))
-               + "\n".join(_long_markdown(longs)))
+               + "\n".join(_cost_markdown(cost)) + "\n".join(_long_markdown(longs)))
     write_text(outs[1], csv_text(points))
-    figure(points, rates, outs[2], sc)
+    figure(points, rates, outs[2], sc, cost)
     print(outs[0].read_text())
     return 0
 

@@ -7,7 +7,8 @@ saltating state (theta = 0.1 for 0.4 s from rest, made once per width) continued
 ``--theta``, and the bed at rest at ``--rest-theta`` (the start from rest of an onset
 search below its edge). A round's ratio is a width's wall time over the 250 D box's in that
 round, so load shared by the round cancels; the exponent is the slope of log(ratio) against
-log(grains), fitted per round (1 is linear). Prints and writes docs/benchmarks/box_cost.md.
+log(grains), fitted per round (1 is linear). Prints and writes docs/benchmarks/box_cost.md
+and box_cost.csv (read by the finite-size report: analysis/finite_size.py, "Cost").
 
     python benchmarks/box_cost.py --rounds 3 --duration 0.5
 """
@@ -20,9 +21,16 @@ import sys
 import h5py
 import numpy as np
 
-from common import WORK, bed, median, saltating_state, sh, table, write_doc
+from common import DOCS, WORK, bed, median, saltating_state, sh, table, write_doc
+
+from saltation.atomic import write_text
 
 REFERENCE = 250.0  # D, the defaults' box_width: the ratios' base
+# docs/benchmarks/box_cost.csv: per (state, width) the median cost, its ratio to 250 D's
+# (median, range over the rounds) and the state's exponent in the grains (the same on each
+# of its rows: median and range of the per-round fits)
+CSV_COLUMNS = ("state", "box_width", "n_grains", "cpu_s_per_s", "ratio", "ratio_lo",
+               "ratio_hi", "exponent", "exponent_lo", "exponent_hi", "rounds")
 
 
 def sets_of(width: float) -> tuple[str, ...]:
@@ -69,7 +77,7 @@ def main(argv=None) -> int:
                                              args.seed, cont=state == "saltating"))
             print(f"round {k + 1}/{args.rounds}: {state} {w:g} D, "
                   f"{cost[(state, w)][-1]:.1f} CPU s per simulated s", file=sys.stderr)
-    rows, slopes = [], {}
+    rows, slopes, csv = [], {}, []
     for state in ("saltating", "rest"):
         ratios = {w: [a / b for a, b in zip(cost[(state, w)], cost[(state, REFERENCE)])]
                   for w in args.widths}
@@ -79,6 +87,9 @@ def main(argv=None) -> int:
         slopes[state] = per_round
         for w in sorted(args.widths):
             r = ratios[w]
+            csv.append(f"{state},{w:g},{2 * w:.0f},{median(cost[(state, w)]):.3f},"
+                       f"{median(r):.4f},{min(r):.4f},{max(r):.4f},{median(per_round):.4f},"
+                       f"{min(per_round):.4f},{max(per_round):.4f},{args.rounds}")
             rows.append([state, f"{w:g}", f"{2 * w:.0f}", f"{median(cost[(state, w)]):.1f}",
                          f"{median(r):.2f} ({min(r):.2f} - {max(r):.2f})",
                          f"{w / REFERENCE:.2f}"])
@@ -99,6 +110,7 @@ def main(argv=None) -> int:
     command = (f"python benchmarks/box_cost.py --rounds {args.rounds} "
                f"--duration {args.duration:g}")
     write_doc("box_cost", "What a wider box costs", command, body)
+    write_text(DOCS / "box_cost.csv", ",".join(CSV_COLUMNS) + "\n" + "\n".join(csv) + "\n")
     return 0
 
 

@@ -145,7 +145,7 @@ def _scene(w_power, rate_fall, q_power, widths=(125.0, 250.0, 500.0, 1000.0)):
     """Synthetic points and decay rates: w = 0.0007 (L / 250)^w_power with a 10 % error,
     theta_50 = 0.0145 + 0.25 / L (+- 2e-4), survivors' q~ 0.003 (L / 250)^q_power +- 3 %,
     and at theta 0.02 (above the edge) 40 deaths' worth of rate 0.1 exp(-rate_fall L) /s at
-    every width (exposure 400 s, counted deaths rounded), grains 2 L, cost 0.05 grains."""
+    every width (exposure 400 s, counted deaths rounded), grains 2 L."""
     import math
 
     points, rates = [], []
@@ -156,7 +156,7 @@ def _scene(w_power, rate_fall, q_power, widths=(125.0, 250.0, 500.0, 1000.0)):
         points.append({"L": L, "start": "rest", "theta_50": t50, "lo": t50 - 2e-4,
                        "hi": t50 + 2e-4, "w": w, "w_lo": w * math.exp(-0.196),
                        "w_hi": w * math.exp(0.196), "q_above": q, "q_above_err": 0.03 * q,
-                       "n_grains": 2 * L, "cpu_s_per_s": 0.05 * 2 * L, "cpu_log_se": 0.05})
+                       "n_grains": 2 * L, "cpu_s_per_s": 0.05 * 2 * L})
         rates.append({"L": L, "start": "rest", "theta": 0.02, "exposure": 400.0,
                       "counted": round(40 * math.exp(-rate_fall * (L - 125)))})
     return points, rates
@@ -175,11 +175,28 @@ def test_the_verdict_follows_the_width_the_decay_above_and_the_flux(w_power, rat
     sc = fs.scaling(*_scene(w_power, rate_fall, q_power))
     assert sc["rest"]["verdict"] == verdict
     # theta_50 = 0.0145 + 0.25 / L: the infinite box's theta_50 is 0.0145 (the points lie
-    # on the line, so to rounding), and the cost is linear in the grains
+    # on the line, so to rounding)
     assert sc["rest"]["theta_inf"]["a"] == pytest.approx(0.0145, abs=1e-9)
-    assert sc["cost"]["b"] == pytest.approx(1.0, abs=1e-9)
-    md = "\n".join(fs._scaling_markdown(sc))
-    assert f"**{verdict}**" in md and "linear within the interval" in md
+    assert f"**{verdict}**" in "\n".join(fs._scaling_markdown(sc))
+
+
+def test_the_cost_is_read_from_the_side_by_side_benchmark(tmp_path):
+    # the benchmark's csv (benchmarks/box_cost.py): saltating with exponent 0.7 whose
+    # rounds span 0.6 - 0.8 (less than linear), rest with 0.9 - 1.2 (linear within them)
+    csv = tmp_path / "box_cost.csv"
+    head = ("state,box_width,n_grains,cpu_s_per_s,ratio,ratio_lo,ratio_hi,exponent,"
+            "exponent_lo,exponent_hi,rounds")
+    csv.write_text(head + "\n" + "\n".join(
+        f"{state},{L},{2 * L},{c},1,1,1,{e},{lo},{hi},3"
+        for state, e, lo, hi in (("saltating", 0.7, 0.6, 0.8), ("rest", 1.0, 0.9, 1.2))
+        for L, c in ((250, 10.0), (1000, 26.4))) + "\n")
+    cost = fs.measured_cost(csv)
+    assert len(cost) == 4 and cost[0]["n_grains"] == 500.0 and cost[0]["state"] == "saltating"
+    md = "\n".join(fs._cost_markdown(cost))
+    assert "saltating: ~ grains^0.70 (rounds 0.60 - 0.80), less than linear" in md
+    assert "rest: ~ grains^1.00 (rounds 0.90 - 1.20), linear" in md
+    assert fs.measured_cost(tmp_path / "none.csv") == []
+    assert "not measured yet" in "\n".join(fs._cost_markdown([]))
 
 
 def test_two_widths_leave_the_verdict_undecided():
