@@ -514,7 +514,7 @@ def figure(points, rates, out, sc=None, cost=()) -> None:
                    marker=marker, label=f"{start}, theta {t:g} (10: more than half alive)")
         f.errorbar(L, [p["q_above"] for p in ps], yerr=[p["q_above_err"] for p in ps],
                    marker=marker, capsize=3, label=start)
-    for state, marker in (("saltating", "s"), ("rest", "o")):  # side by side (box_cost)
+    for state, marker in (("rest", "o"), ("saltating", "s")):  # side by side (box_cost)
         rs = sorted((r for r in cost if r["state"] == state), key=lambda r: r["n_grains"])
         if rs:
             h.plot([r["n_grains"] for r in rs], [r["cpu_s_per_s"] for r in rs], marker=marker,
