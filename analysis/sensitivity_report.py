@@ -311,7 +311,7 @@ def tornado(rows, out) -> None:
                       *shift(r, ref)))
     ref = rows[0]
     items.sort(key=lambda it: abs(it[1]))
-    fig, ax = plt.subplots(figsize=(8, 0.45 * max(len(items), 3) + 2.2))
+    fig, ax = plt.subplots(figsize=(10, 0.45 * max(len(items), 3) + 2.2))
     y = np.arange(len(items))
     for i, (label, d, lo, hi) in enumerate(items):
         ax.barh(i, d, height=0.6, color="tab:blue" if d < 0 else "tab:red", alpha=0.6)
@@ -321,7 +321,9 @@ def tornado(rows, out) -> None:
                zorder=0, label="the defaults' 95 % interval (from rest)")
     ax.axvline(LETTER_THETA_C - ref["theta_50"], color="tab:green", ls="--",
                label=f"the letter's theta_c = {LETTER_THETA_C:g}")
-    ax.set_yticks(y, [it[0] for it in items])
+    import textwrap  # a long label (the combination) on two lines, not a narrow plot
+
+    ax.set_yticks(y, ["\n".join(textwrap.wrap(it[0], 50)) for it in items])
     label = ("shift of theta_50 from the defaults' of the same start (from rest "
              f"{ref['theta_50']:.4f}; Shields number)")
     # shifts of a few thousandths beside the system thickness's several hundredths: linear
