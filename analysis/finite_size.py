@@ -50,7 +50,7 @@ ABOVE = 0.002  # the survivors' flux is taken this far above theta_50 (as in sen
 def point(rows: list[dict], width: float, start: str) -> dict:
     """theta_50, its interval and the logistic width of one box width and start; from rest
     theta_ign,50 (half ignite) and the share ignited at FIXED_THETAS where run; the
-    survivors' flux at theta_50 + ABOVE; the Kaplan-Meier median lifetime (s, with its
+    survivors' flux at theta_50 + ABOVE and at every theta run (q_by_theta); the Kaplan-Meier median lifetime (s, with its
     interval) at FIXED_THETAS where run; the CPU time per simulated second (the median over
     the runs that lived past 2 s, in which transport ran most of the time) and the grains."""
     rows, fit = survival.edge_of_records(rows, start)
@@ -70,6 +70,13 @@ def point(rows: list[dict], width: float, start: str) -> dict:
     above = survival.survivors_flux_above(rows, fit["theta_50"], ABOVE)
     out |= {"q_above": above["q"], "q_above_err": above["q_err"],
             "q_above_theta": above["theta"]}
+    # the survivors' flux at every theta run (the letter: "systems with different number
+    # of particles display similar flux"): {theta: (q~, its standard error, alive, runs)}
+    out["q_by_theta"] = {}
+    for theta in sorted({r["theta"] for r in rows}):
+        at = survival.survivors_flux_above(rows, theta, 0.0)
+        out["q_by_theta"][theta] = (at["q"], at["q_err"], at["alive"],
+                                    sum(r["theta"] == theta for r in rows))
     for theta in FIXED_THETAS:
         sel = [r for r in rows if math.isclose(r["theta"], theta)]
         if sel:
@@ -431,6 +438,24 @@ def markdown(points, rates) -> str:
         lines.append(f"| {p['start']} | {p['L']:g} | {p.get('n_grains') or ''} | "
                      f"{_f(p['q_above'])} +- {_f(p['q_above_err'])} ({_f(p['q_above_theta'], 'g')})"
                      f" | " + " | ".join(med) + f" | {_f(p['cpu_s_per_s'], '.1f')} |")
+    lines += ["", "The survivors' flux at the theta run at more than one width (q~ of the runs "
+              "alive at the cap +- its standard error; alive / runs): does the flux at a "
+              "given theta depend on the box?", ""]
+    widths = sorted({p["L"] for p in points})
+    lines += ["| start | theta | " + " | ".join(f"L = {w:g} D" for w in widths) + " |",
+              "|---|---|" + "---|" * len(widths)]
+    for start in ("rest", "saltating"):
+        at = {p["L"]: p.get("q_by_theta", {}) for p in points if p["start"] == start}
+        for theta in sorted({t for q in at.values() for t in q}):
+            if sum(theta in q and q[theta][2] > 0 for q in at.values()) < 2:
+                continue
+            cells = []
+            for w in widths:
+                q = at.get(w, {}).get(theta)
+                cells.append("" if q is None else f"({q[2]}/{q[3]})" if not q[2] else
+                             f"{_f(q[0])}{' +- ' + _f(q[1]) if math.isfinite(q[1]) else ''} "
+                             f"({q[2]}/{q[3]})")
+            lines.append(f"| {start} | {theta:g} | " + " | ".join(cells) + " |")
     lines += ["", "Decay rates at the theta run at more than one width:", "",
               "| start | theta | " + " | ".join(f"L = {w:g} D" for w in
                                                  sorted({r['L'] for r in rates})) + " |",
@@ -466,8 +491,9 @@ def figure(points, rates, out, sc=None, cost=()) -> None:
 
     from saltation.analysis.figures import _save
 
-    fig, axes = plt.subplots(2, 4, figsize=(16, 7.2))
-    (a, b, c, g), (d, e, f, h) = axes
+    fig, axes = plt.subplots(3, 3, figsize=(14, 11))
+    (a, b, c), (d, e, f), (q, h, g) = axes
+    widths = sorted({p["L"] for p in points})
     for start, marker in (("rest", "o"), ("saltating", "s")):
         ps = [p for p in points if p["start"] == start and math.isfinite(p["theta_50"])]
         if not ps:
@@ -514,6 +540,16 @@ def figure(points, rates, out, sc=None, cost=()) -> None:
                    marker=marker, label=f"{start}, theta {t:g} (10: more than half alive)")
         f.errorbar(L, [p["q_above"] for p in ps], yerr=[p["q_above_err"] for p in ps],
                    marker=marker, capsize=3, label=start)
+    colour_of = {L: f"C{k}" for k, L in enumerate(widths)}  # one colour per box width
+    for start, marker in (("rest", "o"), ("saltating", "s")):  # the flux at fixed theta
+        for p in sorted((p for p in points if p["start"] == start), key=lambda p: p["L"]):
+            qs = sorted((t, v) for t, v in p.get("q_by_theta", {}).items() if v[2] > 0)
+            if qs:
+                q.errorbar([t for t, _ in qs], [v[0] for _, v in qs],
+                           yerr=[v[1] if math.isfinite(v[1]) else 0 for _, v in qs],
+                           marker=marker, capsize=2, ms=4, lw=0.8, color=colour_of[p["L"]],
+                           mfc="white" if start == "saltating" else colour_of[p["L"]],
+                           label=f"{start}, L = {p['L']:g} D")
     for state, marker in (("rest", "o"), ("saltating", "s")):  # side by side (box_cost)
         rs = sorted((r for r in cost if r["state"] == state), key=lambda r: r["n_grains"])
         if rs:
@@ -529,12 +565,11 @@ def figure(points, rates, out, sc=None, cost=()) -> None:
         text = []
         for start in ("rest", "saltating"):
             text.append(f"from {start}: {sc[start]['verdict']}")
-            text += ["  " + w[:60] for w in sc[start]["why"]]
+            text += ["  " + w[:70] for w in sc[start]["why"]]
         g.text(0.0, 1.0, "\n".join(text), va="top", ha="left", fontsize=7, wrap=True,
                transform=g.transAxes)
     from matplotlib.ticker import NullFormatter, ScalarFormatter
 
-    widths = sorted({p["L"] for p in points})
     grains = sorted({r["n_grains"] for r in cost}) or [250]
     for ax, ticks in ((a, widths), (b, widths), (c, widths), (d, widths), (e, widths),
                       (f, widths), (h, grains)):
@@ -552,10 +587,12 @@ def figure(points, rates, out, sc=None, cost=()) -> None:
     d.set_ylabel("theta where half of the starts from rest ignite")
     e.set_ylabel("median lifetime (s, Kaplan-Meier)")
     f.set_ylabel("survivors' q~ at theta_50 + 0.002")
+    q.set_xlabel("theta")
+    q.set_ylabel("survivors' q~ (runs alive at the cap)")
     h.set_yscale("log")
     h.set_xlabel("grains")
     h.set_ylabel("CPU s per simulated s (benchmarks/box_cost.py)")
-    for ax in (a, b, c, d, e, f, h):
+    for ax in (a, b, c, d, e, f, q, h):
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=7)
     fig.suptitle("The onset against the box width")

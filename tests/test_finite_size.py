@@ -224,7 +224,8 @@ def test_every_table_row_has_its_header_s_cells():
     # a separator or a row with a cell too few or too many breaks the table on the page
     rest = [dict(r, theta=t, seed=r["seed"] + 10 * k) for k, t in enumerate((0.014, 0.016))
             for r in _rows([0.2, 3.0, 12.0, 12.0], start="rest")]
-    points = [fs.point(rest, 250.0, "rest"), fs.point(_rows([1.0, 12.0]), 125.0, "saltating")]
+    points = [fs.point(rest, 250.0, "rest"), fs.point(rest, 500.0, "rest"),
+              fs.point(_rows([1.0, 12.0]), 125.0, "saltating")]
     rates = (fs.decay_rates(rest, 125.0, "rest") + fs.decay_rates(rest, 250.0, "rest"))
     tables, block = [], []
     for line in fs.markdown(points, rates).splitlines() + [""]:
@@ -233,6 +234,9 @@ def test_every_table_row_has_its_header_s_cells():
         elif block:
             tables.append(block)
             block = []
-    assert len(tables) == 3
+    assert len(tables) == 4
     for t in tables:
         assert len({row.count("|") for row in t}) == 1, t
+    # the survivors' flux side by side: two of four alive at the cap, q~ 0.003 each, at both
+    # widths of the starts from rest (none at 125 D, which ran only the saltating state)
+    assert "| rest | 0.014 |  | 0.0030 +- 0.0000 (2/4) | 0.0030 +- 0.0000 (2/4) |" in tables[2]
