@@ -615,8 +615,8 @@ def main(argv=None) -> int:
     longs = collect_long(args.configs)
     sc = scaling(points, rates)
     cost = measured_cost(docs / "benchmarks" / "box_cost.csv")
-    write_text(outs[0], markdown(points, rates) + "\n".join(_scaling_markdown(sc))
-               + "\n".join(_cost_markdown(cost)) + "\n".join(_long_markdown(longs)))
+    write_text(outs[0], markdown(points, rates) + "\n".join(
+        _scaling_markdown(sc) + _cost_markdown(cost) + _long_markdown(longs)))
     write_text(outs[1], csv_text(points))
     figure(points, rates, outs[2], sc, cost)
     print(outs[0].read_text())
