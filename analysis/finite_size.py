@@ -287,8 +287,7 @@ def _scaling_markdown(sc) -> list[str]:
 def _cost_markdown(cost) -> list[str]:
     """The cost paragraph from the side-by-side measurement (measured_cost)."""
     if not cost:
-        return ["Cost against the grains: not measured yet (`python benchmarks/box_cost.py`).",
-                ""]
+        return ["Cost against the grains: not measured yet (`python benchmarks/box_cost.py`)."]
     parts = []
     for state in dict.fromkeys(r["state"] for r in cost):
         rs = sorted((r for r in cost if r["state"] == state), key=lambda r: r["n_grains"])
@@ -301,7 +300,7 @@ def _cost_markdown(cost) -> list[str]:
                      + " grains")
     return ["Cost against the grains (measured side by side, "
             "[benchmarks/box_cost.md](benchmarks/box_cost.md); 1 is linear): "
-            + "; ".join(parts) + ".", ""]
+            + "; ".join(parts) + "."]
 
 
 def long_caps(rows: list[dict], shorter: list[dict], width: float, sims: int = 200) -> dict:
