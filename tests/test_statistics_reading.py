@@ -607,3 +607,20 @@ def test_the_calibrated_rate_ratio_finds_a_factor_of_three_and_not_equal_rates()
     plain = models.rate_ratio([(f["deaths_after_delay"], f["exposure"]) for f in fits],
                               [(f["deaths_after_delay"], f["exposure"]) for f in fits])
     assert plain["ratio"] == pytest.approx(1.0) and plain["lr"] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_the_box_width_section_quotes_only_the_finite_size_report():
+    # "The onset against the box width" of docs/results.md against what make
+    # finite-size-report printed (docs/finite_size.md, .csv) and the cost benchmark it
+    # cites, nothing else: a number in neither is a sentence to fix, or the report to
+    # regenerate after new records. (Against the statistics' thousands of numbers as well
+    # a mistyped four-decimal theta would often be found by chance.) As above, integers are
+    # not checked and a one-digit decimal only to its rounding.
+    md = (ROOT / "docs/results.md").read_text()
+    section = _between(md, "## The onset against the box width")
+    assert section, "docs/results.md has no section 'The onset against the box width'"
+    num = {"printed": _printed_numbers("docs/finite_size.md", "docs/finite_size.csv",
+                                       "docs/benchmarks/box_cost.md")}
+    missing = quoted_but_missing(md, num, sentences=_sentences(section))
+    assert not missing, ("docs/results.md quotes numbers docs/finite_size.md does not "
+                         "hold:\n" + "\n".join(missing))
