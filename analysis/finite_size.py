@@ -465,9 +465,10 @@ def markdown(points, rates) -> str:
             at = {r["L"]: r for r in rates if r["start"] == start and r["theta"] == theta}
             if len(at) < 2:
                 continue
-            cells = [f"{_f(at[w]['rate'], '.3g')} ({_f(at[w]['rate_lo'], '.2g')} - "
-                     f"{_f(at[w]['rate_hi'], '.2g')}; {at[w]['runs']})" if w in at else ""
-                     for w in widths]
+            cells = ["" if w not in at else f"({at[w]['runs']} run(s): no rate)"
+                     if not math.isfinite(at[w]["rate"]) else
+                     f"{_f(at[w]['rate'], '.3g')} ({_f(at[w]['rate_lo'], '.2g')} - "
+                     f"{_f(at[w]['rate_hi'], '.2g')}; {at[w]['runs']})" for w in widths]
             lines.append(f"| {start} | {theta:g} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
