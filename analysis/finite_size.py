@@ -108,7 +108,9 @@ def decay_rates(rows: list[dict], width: float, start: str) -> list[dict]:
 
 def collect(configs, references=REFERENCES) -> tuple[list[dict], list[dict]]:
     """(points, decay rows) of every config whose study has records, and the references;
-    each point says whether its search has finished (``finished``; the references have)."""
+    each point says whether its search has finished (``finished``; the references have).
+    The saltating state's decay rates take in the long caps of its width (long_L*.yaml,
+    with_long_caps); theta_50 is read at the searches' 10 s cap only."""
     from saltation.study_config import load_and_validate
 
     sources = [(DEFAULT_WIDTH, start, folder, True) for start, folder in references.items()
@@ -121,12 +123,31 @@ def collect(configs, references=REFERENCES) -> tuple[list[dict], list[dict]]:
         if (study / "records").is_dir():
             sources.append((width_of(config), onset_search.start_of(config),
                             study / "records", not onset_search.plan(config, study)))
+    longs = {}  # width: the saltating state's long-cap records (long_L*.yaml)
+    for path in configs:
+        config = load_and_validate(path)
+        folder = onset_search.study_folder(path) / "records"
+        if "search" not in config and folder.is_dir():
+            longs.setdefault(width_of(config), []).extend(survival.read_records([folder]))
     points, rates = [], []
     for width, start, folder, finished in sorted(sources, key=lambda s: (s[1], s[0])):
         rows = survival.read_records([folder])
         points.append(point(rows, width, start) | {"finished": finished})
+        if start == "saltating" and width in longs:  # the decay rate with the long caps too
+            rows = with_long_caps(rows, longs.pop(width))
         rates += decay_rates(rows, width, start)
+    for width, rows in sorted(longs.items()):  # long caps at a width with no search
+        rates += decay_rates(rows, width, "saltating")
     return points, rates
+
+
+def with_long_caps(shorter: list[dict], long: list[dict]) -> list[dict]:
+    """The long-cap runs and those of ``shorter`` (10 s caps, the saltating state made the
+    same way) that no long run covers: a 10 s run of a (theta, seed) that a long run also
+    has started from the same state is the same trajectory cut earlier, not another sample."""
+    covered = {(r["theta"], r["seed"]) for r in long}
+    return long + [r for r in shorter if r["start"] == "saltating"
+                   and (r["theta"], r["seed"]) not in covered]
 
 
 RATE_SLOPES = np.linspace(-0.03, 0.03, 2401)  # 1/D: e^(-0.03 x 875 D) = 4e-12 end to end
@@ -322,11 +343,7 @@ def long_caps(rows: list[dict], shorter: list[dict], width: float, sims: int = 2
                       "median": survival.median_lifetime(life, died),
                       "restricted_mean": survival.restricted_mean(life, died)})
     out = {"L": width, "table": table, "p_value": math.nan, "sims": 0}
-    # a 10 s run of a (theta, seed) that a long run also has started from the same state:
-    # it is the same trajectory cut earlier, not another sample
-    covered = {(r["theta"], r["seed"]) for r in rows}
-    both = rows + [r for r in shorter if r["start"] == "saltating"
-                   and (r["theta"], r["seed"]) not in covered]
+    both = with_long_caps(shorter, rows)
     out["runs_in_fit"] = len(both)
     theta = [r["theta"] for r in both]
     life = [r["lifetime"] for r in both]

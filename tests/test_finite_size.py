@@ -240,3 +240,18 @@ def test_every_table_row_has_its_header_s_cells():
     # the survivors' flux side by side: two of four alive at the cap, q~ 0.003 each, at both
     # widths of the starts from rest (none at 125 D, which ran only the saltating state)
     assert "| rest | 0.014 |  | 0.0030 +- 0.0000 (2/4) | 0.0030 +- 0.0000 (2/4) |" in tables[2]
+
+
+def test_the_long_caps_replace_the_short_runs_they_continue():
+    # seeds 1-4 at theta 0.014 ran 10 s (seed 4 alive at the cap) and seed 4 also 100 s,
+    # dying at 40 s: the merged sample has seed 4 once, with its long lifetime, and the
+    # 10 s seed 5 that no long run covers
+    short = _rows([1.0, 2.0, 3.0, 12.0, 12.0])
+    long = [dict(short[3], lifetime=40.0, outcome="died", cap=100.0)]
+    merged = fs.with_long_caps(short, long)
+    assert sorted((r["seed"], r["lifetime"]) for r in merged) == [
+        (1, 1.0), (2, 2.0), (3, 3.0), (4, 40.0), (5, 10.0)]
+    # deaths at 1, 2, 3 and 40 s, one alive at 10 s: the delay is 1 s, exposure after it
+    # 0 + 1 + 2 + 39 + 9 = 51 s, three deaths after the delay: r = 3/51 /s
+    (r,) = fs.decay_rates(merged, 250.0, "saltating")
+    assert r["rate"] == pytest.approx(3 / 51, rel=1e-12)
