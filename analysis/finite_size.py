@@ -50,9 +50,10 @@ ABOVE = 0.002  # the survivors' flux is taken this far above theta_50 (as in sen
 def point(rows: list[dict], width: float, start: str) -> dict:
     """theta_50, its interval and the logistic width of one box width and start; from rest
     theta_ign,50 (half ignite) and the share ignited at FIXED_THETAS where run; the
-    survivors' flux at theta_50 + ABOVE and at every theta run (q_by_theta); the Kaplan-Meier median lifetime (s, with its
-    interval) at FIXED_THETAS where run; the CPU time per simulated second (the median over
-    the runs that lived past 2 s, in which transport ran most of the time) and the grains."""
+    survivors' flux at theta_50 + ABOVE and at every theta run (q_by_theta); the
+    Kaplan-Meier median lifetime (s, with its interval) at FIXED_THETAS where run; the CPU
+    time per simulated second of its records (the median over the runs that lived past
+    2 s, in which transport ran most of the time) and the grains."""
     rows, fit = survival.edge_of_records(rows, start)
     out = {"L": width, "start": start, "runs": len(rows), "theta_50": fit["theta_50"],
            "lo": fit["low"], "hi": fit["high"], "w": fit["width"],
@@ -62,7 +63,7 @@ def point(rows: list[dict], width: float, start: str) -> dict:
            "n_grains": next((r.get("n_grains") for r in rows), None)}
     if start == "rest":
         out |= survival_models.ignition_edge(rows)
-        for theta in FIXED_THETAS:  # the share ignited where every width ran
+        for theta in FIXED_THETAS:  # the share ignited at the theta compared across L
             sel = [r for r in rows if math.isclose(r["theta"], theta)]
             if sel:
                 out[f"ignited_{theta:g}"] = (sum(bool(survival_models.ignited(r)) for r in sel),
@@ -425,7 +426,8 @@ def markdown(points, rates) -> str:
              "theta_50: half of the starts alive at the 10 s cap, with its 95 % "
              "profile-likelihood interval and the logistic width w; the decay rate r "
              "(1/s) of transport after its delay, with its 95 % interval (Poisson, given the delay).", "",
-             "| start | L (D) | runs | theta_50 | 95 % interval | w (95 %) | theta_ign,50 (half ignite, 95 %) | "
+             "| start | L (D) | runs | theta_50 | 95 % interval | w (95 %) | "
+             "theta_ign,50 (half ignite, 95 %) | "
              + " | ".join(f"ignited at {t:g}" for t in FIXED_THETAS) + " | CPU h |",
              "|---|---|---|---|---|---|---|---|" + "---|" * len(FIXED_THETAS)]
     for p in points:
@@ -443,8 +445,8 @@ def markdown(points, rates) -> str:
               "s; inf: more than half alive at the cap) at fixed theta, and the cost:", "",
               "| start | L (D) | grains | q~ at theta_50 + 0.002 (theta) | "
               + " | ".join(f"median lifetime at {t:g} (runs)" for t in FIXED_THETAS)
-              + " | CPU s per simulated s (its records) |", "|---|---|---|---|" + "---|" * len(FIXED_THETAS)
-              + "---|"]
+              + " | CPU s per simulated s (its records) |",
+              "|---|---|---|---|" + "---|" * len(FIXED_THETAS) + "---|"]
     for p in points:
         med = []
         for t in FIXED_THETAS:
