@@ -5,7 +5,10 @@
 # sensitivity study (issue 24) leaves them; the 250 D point is studies/statistics/normal_rest.
 #   make finite-size
 name: rest_L1000
-thetas: [0.01, 0.012, 0.014, 0.016, 0.018, 0.02]
+# the coarse pass lower than at the other widths: the edge falls with L (125 D 0.0196, 250 D
+# 0.0146, and at 500 D every start from rest lived to the cap from theta = 0.012 up), and a
+# start that lives costs about 6 core-minutes here, one that dies a few seconds
+thetas: [0.006, 0.008, 0.01, 0.012]
 scenes: [plain]
 seeds: [1, 2, 3, 4]
 duration: 10.0   # s, the cap
