@@ -195,9 +195,10 @@ def scaling(points, rates) -> dict:
     the logistic width w against L (log-log slope: a sharp transition has w shrinking, < 0),
     the survivors' flux at theta_50 + 0.002 against L (log-log slope: a jump that survives
     has it not falling), and at every theta run at two widths or more the rate slope b
-    (rate_slope), each theta marked above the edge (above every width's 95 % interval of
-    theta_50), below it, or between. The rule (docs/finite_size.md, "Verdict"): w shrinks
-    and the decay above the edge falls with L: a sharp transition, with a jump if the
+    (rate_slope), each theta marked above the threshold (above the 95 % interval of the
+    infinite box's theta_50; with one width, above its interval), below it, or between.
+    The rule (docs/finite_size.md, "Verdict"): w shrinks and the decay above the threshold
+    falls with L: a sharp transition, with a jump if the
     survivors' flux does not fall with L, without one if it does; w shrinks and the decay
     above does not fall: a crossover that sharpens with L; neither: no sign of a sharp
     transition in these boxes. Intervals are 95 %; "shrinks", "falls" mean the whole
@@ -219,8 +220,14 @@ def scaling(points, rates) -> dict:
                                for p in ps],
                    [p["q_above_err"] / p["q_above"] if p["q_above"] > 0 else math.nan
                     for p in ps])}
-        top = max((p["hi"] for p in ps), default=math.nan)
-        bottom = min((p["lo"] for p in ps), default=math.nan)
+        t = res["theta_inf"]
+        if t is not None and math.isfinite(t.get("a_se", math.nan)):
+            # above or below the infinite box's threshold: an edge that moves with L leaves
+            # few theta above every width's edge, and a real threshold lies at L -> inf
+            top, bottom = t["a"] + Z95 * t["a_se"], t["a"] - Z95 * t["a_se"]
+        else:  # one width: its own edge
+            top = max((p["hi"] for p in ps), default=math.nan)
+            bottom = min((p["lo"] for p in ps), default=math.nan)
         res["rates"] = []
         for theta in sorted({r["theta"] for r in rates if r["start"] == start}):
             fit = rate_slope([r for r in rates if r["start"] == start and r["theta"] == theta])
@@ -263,12 +270,12 @@ def _verdict(res) -> tuple[str, list[str]]:
     falls = bool(above) and any(r["b_hi"] < 0 for r in above) and not any(
         r["b_lo"] > 0 for r in above)
     for r in above:
-        why.append(f"decay rate at theta {r['theta']:g} (above the edge, {r['deaths']} deaths "
+        why.append(f"decay rate at theta {r['theta']:g} (above the threshold, {r['deaths']} deaths "
                    f"at L = {', '.join(f'{x:g}' for x in r['widths'])} D): x "
                    f"{math.exp(100 * r['b']):.2g} per 100 D ({math.exp(100 * r['b_lo']):.2g}"
                    f" to {math.exp(100 * r['b_hi']):.2g})")
     if not above:
-        why.append("no decay rate above the edge at two widths or more")
+        why.append("no decay rate above the threshold at two widths or more")
     q = res["q_slope"]
     q_falls = q is not None and _interval(q)[1] < 0
     if q is not None:
@@ -288,7 +295,9 @@ def _verdict(res) -> tuple[str, list[str]]:
 def _scaling_markdown(sc) -> list[str]:
     lines = ["", "## Verdict", "",
              "The rule (analysis/finite_size.py, `scaling`): the logistic width w shrinks "
-             "with L and the decay rate above the edge falls with L: a sharp transition, with "
+             "with L and the decay rate above the threshold (at a theta above the 95 % "
+             "interval of the infinite box's theta_50) falls with L: a sharp transition, "
+             "with "
              "a jump if the survivors' flux at theta_50 + 0.002 does not fall with L, without "
              "one if it does; w shrinks but the decay above does not fall: a crossover that "
              f"sharpens with L. It needs theta_50 at {MIN_WIDTHS} widths or more; every "

@@ -255,3 +255,22 @@ def test_the_long_caps_replace_the_short_runs_they_continue():
     # 0 + 1 + 2 + 39 + 9 = 51 s, three deaths after the delay: r = 3/51 /s
     (r,) = fs.decay_rates(merged, 250.0, "saltating")
     assert r["rate"] == pytest.approx(3 / 51, rel=1e-12)
+
+
+def test_a_theta_above_the_infinite_box_s_threshold_counts_as_above_every_edge_or_not():
+    # edges that move far with L (theta_50 = 0.010 + 1.25 / L: 0.020 at 125 D, 0.01125 at
+    # 1000 D, +- 2e-4): theta 0.016 lies below the small boxes' edges but above the
+    # infinite box's 0.010, and there the decay rate falls with L: the sharp transition the
+    # rule looks for. Judged against every width's edge it would be "between", and the
+    # verdict only a crossover.
+    points, rates = _scene(-1.0, 0.004, 0.0)
+    for p in points:
+        t50 = 0.010 + 1.25 / p["L"]
+        p |= {"theta_50": t50, "lo": t50 - 2e-4, "hi": t50 + 2e-4}
+    for r in rates:
+        r["theta"] = 0.016
+    sc = fs.scaling(points, rates)
+    assert sc["rest"]["theta_inf"]["a"] == pytest.approx(0.010, abs=1e-9)
+    (r,) = sc["rest"]["rates"]
+    assert r["side"] == "above" and r["b_hi"] < 0
+    assert sc["rest"]["verdict"] == "a sharp transition with a jump"
