@@ -270,10 +270,14 @@ def _verdict(res) -> tuple[str, list[str]]:
     falls = bool(above) and any(r["b_hi"] < 0 for r in above) and not any(
         r["b_lo"] > 0 for r in above)
     for r in above:
-        why.append(f"decay rate at theta {r['theta']:g} (above the threshold, {r['deaths']} deaths "
-                   f"at L = {', '.join(f'{x:g}' for x in r['widths'])} D): x "
-                   f"{math.exp(100 * r['b']):.2g} per 100 D ({math.exp(100 * r['b_lo']):.2g}"
-                   f" to {math.exp(100 * r['b_hi']):.2g})")
+        # an interval that reaches the scan's end (RATE_SLOPES) is a bound there
+        lo_mark, hi_mark = ("<= " if r["open_lo"] else ""), (">= " if r["open_hi"] else "")
+        best_mark = "<= " if r["b"] == RATE_SLOPES[0] else ""
+        why.append(f"decay rate at theta {r['theta']:g} (above the threshold, {r['deaths']} "
+                   f"deaths at L = {', '.join(f'{x:g}' for x in r['widths'])} D): x "
+                   f"{best_mark}{math.exp(100 * r['b']):.2g} per 100 D ({lo_mark}"
+                   f"{math.exp(100 * r['b_lo']):.2g} to {hi_mark}"
+                   f"{math.exp(100 * r['b_hi']):.2g})")
     if not above:
         why.append("no decay rate above the threshold at two widths or more")
     q = res["q_slope"]

@@ -274,3 +274,13 @@ def test_a_theta_above_the_infinite_box_s_threshold_counts_as_above_every_edge_o
     (r,) = sc["rest"]["rates"]
     assert r["side"] == "above" and r["b_hi"] < 0
     assert sc["rest"]["verdict"] == "a sharp transition with a jump"
+
+
+def test_a_rate_slope_at_the_scan_s_end_is_written_as_a_bound():
+    # deaths only in the smallest box: the likelihood keeps rising toward the steepest fall
+    # scanned (e^(-0.03 x 100) = 0.05 per 100 D), so b and its lower end are bounds there
+    points, rates = _scene(-1.0, 0.0, 0.0)
+    for r in rates:
+        r["counted"] = 40 if r["L"] == 125.0 else 0
+    why = "\n".join(fs.scaling(points, rates)["rest"]["why"])
+    assert "x <= 0.05 per 100 D (<= 0.05 to " in why
