@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import textwrap
 from pathlib import Path
 
 import numpy as np
@@ -58,6 +59,7 @@ def point(rows: list[dict], width: float, start: str) -> dict:
     out = {"L": width, "start": start, "runs": len(rows), "theta_50": fit["theta_50"],
            "lo": fit["low"], "hi": fit["high"], "w": fit["width"],
            "w_lo": fit["width_low"], "w_hi": fit["width_high"],
+           "bounded": not (fit["open_low"] or fit["open_high"]),
            "cpu_h": sum(r["wall_time"] for r in rows
                         if math.isfinite(r.get("wall_time", math.nan))) / 3600,
            "n_grains": next((r.get("n_grains") for r in rows), None)}
@@ -527,7 +529,10 @@ def figure(points, rates, out, sc=None, cost=()) -> None:
     (a, b, c), (d, e, f), (q, h, g) = axes
     widths = sorted({p["L"] for p in points})
     for start, marker in (("rest", "o"), ("saltating", "s")):
-        ps = [p for p in points if p["start"] == start and math.isfinite(p["theta_50"])]
+        # an edge the outcomes do not yet bound on both sides (a search's first runs) is
+        # left out of the panels; the table lists it
+        ps = [p for p in points if p["start"] == start and math.isfinite(p["theta_50"])
+              and p.get("bounded", True)]
         if not ps:
             continue
         L = [p["L"] for p in ps]
@@ -557,12 +562,13 @@ def figure(points, rates, out, sc=None, cost=()) -> None:
             continue
         L = [p["L"] for p in ps]
         if start == "rest":  # where the starts ignite, beside where they live to the cap
-            ign = [p for p in ps if math.isfinite(p.get("ign_50", math.nan))]
+            ign = [p for p in ps if math.isfinite(p.get("ign_50", math.nan))
+                   and p.get("bounded", True)]
             d.errorbar([p["L"] for p in ign], [p["ign_50"] for p in ign],
                        yerr=[[p["ign_50"] - p["ign_lo"] for p in ign],
                              [p["ign_hi"] - p["ign_50"] for p in ign]],
                        marker=marker, capsize=3, label="theta_ign,50 (half ignite)")
-            live = [p for p in ps if math.isfinite(p["theta_50"])]
+            live = [p for p in ps if math.isfinite(p["theta_50"]) and p.get("bounded", True)]
             d.plot([p["L"] for p in live], [p["theta_50"] for p in live], marker=marker,
                    ls=":", color="grey", label="theta_50 (half live to the cap)")
         for t in FIXED_THETAS:
@@ -570,8 +576,9 @@ def figure(points, rates, out, sc=None, cost=()) -> None:
             m = [p[f"median_{t:g}"][0] if f"median_{t:g}" in p else None for p in ps]
             e.plot(L, [math.nan if x is None else x if math.isfinite(x) else 10.0 for x in m],
                    marker=marker, label=f"{start}, theta {t:g} (10: more than half alive)")
-        f.errorbar(L, [p["q_above"] for p in ps], yerr=[p["q_above_err"] for p in ps],
-                   marker=marker, capsize=3, label=start)
+        fq = [p for p in ps if p.get("bounded", True)]  # a step above a bounded edge
+        f.errorbar([p["L"] for p in fq], [p["q_above"] for p in fq],
+                   yerr=[p["q_above_err"] for p in fq], marker=marker, capsize=3, label=start)
     colour_of = {L: f"C{k}" for k, L in enumerate(widths)}  # one colour per box width
     for start, marker in (("rest", "o"), ("saltating", "s")):  # the flux at fixed theta
         for p in sorted((p for p in points if p["start"] == start), key=lambda p: p["L"]):
@@ -597,10 +604,11 @@ def figure(points, rates, out, sc=None, cost=()) -> None:
         text = []
         for start in ("rest", "saltating"):
             text.append(f"from {start}: {sc[start]['verdict']}")
-            text += ["  " + w[:70] for w in sc[start]["why"]]
-        g.text(0.0, 1.0, "\n".join(text), va="top", ha="left", fontsize=7, wrap=True,
+            text += [line for w in sc[start]["why"] for line in
+                     textwrap.wrap(w, 75, initial_indent="  ", subsequent_indent="    ")]
+        g.text(0.0, 1.0, "\n".join(text), va="top", ha="left", fontsize=7,
                transform=g.transAxes)
-    from matplotlib.ticker import NullFormatter, ScalarFormatter
+    from matplotlib.ticker import MaxNLocator, NullFormatter, ScalarFormatter
 
     grains = sorted({r["n_grains"] for r in cost}) or [250]
     for ax, ticks in ((a, widths), (b, widths), (c, widths), (d, widths), (e, widths),
@@ -619,6 +627,7 @@ def figure(points, rates, out, sc=None, cost=()) -> None:
     d.set_ylabel("theta where half of the starts from rest ignite")
     e.set_ylabel("median lifetime (s, Kaplan-Meier)")
     f.set_ylabel("survivors' q~ at theta_50 + 0.002")
+    q.xaxis.set_major_locator(MaxNLocator(5))
     q.set_xlabel("theta")
     q.set_ylabel("survivors' q~ (runs alive at the cap)")
     h.set_yscale("log")
