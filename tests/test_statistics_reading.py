@@ -619,8 +619,14 @@ def test_the_box_width_section_quotes_only_the_finite_size_report():
     md = (ROOT / "docs/results.md").read_text()
     section = _between(md, "## The onset against the box width")
     assert section, "docs/results.md has no section 'The onset against the box width'"
-    num = {"printed": _printed_numbers("docs/finite_size.md", "docs/finite_size.csv",
-                                       "docs/benchmarks/box_cost.md")}
-    missing = quoted_but_missing(md, num, sentences=_sentences(section))
+    own = ("docs/finite_size.md", "docs/finite_size.csv", "docs/benchmarks/box_cost.md")
+    # the sentences that set the onset against the letter's and the field's thresholds may
+    # quote those too (docs/sensitivity.md and docs/flux_law.md print them)
+    sentences = _sentences(section)
+    outside = [t for t in sentences if "letter's" in t or "field" in t]
+    num = {"printed": _printed_numbers(*own)}
+    missing = quoted_but_missing(md, num, sentences=[t for t in sentences if t not in outside])
+    num = {"printed": _printed_numbers(*own, "docs/sensitivity.md", "docs/flux_law.md")}
+    missing += quoted_but_missing(md, num, sentences=outside)
     assert not missing, ("docs/results.md quotes numbers docs/finite_size.md does not "
                          "hold:\n" + "\n".join(missing))
