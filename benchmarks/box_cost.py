@@ -10,7 +10,7 @@ round, so load shared by the round cancels; the exponent is the slope of log(rat
 log(grains), fitted per round (1 is linear). Prints and writes docs/benchmarks/box_cost.md
 and box_cost.csv (read by the finite-size report: analysis/finite_size.py, "Cost").
 
-    python benchmarks/box_cost.py --rounds 3 --duration 0.5
+    python benchmarks/box_cost.py --rounds 3 --duration 1
 """
 from __future__ import annotations
 
@@ -53,9 +53,11 @@ def main(argv=None) -> int:
     ap.add_argument("--widths", type=float, nargs="+", default=[125.0, 250.0, 500.0, 1000.0],
                     help="box widths (D)")
     ap.add_argument("--theta", type=float, default=0.02, help="the saltating state's theta")
-    ap.add_argument("--rest-theta", type=float, default=0.012,
+    # below every box's edge (theta_50 0.0100 at 1000 D, docs/finite_size.md): the grains
+    # released at wind-on land and the bed stays put, at every width
+    ap.add_argument("--rest-theta", type=float, default=0.006,
                     help="theta of the runs from rest (below the onset: the bed stays put)")
-    ap.add_argument("--duration", type=float, default=0.5, help="simulated s per run")
+    ap.add_argument("--duration", type=float, default=1.0, help="simulated s per run")
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--seed", type=int, default=1)
     args = ap.parse_args(argv)
