@@ -118,20 +118,18 @@ def collect(configs, references=REFERENCES) -> tuple[list[dict], list[dict]]:
 
     sources = [(DEFAULT_WIDTH, start, folder, True) for start, folder in references.items()
                if folder.exists()]
-    for path in configs:
-        config = load_and_validate(path)
-        if "search" not in config:
-            continue  # the long caps' fixed designs (long_L*.yaml): lifetimes, not an edge
-        study = onset_search.study_folder(path)
-        if (study / "records").is_dir():
-            sources.append((width_of(config), onset_search.start_of(config),
-                            study / "records", not onset_search.plan(config, study)))
     longs = {}  # width: the saltating state's long-cap records (long_L*.yaml)
     for path in configs:
         config = load_and_validate(path)
-        folder = onset_search.study_folder(path) / "records"
-        if "search" not in config and folder.is_dir():
-            longs.setdefault(width_of(config), []).extend(survival.read_records([folder]))
+        study = onset_search.study_folder(path)
+        if not (study / "records").is_dir():
+            continue
+        if "search" not in config:  # the long caps' fixed designs: lifetimes, not an edge
+            longs.setdefault(width_of(config), []).extend(
+                survival.read_records([study / "records"]))
+        else:
+            sources.append((width_of(config), onset_search.start_of(config),
+                            study / "records", not onset_search.plan(config, study)))
     points, rates = [], []
     for width, start, folder, finished in sorted(sources, key=lambda s: (s[1], s[0])):
         rows = survival.read_records([folder])
