@@ -1064,11 +1064,30 @@ def _saltating_design(folder=STUDY_CONFIGS) -> dict:
 
 
 
+CSV_EXTRA = ("ignited", "study")  # docs/onset_statistics.csv's columns after the model's
+
+
+def other_studies(records, pool_models: bool = False) -> list[dict]:
+    """The plain scene's rows of other studies' records (files or folders) for the CSV
+    only (such as the finite-size searches at other box widths, studies/finite_size/):
+    each study (survival.study_of) is read on its own, as its parameters differ."""
+    files = []
+    for p in map(Path, records):
+        files += sorted(p.rglob("*.json")) if p.is_dir() else [p]
+    by_study = {}
+    for f in files:
+        by_study.setdefault(survival.study_of(f), []).append(f)
+    return [r for study in sorted(by_study)
+            for r in survival.read_records(by_study[study], pool_models=pool_models)
+            if r["scene"] == "plain"]
+
+
 def build(records, field_csv, csv_out, readme_out, numbers_out, figures: dict,
-          pool_models: bool = False, control=CONTROL) -> dict:
+          pool_models: bool = False, control=CONTROL, others=()) -> dict:
     """The CSV, the page, numbers.json and the figures from the records (``pool_models``:
     pool records of different model versions, survival.read_records; ``control``: the
-    folder of the hysteresis control's records, control_result). The divergence
+    folder of the hysteresis control's records, control_result; ``others``: records of
+    other studies that join the CSV only, other_studies). The divergence
     test's power simulations (about a minute) are kept in power_cache.json beside
     numbers.json, keyed by the fitted laws and the design, and made again only when those
     change (the same key gives the same numbers: the seeds are fixed)."""
@@ -1079,7 +1098,10 @@ def build(records, field_csv, csv_out, readme_out, numbers_out, figures: dict,
     rows = [r for r in every if r["scene"] == "plain"]
     for r in rows:
         r["ignited"] = models.ignited(r)
-    write_text(csv_out, survival.csv_text(rows, extra=("ignited",)))
+    more = other_studies(others, pool_models=pool_models)
+    for r in more:
+        r["ignited"] = models.ignited(r)
+    write_text(csv_out, survival.csv_text(rows + more, extra=CSV_EXTRA))
     cache_path = Path(numbers_out).with_name(POWER_CACHE)
     try:
         cache = json.loads(cache_path.read_text())
@@ -1153,6 +1175,9 @@ def main(argv=None) -> int:
     ap.add_argument("--docs", default="docs", help="where the CSV and statistics/ go")
     ap.add_argument("--status", nargs="+", metavar="CONFIG",
                     help="only print how many records each study config has of its plan")
+    ap.add_argument("--others", nargs="+", default=(), metavar="RECORDS",
+                    help="records of other studies for the CSV only, each study read on its "
+                         "own (e.g. studies/finite_size)")
     ap.add_argument("--pool-models", action="store_true",
                     help="pool records of different model versions (refused by default)")
     args = ap.parse_args(argv)
@@ -1166,7 +1191,8 @@ def main(argv=None) -> int:
         check_writable(path, "statistics report's file")  # one of each folder, first
     build(args.records, FIELD_THRESHOLDS, docs / "onset_statistics.csv",
           docs / "statistics" / "README.md", docs / "statistics" / "numbers.json",
-          {n: docs / "statistics" / f"{n}.png" for n in FIGURES}, pool_models=args.pool_models)
+          {n: docs / "statistics" / f"{n}.png" for n in FIGURES}, pool_models=args.pool_models,
+          others=args.others)
     print((docs / "statistics" / "README.md").read_text())
     return 0
 

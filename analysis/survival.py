@@ -186,8 +186,19 @@ def write_record(h5_path, start: str, out, start_h5=None) -> None:
                + "\n")
 
 
+def study_of(path) -> str:
+    """The study a record file belongs to, from its path: the two folders before its
+    ``records`` folder (studies/statistics/normal_rest/records/... -> "statistics/
+    normal_rest"), or its own folder's name where the path has no ``records``."""
+    parts = Path(path).parts
+    if "records" not in parts:
+        return Path(path).parent.name
+    at = len(parts) - 1 - parts[::-1].index("records")
+    return "/".join(p for p in parts[max(0, at - 2):at] if p != "studies")
+
+
 def read_records(paths, pool_models: bool = False) -> list[dict]:
-    """The rows (COLUMNS, wall_time, scene, perturbations, model) of the per-run records at
+    """The rows (COLUMNS, wall_time, scene, perturbations, model, study) of the records at
     ``paths`` (JSON files, or folders searched for them), sorted by law, start, theta,
     seed. Records of one contact law made with different parameters are refused: they are
     not one sample. So are records of different model versions (``versions.model``,
@@ -227,6 +238,7 @@ def read_records(paths, pool_models: bool = False) -> list[dict]:
                                                   "scene": r.get("scene", "plain"),
                                                   "perturbations": r.get("perturbations"),
                                                   "model": model,
+                                                  "study": study_of(f),
                                                   "box_width": made.get("box_width"),
                                                   "n_grains": made.get("n_grains")})
     return sorted(rows, key=lambda r: (r["law"], r["start"], r["theta"], r["seed"]))
@@ -688,7 +700,7 @@ def main(argv=None) -> int:
 
     rows = [r | {"ignited": ignited(r)} for r in read_records(args.records)
             if r["scene"] == "plain"]
-    write_text(args.out, csv_text(rows, extra=("ignited",)))
+    write_text(args.out, csv_text(rows, extra=("ignited", "study")))
     table = markdown(per_theta(rows))
     if args.table:
         write_text(args.table, table)

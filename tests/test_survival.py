@@ -105,6 +105,39 @@ def test_records_of_different_models_are_refused_unless_pooled(tmp_path):
         survival.read_records([tmp_path], pool_models=True)
 
 
+def test_a_record_knows_its_study_from_its_path():
+    assert survival.study_of("studies/statistics/normal_rest/records/rest/plain/theta0.012/"
+                             "seed1.json") == "statistics/normal_rest"
+    # the last "records" folder counts; a path without one names its folder
+    assert survival.study_of("/x/records/finite_size/rest_L125/records/rest/seed1.json") == \
+        "finite_size/rest_L125"
+    assert survival.study_of("control/seed3.json") == "control"
+
+
+def test_other_studies_join_the_csv_each_read_on_its_own(tmp_path):
+    # two box widths are two parameter sets: read together they are refused (one sample
+    # per law), read as two studies each keeps its box and the CSV names the study
+    from saltation.analysis.statistics_report import CSV_EXTRA, other_studies
+
+    for width, seeds in ((125.0, (1, 2)), (500.0, (1,))):
+        for seed in seeds:
+            _record(tmp_path / "finite_size" / f"rest_L{width:g}" / "records", seed=seed,
+                    parameters={"contact_model": "normal", "box_width": width,
+                                "n_grains": int(2 * width)})
+    # (the same law, start, theta and seed: "the same run" to one sample)
+    with pytest.raises(ValueError, match="same run"):
+        survival.read_records([tmp_path])
+    rows = other_studies([tmp_path])
+    assert [(r["study"], r["box_width"], r["n_grains"], r["seed"]) for r in rows] == [
+        ("finite_size/rest_L125", 125.0, 250, 1), ("finite_size/rest_L125", 125.0, 250, 2),
+        ("finite_size/rest_L500", 500.0, 1000, 1)]
+    for r in rows:
+        r["ignited"] = False
+    lines = survival.csv_text(rows, extra=CSV_EXTRA).splitlines()
+    assert lines[0].endswith(",box_width,n_grains,model,ignited,study")
+    assert lines[-1].endswith(",500,1000,2,0,finite_size/rest_L500")
+
+
 def test_a_parameter_added_later_compares_equal_at_its_old_value(tmp_path):
     # records made before grain_stress existed were made with "all": the same sample as
     # new records that say so, another one than records with "moving"

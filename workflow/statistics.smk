@@ -1,6 +1,7 @@
 # The onset statistics (issue 12) from whatever per-run records the statistics studies
 # have so far (studies/statistics/*/records/, committed): docs/onset_statistics.csv (one
-# line per run), docs/statistics/README.md (the table per theta, the fits, the band's
+# line per run, with its study, box width and grains; the finite-size studies' runs too),
+# docs/statistics/README.md (the table per theta, the fits, the band's
 # edges and the field thresholds, each point with its number of runs) and the figures.
 #   snakemake -s workflow/statistics.smk --cores 1        (or: make statistics-report)
 # The studies themselves: make statistics (config/statistics/*.yaml).
@@ -11,6 +12,9 @@ from saltation.analysis.statistics_report import CONTROL as CONTROL_FOLDER, FIGU
 RECORDS = sorted(str(p) for p in Path("studies/statistics").glob("*/records/**/*.json"))
 # the hysteresis control's (statistics_report.CONTROL), read beside them
 CONTROL = sorted(str(p) for p in CONTROL_FOLDER.glob("**/*.json"))
+# the finite-size searches at other box widths (issue 25, config/finite_size/): rows of the
+# CSV (with their box_width, n_grains and study), not of the 250 D box's statistics
+OTHERS = sorted(str(p) for p in Path("studies/finite_size").glob("*/records/**/*.json"))
 
 
 rule all:
@@ -22,6 +26,7 @@ rule statistics:
     input:
         records=RECORDS,
         control=CONTROL,
+        others=OTHERS,
         field="data/field_thresholds.csv",
     output:
         csv="docs/onset_statistics.csv",

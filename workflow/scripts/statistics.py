@@ -7,4 +7,5 @@ from saltation.analysis.statistics_report import FIGURES, build
 out = snakemake.output  # noqa: F821
 build(snakemake.input.records, snakemake.input.field, out.csv, out.readme,  # noqa: F821
       out.numbers, {name: out[name] for name in FIGURES},  # noqa: F821
-      pool_models=bool(snakemake.params.pool_models))  # noqa: F821
+      pool_models=bool(snakemake.params.pool_models),  # noqa: F821
+      others=snakemake.input.others)  # noqa: F821
