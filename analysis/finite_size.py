@@ -46,6 +46,15 @@ def width_of(config: dict) -> float:
 # theta around the 250 D box's theta_50 at which the median lifetime is compared across L
 FIXED_THETAS = (0.014, 0.015, 0.016)
 ABOVE = 0.002  # the survivors' flux is taken this far above theta_50 (as in sensitivity)
+SEARCH_CAP = 10.0  # s, the searches' cap: a fixed design with a longer one is a long cap
+
+
+def is_long_cap(config: dict) -> bool:
+    """A fixed design (no ``search``) of lifetimes capped beyond the searches' 10 s: the
+    long caps of the divergence test (long_L*.yaml); the 10 s fixed designs (below_L*.yaml)
+    only add decay rates."""
+    return "search" not in config and \
+        float(config.get("lifetime", {}).get("duration", 0.0)) > SEARCH_CAP
 
 
 def point(rows: list[dict], width: float, start: str) -> dict:
@@ -112,19 +121,20 @@ def decay_rates(rows: list[dict], width: float, start: str) -> list[dict]:
 def collect(configs, references=REFERENCES) -> tuple[list[dict], list[dict]]:
     """(points, decay rows) of every config whose study has records, and the references;
     each point says whether its search has finished (``finished``; the references have).
-    The saltating state's decay rates take in the long caps of its width (long_L*.yaml,
-    with_long_caps); theta_50 is read at the searches' 10 s cap only."""
+    The saltating state's decay rates take in the fixed designs of its width (the long
+    caps, long_L*.yaml, and the theta below the threshold, below_L*.yaml; with_long_caps);
+    theta_50 is read at the searches' 10 s cap only."""
     from saltation.study_config import load_and_validate
 
     sources = [(DEFAULT_WIDTH, start, folder, True) for start, folder in references.items()
                if folder.exists()]
-    longs = {}  # width: the saltating state's long-cap records (long_L*.yaml)
+    longs = {}  # width: the saltating state's fixed designs' records (long_L*, below_L*)
     for path in configs:
         config = load_and_validate(path)
         study = onset_search.study_folder(path)
         if not (study / "records").is_dir():
             continue
-        if "search" not in config:  # the long caps' fixed designs: lifetimes, not an edge
+        if "search" not in config:  # fixed designs: lifetimes (decay rates), not an edge
             longs.setdefault(width_of(config), []).extend(
                 survival.read_records([study / "records"]))
         else:
@@ -137,15 +147,16 @@ def collect(configs, references=REFERENCES) -> tuple[list[dict], list[dict]]:
         if start == "saltating" and width in longs:  # the decay rate with the long caps too
             rows = with_long_caps(rows, longs.pop(width))
         rates += decay_rates(rows, width, start)
-    for width, rows in sorted(longs.items()):  # long caps at a width with no search
+    for width, rows in sorted(longs.items()):  # fixed designs at a width with no search
         rates += decay_rates(rows, width, "saltating")
     return points, rates
 
 
 def with_long_caps(shorter: list[dict], long: list[dict]) -> list[dict]:
-    """The long-cap runs and those of ``shorter`` (10 s caps, the saltating state made the
-    same way) that no long run covers: a 10 s run of a (theta, seed) that a long run also
-    has started from the same state is the same trajectory cut earlier, not another sample."""
+    """The fixed designs' runs (``long``) and those of ``shorter`` (the search's, the
+    saltating state made the same way) that none of them covers: a 10 s run of a (theta,
+    seed) that a long run also has started from the same state is the same trajectory cut
+    earlier, not another sample."""
     covered = {(r["theta"], r["seed"]) for r in long}
     return long + [r for r in shorter if r["start"] == "saltating"
                    and (r["theta"], r["seed"]) not in covered]
@@ -197,11 +208,12 @@ def scaling(points, rates) -> dict:
     has it not falling), and at every theta run at two widths or more the rate slope b
     (rate_slope), each theta marked above the threshold (above the 95 % interval of the
     infinite box's theta_50; with one width, above its interval), below it, or between.
-    The rule (docs/finite_size.md, "Verdict"): w shrinks and the decay above the threshold
-    falls with L: a sharp transition, with a jump if the
+    The rule (docs/finite_size.md, "Verdict"): w shrinks, the decay above the threshold
+    falls with L and none below it falls: a sharp transition, with a jump if the
     survivors' flux does not fall with L, without one if it does; w shrinks and the decay
-    above does not fall: a crossover that sharpens with L; neither: no sign of a sharp
-    transition in these boxes. Intervals are 95 %; "shrinks", "falls" mean the whole
+    falls below the threshold as well (no theta separates a phase whose decay falls from
+    one whose decay does not), or does not fall above it: a crossover that sharpens with
+    L; neither: no sign of a sharp transition in these boxes. Intervals are 95 %; "shrinks", "falls" mean the whole
     interval below 0. Points of searches still running are left out. Returns {start:
     {...}}."""
     out = {}
@@ -267,26 +279,31 @@ def _verdict(res) -> tuple[str, list[str]]:
     why.append(f"w ~ L^{w['b']:.2f} ({lo:.2f} to {hi:.2f}): "
                + ("shrinks" if w_shrinks else "grows" if lo > 0 else "no trend resolved"))
     above = [r for r in res["rates"] if r["side"] == "above"]
+    below = [r for r in res["rates"] if r["side"] == "below"]
     falls = bool(above) and any(r["b_hi"] < 0 for r in above) and not any(
         r["b_lo"] > 0 for r in above)
-    for r in above:
+    below_falls = any(r["b_hi"] < 0 for r in below)
+    for r in below + above:
         # an interval that reaches the scan's end (RATE_SLOPES) is a bound there
         lo_mark, hi_mark = ("<= " if r["open_lo"] else ""), (">= " if r["open_hi"] else "")
         best_mark = "<= " if r["b"] == RATE_SLOPES[0] else ""
-        why.append(f"decay rate at theta {r['theta']:g} (above the threshold, {r['deaths']} "
-                   f"deaths at L = {', '.join(f'{x:g}' for x in r['widths'])} D): x "
-                   f"{best_mark}{math.exp(100 * r['b']):.2g} per 100 D ({lo_mark}"
+        why.append(f"decay rate at theta {r['theta']:g} ({r['side']} the threshold, "
+                   f"{r['deaths']} deaths at L = {', '.join(f'{x:g}' for x in r['widths'])} "
+                   f"D): x {best_mark}{math.exp(100 * r['b']):.2g} per 100 D ({lo_mark}"
                    f"{math.exp(100 * r['b_lo']):.2g} to {hi_mark}"
-                   f"{math.exp(100 * r['b_hi']):.2g})")
+                   f"{math.exp(100 * r['b_hi']):.2g})"
+                   + (": falls" if r["side"] == "below" and r["b_hi"] < 0 else ""))
     if not above:
         why.append("no decay rate above the threshold at two widths or more")
+    if not below:
+        why.append("no decay rate below the threshold at two widths or more")
     q = res["q_slope"]
     q_falls = q is not None and _interval(q)[1] < 0
     if q is not None:
         qlo, qhi = _interval(q)
         why.append(f"survivors' q~ at theta_50 + {ABOVE:g} ~ L^{q['b']:.2f} ({qlo:.2f} to "
                    f"{qhi:.2f}): " + ("falls" if q_falls else "does not fall"))
-    if w_shrinks and falls:
+    if w_shrinks and falls and not below_falls:
         return ("a sharp transition without a jump" if q_falls else
                 "a sharp transition with a jump"), why
     if w_shrinks:
@@ -299,13 +316,13 @@ def _verdict(res) -> tuple[str, list[str]]:
 def _scaling_markdown(sc) -> list[str]:
     lines = ["", "## Verdict", "",
              "The rule (analysis/finite_size.py, `scaling`): the logistic width w shrinks "
-             "with L and the decay rate above the threshold (at a theta above the 95 % "
-             "interval of the infinite box's theta_50) falls with L: a sharp transition, "
-             "with "
+             "with L, the decay rate above the threshold (at a theta above the 95 % "
+             "interval of the infinite box's theta_50) falls with L and none below it "
+             "(under that interval) falls: a sharp transition, with "
              "a jump if the survivors' flux at theta_50 + 0.002 does not fall with L, without "
-             "one if it does; w shrinks but the decay above does not fall: a crossover that "
-             f"sharpens with L. It needs theta_50 at {MIN_WIDTHS} widths or more; every "
-             "interval 95 %.", ""]
+             "one if it does; w shrinks but the decay above does not fall, or it falls below "
+             "the threshold too: a crossover that sharpens with L. It needs theta_50 at "
+             f"{MIN_WIDTHS} widths or more; every interval 95 %.", ""]
     for start in ("rest", "saltating"):
         res = sc[start]
         t = res["theta_inf"]
@@ -375,7 +392,7 @@ def long_caps(rows: list[dict], shorter: list[dict], width: float, sims: int = 2
 
 
 def collect_long(configs, references=REFERENCES, sims: int = 200) -> list[dict]:
-    """long_caps of every fixed long-cap config (no ``search``) whose study has records,
+    """long_caps of every long-cap config (is_long_cap) whose study has records,
     with the 10 s records of its width (the 250 D reference for the default box)."""
     from saltation.study_config import load_and_validate
 
@@ -383,7 +400,7 @@ def collect_long(configs, references=REFERENCES, sims: int = 200) -> list[dict]:
     for path in configs:
         config = load_and_validate(path)
         folder = onset_search.study_folder(path) / "records"
-        if "search" in config or not folder.is_dir():
+        if not is_long_cap(config) or not folder.is_dir():
             continue
         width = width_of(config)
         short = references["saltating"] if width == DEFAULT_WIDTH else None
@@ -551,9 +568,15 @@ def figure(points, rates, out, sc=None, cost=()) -> None:
         for theta in sorted({r["theta"] for r in rates if r["start"] == start}):
             rs = [r for r in rates if r["start"] == start and r["theta"] == theta
                   and math.isfinite(r["rate"]) and r["rate"] > 0]
-            if len(rs) > 1:
-                c.plot([r["L"] for r in rs], [r["rate"] for r in rs], marker=marker,
-                       label=f"{start}, theta {theta:g}")
+            if len(rs) > 1:  # 95 % intervals; dashed below the infinite box's threshold
+                side = next((x["side"] for x in (sc or {}).get(start, {}).get("rates", [])
+                             if x["theta"] == theta), "")
+                c.errorbar([r["L"] for r in rs], [r["rate"] for r in rs],
+                           yerr=[[r["rate"] - r["rate_lo"] for r in rs],
+                                 [r["rate_hi"] - r["rate"] for r in rs]], marker=marker,
+                           capsize=2, ms=4, lw=0.9, ls="--" if side == "below" else "-",
+                           label=f"{start}, theta {theta:g}"
+                           + (f" ({side})" if side else ""))
     for start, marker in (("rest", "o"), ("saltating", "s")):
         ps = sorted((p for p in points if p["start"] == start), key=lambda p: p["L"])
         if not ps:

@@ -284,3 +284,35 @@ def test_a_rate_slope_at_the_scan_s_end_is_written_as_a_bound():
         r["counted"] = 40 if r["L"] == 125.0 else 0
     why = "\n".join(fs.scaling(points, rates)["rest"]["why"])
     assert "x <= 0.05 per 100 D (<= 0.05 to " in why
+
+
+@pytest.mark.parametrize("below_fall, verdict", [
+    (0.0, "a sharp transition with a jump"),
+    (0.004, "a crossover that sharpens with L"),
+])
+def test_a_decay_that_falls_below_the_threshold_too_is_no_sharp_transition(below_fall,
+                                                                           verdict):
+    # the sharp scene (w shrinks, the decay at 0.02 falls with L) plus rates at theta 0.012,
+    # below the infinite box's 0.0145: a threshold separates a decay that does not depend
+    # on L from one that falls; where the decay falls below it as well, nothing separates
+    # them and the rule reads a crossover
+    import math
+
+    points, rates = _scene(-1.0, 0.004, 0.0)
+    rates += [{"L": r["L"], "start": "rest", "theta": 0.012, "exposure": 40.0,
+               "counted": round(40 * math.exp(-below_fall * (r["L"] - 125)))} for r in rates]
+    sc = fs.scaling(points, rates)
+    low = next(r for r in sc["rest"]["rates"] if r["theta"] == 0.012)
+    assert low["side"] == "below"
+    assert sc["rest"]["verdict"] == verdict
+    why = "\n".join(sc["rest"]["why"])
+    assert "decay rate at theta 0.012 (below the threshold" in why
+    assert ("below the threshold, 160 deaths" in why) == (below_fall == 0)
+
+
+def test_only_fixed_designs_capped_beyond_the_search_are_long_caps():
+    life = {"from_theta": 0.03, "thetas": [0.014], "duration": 100.0}
+    assert fs.is_long_cap({"lifetime": life})
+    # the 10 s designs below the threshold add decay rates, not a divergence test
+    assert not fs.is_long_cap({"lifetime": life | {"duration": 10.0}})
+    assert not fs.is_long_cap({"lifetime": life, "search": {}})
