@@ -18,10 +18,9 @@ import argparse
 import random
 import sys
 
-import h5py
 import numpy as np
 
-from common import DOCS, WORK, bed, median, saltating_state, sh, table, write_doc
+from common import DOCS, WORK, bed, median, saltating_state, table, timed_run, write_doc
 
 from saltation.atomic import write_text
 
@@ -40,12 +39,9 @@ def sets_of(width: float) -> tuple[str, ...]:
 def run_once(start, width: float, theta: float, duration: float, seed: int,
              cont: bool) -> float:
     """Wall seconds per simulated second of one run."""
-    out = WORK / f"box_cost_L{width:g}.h5"
-    sh(["run", "--bed", start, *(["--continue"] if cont else []), "--theta", theta,
-        "--duration", duration, "--seed", seed, "--out", out, "--no-dump",
-        "--checkpoint-interval", 0, "--quiet", *[a for s in sets_of(width) for a in ("--set", s)]])
-    with h5py.File(out) as h5:
-        return float(h5.attrs["wall_time"]) / float(h5.attrs["duration_simulated"])
+    r = timed_run(start, theta, duration, seed, WORK / f"box_cost_L{width:g}.h5",
+                  sets_of(width), cont)
+    return r["wall"] / r["simulated"]
 
 
 def main(argv=None) -> int:

@@ -7,6 +7,8 @@ import sys
 import time
 from pathlib import Path
 
+import h5py
+
 ROOT = Path(__file__).resolve().parent.parent
 DOCS = ROOT / "docs" / "benchmarks"
 WORK = ROOT / "results" / "benchmarks_work"
@@ -19,6 +21,18 @@ def sh(args, **kw):
     if r.returncode:
         raise RuntimeError(f"{' '.join(map(str, args))} failed ({r.returncode}):\n{r.stderr}")
     return r
+
+
+def timed_run(start, theta, duration, seed, out, sets=(), cont=True) -> dict:
+    """One run without dumps or checkpoints from ``start`` (a bed, or with ``cont`` a
+    continued state) and what it cost: {wall (s), simulated (s), dt (s)}."""
+    sh(["run", "--bed", start, *(["--continue"] if cont else []), "--theta", theta,
+        "--duration", duration, "--seed", seed, "--out", out, "--no-dump",
+        "--checkpoint-interval", 0, "--quiet", *[a for s in sets for a in ("--set", s)]])
+    with h5py.File(out) as h5:
+        a = h5.attrs
+        return {"wall": float(a["wall_time"]), "simulated": float(a["duration_simulated"]),
+                "dt": float(a["dt"])}
 
 
 def bed(seed=1, sets=()):

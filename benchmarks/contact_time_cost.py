@@ -16,22 +16,14 @@ import argparse
 import random
 import sys
 
-import h5py
-
-from common import WORK, median, saltating_state, sh, table, write_doc
+from common import WORK, median, saltating_state, table, timed_run, write_doc
 
 DEFAULT = 3e-5  # s, the defaults' contact_time
 
 
 def run_once(state, contact_time: float, theta: float, duration: float, seed: int) -> dict:
-    out = WORK / f"contact_cost_tc{contact_time:g}.h5"
-    sh(["run", "--bed", state, "--continue", "--theta", theta, "--duration", duration,
-        "--seed", seed, "--out", out, "--no-dump", "--checkpoint-interval", 0, "--quiet",
-        "--set", f"contact_time={contact_time}"])
-    with h5py.File(out) as h5:
-        a = h5.attrs
-        return {"wall": float(a["wall_time"]), "simulated": float(a["duration_simulated"]),
-                "dt": float(a["dt"])}
+    return timed_run(state, theta, duration, seed, WORK / f"contact_cost_tc{contact_time:g}.h5",
+                     [f"contact_time={contact_time}"])
 
 
 def main(argv=None) -> int:
