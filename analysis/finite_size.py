@@ -57,21 +57,41 @@ def is_long_cap(config: dict) -> bool:
         float(config.get("lifetime", {}).get("duration", 0.0)) > SEARCH_CAP
 
 
-def point(rows: list[dict], width: float, start: str) -> dict:
-    """theta_50, its interval and the logistic width of one box width and start; from rest
+def read_at_cap(rows: list[dict], cap: float = SEARCH_CAP) -> list[dict]:
+    """Runs with a longer cap read as if capped at ``cap``: alive at ``cap`` if they lived
+    that long (the same trajectory up to then: a longer cap does not change it), with no
+    survivors' flux (q_sat NaN: their records hold the flux at their own end); runs that
+    died before ``cap`` as they are."""
+    out = []
+    for r in rows:
+        if r["cap"] > cap and r["lifetime"] >= cap:
+            r = r | {"outcome": "alive", "lifetime": cap, "cap": cap, "q_sat": math.nan,
+                     "q_sat_err": math.nan}
+        elif r["cap"] > cap:
+            r = r | {"cap": cap}
+        out.append(r)
+    return out
+
+
+def point(rows: list[dict], width: float, start: str, at_cap: list[dict] = ()) -> dict:
+    """theta_50, its interval and the logistic width of one box width and start (from
+    ``rows`` and the fixed designs' runs ``at_cap``, read at the 10 s cap: read_at_cap, no
+    (theta, seed) in both); from rest
     theta_ign,50 (half ignite) and the share ignited at FIXED_THETAS where run; the
     survivors' flux at theta_50 + ABOVE and at every theta run (q_by_theta); the
     Kaplan-Meier median lifetime (s, with its interval) at FIXED_THETAS where run; the CPU
     time per simulated second of its records (the median over the runs that lived past
     2 s, in which transport ran most of the time) and the grains."""
-    rows, fit = survival.edge_of_records(rows, start)
-    out = {"L": width, "start": start, "runs": len(rows), "theta_50": fit["theta_50"],
+    edge, fit = survival.edge_of_records(list(rows) + list(at_cap), start)
+    rows = [r for r in rows if r["start"] == start and r.get("scene", "plain") == "plain"]
+    out = {"L": width, "start": start, "runs": len(edge), "theta_50": fit["theta_50"],
            "lo": fit["low"], "hi": fit["high"], "w": fit["width"],
            "w_lo": fit["width_low"], "w_hi": fit["width_high"],
            "bounded": not (fit["open_low"] or fit["open_high"]),
            "cpu_h": sum(r["wall_time"] for r in rows
                         if math.isfinite(r.get("wall_time", math.nan))) / 3600,
-           "n_grains": next((r.get("n_grains") for r in rows), None)}
+           "n_grains": next((r.get("n_grains") for r in edge), None),
+           "from_fixed": len(edge) - len(rows)}
     if start == "rest":
         out |= survival_models.ignition_edge(rows)
         for theta in FIXED_THETAS:  # the share ignited at the theta compared across L
@@ -123,15 +143,21 @@ def collect(configs, references=REFERENCES) -> tuple[list[dict], list[dict]]:
     each point says whether its search has finished (``finished``; the references have).
     The saltating state's decay rates take in the fixed designs of its width (the long
     caps, long_L*.yaml, and the theta below the threshold, below_L*.yaml; with_long_caps);
-    theta_50 is read at the searches' 10 s cap only."""
+    theta_50 is read at the searches' 10 s cap, its fixed designs' runs too (read_at_cap),
+    and at a width with fixed designs but no saltating search (1000 D) from those alone,
+    finished when every planned run has its record."""
     from saltation.study_config import load_and_validate
 
     sources = [(DEFAULT_WIDTH, start, folder, True) for start, folder in references.items()
                if folder.exists()]
     longs = {}  # width: the saltating state's fixed designs' records (long_L*, below_L*)
+    fixed_done = {}  # width: have its fixed designs every record they plan?
     for path in configs:
         config = load_and_validate(path)
         study = onset_search.study_folder(path)
+        if "search" not in config:
+            width = width_of(config)
+            fixed_done[width] = fixed_done.get(width, True) and not missing_runs(config, study)
         if not (study / "records").is_dir():
             continue
         if "search" not in config:  # fixed designs: lifetimes (decay rates), not an edge
@@ -143,13 +169,27 @@ def collect(configs, references=REFERENCES) -> tuple[list[dict], list[dict]]:
     points, rates = [], []
     for width, start, folder, finished in sorted(sources, key=lambda s: (s[1], s[0])):
         rows = survival.read_records([folder])
-        points.append(point(rows, width, start) | {"finished": finished})
-        if start == "saltating" and width in longs:  # the decay rate with the long caps too
-            rows = with_long_caps(rows, longs.pop(width))
+        fixed = longs.pop(width, []) if start == "saltating" else []
+        ran = {(r["theta"], r["seed"]) for r in rows if r["start"] == start}
+        points.append(point(rows, width, start, read_at_cap(
+            [r for r in fixed if (r["theta"], r["seed"]) not in ran])) | {"finished": finished})
+        if fixed:  # the decay rate with the fixed designs' runs (their long caps) too
+            rows = with_long_caps(rows, fixed)
         rates += decay_rates(rows, width, start)
     for width, rows in sorted(longs.items()):  # fixed designs at a width with no search
+        points.append(point([], width, "saltating", read_at_cap(rows))
+                      | {"finished": fixed_done.get(width, False)})
         rates += decay_rates(rows, width, "saltating")
+    points.sort(key=lambda p: (p["start"], p["L"]))
     return points, rates
+
+
+def missing_runs(config: dict, study) -> int:
+    """How many of a fixed design's runs (lifetime.thetas x seeds) have no record yet."""
+    life = config.get("lifetime", {})
+    folder = Path(study) / "records" / "saltating" / "plain"
+    return sum(not (folder / f"theta{theta:g}" / f"seed{seed}.json").exists()
+               for theta in life.get("thetas", ()) for seed in config.get("seeds", ()))
 
 
 def with_long_caps(shorter: list[dict], long: list[dict]) -> list[dict]:
@@ -463,7 +503,9 @@ def markdown(points, rates) -> str:
     for p in points:
         ign = [f"{p[f'ignited_{t:g}'][0]}/{p[f'ignited_{t:g}'][1]}"
                if f"ignited_{t:g}" in p else "" for t in FIXED_THETAS]
-        runs = f"{p['runs']}" + ("" if p.get("finished", True) else " (running)")
+        runs = (f"{p['runs']}" + (f" ({p['from_fixed']} of fixed designs, read at 10 s)"
+                                  if p.get("from_fixed") else "")
+                + ("" if p.get("finished", True) else " (running)"))
         lines.append(f"| {p['start']} | {p['L']:g} | {runs} | {_f(p['theta_50'])} | "
                      f"{_f(p['lo'])} - {_f(p['hi'])} | {_f(p['w'], '.5f')} ({_f(p['w_lo'], '.5f')} - "
                      f"{_f(p['w_hi'], '.5f')}) | "
@@ -543,6 +585,9 @@ def figure(points, rates, out, sc=None, cost=()) -> None:
     fig, axes = plt.subplots(3, 3, figsize=(14, 11))
     (a, b, c), (d, e, f), (q, h, g) = axes
     widths = sorted({p["L"] for p in points})
+    span = [r["theta"] for r in rates] or [0.0]
+    rate_colours = lambda theta: plt.cm.viridis(  # noqa: E731 (low theta dark)
+        (theta - min(span)) / ((max(span) - min(span)) or 1.0) * 0.9)
     for start, marker in (("rest", "o"), ("saltating", "s")):
         # an edge the outcomes do not yet bound on both sides (a search's first runs) is
         # left out of the panels; the table lists it
@@ -568,15 +613,22 @@ def figure(points, rates, out, sc=None, cost=()) -> None:
         for theta in sorted({r["theta"] for r in rates if r["start"] == start}):
             rs = [r for r in rates if r["start"] == start and r["theta"] == theta
                   and math.isfinite(r["rate"]) and r["rate"] > 0]
-            if len(rs) > 1:  # 95 % intervals; dashed below the infinite box's threshold
+            # no death after the delay: the rate's 95 % upper bound, a downward triangle
+            zero = [r for r in rates if r["start"] == start and r["theta"] == theta
+                    and r.get("counted", 1) == 0 and math.isfinite(r.get("rate_hi", math.nan))]
+            if len(rs) > 1 or (rs and zero):  # 95 % intervals; dashed below the threshold
                 side = next((x["side"] for x in (sc or {}).get(start, {}).get("rates", [])
                              if x["theta"] == theta), "")
+                colour = rate_colours(theta)  # one colour per theta, both starts
                 c.errorbar([r["L"] for r in rs], [r["rate"] for r in rs],
                            yerr=[[r["rate"] - r["rate_lo"] for r in rs],
-                                 [r["rate_hi"] - r["rate"] for r in rs]], marker=marker,
-                           capsize=2, ms=4, lw=0.9, ls="--" if side == "below" else "-",
-                           label=f"{start}, theta {theta:g}"
-                           + (f" ({side})" if side else ""))
+                                 [r["rate_hi"] - r["rate"] for r in rs]],
+                           marker=marker, capsize=2, ms=4, lw=0.9, color=colour,
+                           ls="-" if start == "rest" else "--",
+                           label=f"{start}, theta {theta:g}" + (f" ({side})" if side else ""))
+                if zero:
+                    c.plot([r["L"] for r in zero], [r["rate_hi"] for r in zero], "v",
+                           ls="none", mfc="white", color=colour)
     for start, marker in (("rest", "o"), ("saltating", "s")):
         ps = sorted((p for p in points if p["start"] == start), key=lambda p: p["L"])
         if not ps:
@@ -643,7 +695,7 @@ def figure(points, rates, out, sc=None, cost=()) -> None:
     a.set_ylabel("theta_50 (10 s cap)")
     b.set_ylabel("logistic width w (95 %)")
     b.set_yscale("log")
-    c.set_ylabel("decay rate after the delay (1/s)")
+    c.set_ylabel("decay rate after the delay (1/s; v: no death, 95 % bound)")
     c.set_yscale("log")
     d.set_ylabel("theta where half of the starts from rest ignite")
     e.set_ylabel("median lifetime (s, Kaplan-Meier)")
@@ -654,9 +706,11 @@ def figure(points, rates, out, sc=None, cost=()) -> None:
     h.set_yscale("log")
     h.set_xlabel("grains")
     h.set_ylabel("CPU s per simulated s (benchmarks/box_cost.py)")
-    for ax in (a, b, c, d, e, f, q, h):
+    for ax in (a, b, d, e, f, q, h):
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=7)
+    if c.get_legend_handles_labels()[0]:  # many theta: two columns under the curves
+        c.legend(fontsize=5.5, ncol=2, loc="lower left")
     fig.suptitle("The onset against the box width")
     fig.tight_layout()
     _save(fig, out)

@@ -316,3 +316,88 @@ def test_only_fixed_designs_capped_beyond_the_search_are_long_caps():
     # the 10 s designs below the threshold add decay rates, not a divergence test
     assert not fs.is_long_cap({"lifetime": life | {"duration": 10.0}})
     assert not fs.is_long_cap({"lifetime": life, "search": {}})
+
+
+def test_a_longer_cap_is_read_at_the_search_s_cap():
+    # a 100 s run that died at 40 s was alive at 10 s (the same trajectory up to then),
+    # without a survivors' flux; one that died at 3 s died; a 10 s run is left as it is
+    import math
+
+    long = [dict(r, cap=100.0) for r in _rows([40.0, 3.0])]
+    alive, died = fs.read_at_cap(long)
+    assert (alive["outcome"], alive["lifetime"], alive["cap"]) == ("alive", 10.0, 10.0)
+    assert math.isnan(alive["q_sat"])
+    assert (died["outcome"], died["lifetime"], died["cap"]) == ("died", 3.0, 10.0)
+    short = _rows([12.0])
+    assert fs.read_at_cap(short) == short
+
+
+def test_the_fixed_designs_join_the_edge_read_at_the_cap_once_per_run():
+    # the search ran seeds 1-2 (both died), the fixed design seeds 1-4 with 100 s caps
+    # (seeds 1-2 the same trajectories followed longer, so left out there): the edge counts
+    # seeds 1-2 from the search and 3-4 from the fixed design, alive at 10 s
+    search = _rows([1.0, 2.0])
+    fixed = [dict(r, cap=100.0) for r in _rows([1.0, 2.0, 40.0, 50.0])]
+    ran = {(r["theta"], r["seed"]) for r in search}
+    at_cap = fs.read_at_cap([r for r in fixed if (r["theta"], r["seed"]) not in ran])
+    p = fs.point(search, 250.0, "saltating", at_cap)
+    assert (p["runs"], p["from_fixed"]) == (4, 2)
+    # the survivors' flux comes from the search's runs only: none alive there
+    import math
+    assert math.isnan(p["q_above"])
+
+
+def test_collect_reads_searches_and_fixed_designs_per_width(tmp_path, monkeypatch):
+    # a saltating search at 500 D and a 10 s fixed design there; at 1000 D a 30 s fixed
+    # design alone, one of its two planned runs done: the 500 D edge takes in the fixed
+    # runs, the 1000 D box gets an edge from its fixed design, marked running
+    import json
+
+    import yaml
+
+    monkeypatch.chdir(tmp_path)
+
+    def config(name, width, thetas, cap, search):
+        c = {"name": name, "thetas": [0.03], "scenes": ["plain"], "seeds": [1, 2],
+             "duration": 2.0, "dump": False, "records": ["saltating"],
+             "lifetime": {"from_theta": 0.03, "thetas": thetas, "duration": cap},
+             "parameters": {"contact_model": "normal", "box_width": width,
+                            "n_grains": int(2 * width)}} | ({"search": {}} if search else {})
+        path = tmp_path / "config" / "finite_size" / f"{name}.yaml"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(yaml.safe_dump(c))
+        return path
+
+    def record(name, width, theta, seed, lifetime, cap):
+        r = {"law": "normal", "start": "saltating", "scene": "plain", "theta": theta,
+             "seed": seed, "outcome": "died" if lifetime < cap else "alive",
+             "lifetime": min(lifetime, cap), "cap": cap, "q_sat": 0.0, "q_sat_err": 0.0,
+             "wall_time": 10.0, "versions": {"saltation": "0", "model": 2},
+             "parameters": {"contact_model": "normal", "box_width": width,
+                            "n_grains": int(2 * width)}}
+        path = (tmp_path / "studies" / "finite_size" / name / "records" / "saltating" /
+                "plain" / f"theta{theta:g}" / f"seed{seed}.json")
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(r))
+
+    configs = [config("s500", 500.0, [0.01, 0.012], 10.0, True),
+               config("b500", 500.0, [0.008], 10.0, False),
+               config("l1000", 1000.0, [0.01], 30.0, False)]
+    for seed in (1, 2):
+        record("s500", 500.0, 0.01, seed, 1.0 + seed, 10.0)
+        record("s500", 500.0, 0.012, seed, 20.0, 10.0)
+        record("b500", 500.0, 0.008, seed, 0.5 * seed, 10.0)
+    record("l1000", 1000.0, 0.01, 1, 25.0, 30.0)
+    points, rates = fs.collect(configs, references={})
+    by_width = {p["L"]: p for p in points}
+    assert (by_width[500.0]["runs"], by_width[500.0]["from_fixed"]) == (6, 2)
+    # the 1000 D edge from its one fixed run, alive at 10 s; one run of two still missing
+    assert (by_width[1000.0]["runs"], by_width[1000.0]["from_fixed"]) == (1, 1)
+    assert by_width[1000.0]["finished"] is False
+    # decay rates: 500 D at 0.008 from the fixed design, at 0.01 from the search
+    assert {(r["L"], r["theta"]) for r in rates} >= {(500.0, 0.008), (500.0, 0.01)}
+    # the 30 s design is a long cap, the 10 s one is not
+    assert [g["config"] for g in fs.collect_long(configs, references={}, sims=0)] == ["l1000"]
+    record("l1000", 1000.0, 0.01, 2, 3.0, 30.0)  # its plan complete: finished
+    points, _ = fs.collect(configs, references={})
+    assert next(p for p in points if p["L"] == 1000.0)["finished"] is True
