@@ -395,6 +395,26 @@ def _cost_markdown(cost) -> list[str]:
             + "; ".join(parts) + "."]
 
 
+def weibull_median(mean: float, k: float) -> float:
+    """The median of a Weibull law of shape ``k`` with this mean (s): scale (ln 2)^(1/k),
+    the scale mean / Gamma(1 + 1/k)."""
+    return mean / math.gamma(1 + 1 / k) * math.log(2) ** (1 / k) if math.isfinite(mean) \
+        else math.inf
+
+
+def predicted_medians(fit: dict, thetas) -> dict:
+    """The median lifetime (s) that a divergence fit (survival.fit_divergence) and its
+    exponential rival give at each theta: {theta: (power law's, exponential law's)}."""
+    out = {}
+    e = fit["exponential"]
+    for theta in thetas:
+        power = float(survival.divergence_model(theta, fit["t0"], fit["theta_c"], fit["p"]))
+        out[theta] = (weibull_median(power, fit["k"]),
+                      weibull_median(float(survival.exponential_model(theta, e["a"], e["b"])),
+                                     e["k"]))
+    return out
+
+
 def long_caps(rows: list[dict], shorter: list[dict], width: float, sims: int = 200) -> dict:
     """The long caps of one width (``rows``: lifetimes of the saltating state with a long
     cap at a few theta) with the same width's 10 s records of states made the same way
@@ -402,8 +422,12 @@ def long_caps(rows: list[dict], shorter: list[dict], width: float, sims: int = 2
     mean lifetime, deaths and runs; over both together the divergence fit of claim 3
     (survival.fit_divergence: power law against exponential growth of the mean lifetime,
     runs right-censored at their own caps) and its p-value by simulation from the fitted
-    exponential law at this design (survival_models.divergence_power). Returns {L, table,
-    fit (or error), runs_in_fit, p_value, sims, power (at the fitted power law)}."""
+    exponential law at this design (survival_models.divergence_power); and what the same
+    runs read at the 10 s cap (read_at_cap) predict: the medians of their divergence fit
+    and of its exponential rival at the long caps' theta (``predicted``: {theta: (power,
+    exponential)}, or an error), to set beside the medians the long caps measured.
+    Returns {L, table, fit (or error), runs_in_fit, p_value, sims, power (at the fitted
+    power law), predicted}."""
     table = []
     for theta in sorted({r["theta"] for r in rows}):
         sel = [r for r in rows if r["theta"] == theta]
@@ -416,6 +440,16 @@ def long_caps(rows: list[dict], shorter: list[dict], width: float, sims: int = 2
     out = {"L": width, "table": table, "p_value": math.nan, "sims": 0}
     both = with_long_caps(shorter, rows)
     out["runs_in_fit"] = len(both)
+    short = read_at_cap(both)
+    try:
+        short_fit = survival.fit_divergence([r["theta"] for r in short],
+                                            [r["lifetime"] for r in short],
+                                            [r["outcome"] == "died" for r in short],
+                                            bootstrap=0)
+        out["predicted"] = predicted_medians(short_fit, [t["theta"] for t in table])
+        out["short_fit"] = short_fit
+    except ValueError as exc:
+        out["predicted"] = {"error": str(exc)}
     theta = [r["theta"] for r in both]
     life = [r["lifetime"] for r in both]
     died = [r["outcome"] == "died" for r in both]
@@ -462,15 +496,26 @@ def _long_markdown(longs) -> list[str]:
     lines = ["", "Long caps of the saltating state (with the same width's 10 s records for the "
              "divergence fit):", "",
              "| config | L (D) | theta | runs | deaths | cap (s) | median lifetime (s, 95 %) | "
-             "restricted mean (s) |", "|---|---|---|---|---|---|---|---|"]
+             "restricted mean (s) | median the runs read at 10 s predict (s): diverging, "
+             "exponential |", "|---|---|---|---|---|---|---|---|---|"]
     for g in longs:
         for t in g["table"]:
             m = t["median"]
+            pred = g.get("predicted", {}).get(t["theta"])
             lines.append(f"| {g['config']} | {g['L']:g} | {t['theta']:g} | {t['runs']} | "
                          f"{t['deaths']} | {t['cap']:g} | {_f(m[0], '.1f') or 'inf'} "
                          f"({_f(m[1], '.1f') or 'inf'} - {_f(m[2], '.1f') or 'inf'}) | "
-                         f"{_f(t['restricted_mean'], '.1f')} |")
+                         f"{_f(t['restricted_mean'], '.1f')} | "
+                         + (f"{_f(pred[0], '.1f') or 'inf'}, {_f(pred[1], '.1f')}"
+                            if pred else "") + " |")
     for g in longs:
+        sf = g.get("short_fit")
+        if sf:
+            lines.append(f"\n{g['config']} read at 10 s (the same runs, read_at_cap): the "
+                         f"divergence fit's theta_c = {sf['theta_c']:.4f}, p = {sf['p']:.2f}, "
+                         f"t0 = {sf['t0']:.2f} s, k = {sf['k']:.2f}; its median at each theta "
+                         "is the table's last column, beside the exponential law's (a = "
+                         f"{sf['exponential']['a']:.3g} s, b = {sf['exponential']['b']:.4f}).")
         f = g["fit"]
         if "error" in f:
             lines.append(f"\n{g['config']}: no divergence fit yet ({f['error']}).")

@@ -116,6 +116,13 @@ def test_long_caps_tabulate_lifetimes_and_fit_the_divergence_with_the_short_caps
     # theta_c within 0.002 of it (the spread of such fits at 36 long runs is a few 1e-4)
     assert g["fit"]["theta_c"] == pytest.approx(0.0165, abs=0.002)
     assert g["sims"] > 0 and 0 <= g["power"] <= 1
+    # the same runs read at 10 s: a fit of its own, whose medians at the long caps' theta
+    # are its law's (k = 1: the mean times ln 2)
+    sf = g["short_fit"]
+    assert sf["n_runs"] == g["runs_in_fit"] and set(g["predicted"]) == {0.014, 0.015, 0.016}
+    assert g["predicted"][0.014][0] == pytest.approx(fs.weibull_median(float(
+        survival.divergence_model(np.array([0.014]), sf["t0"], sf["theta_c"], sf["p"])[0]),
+        sf["k"]), rel=1e-9)
     assert "long caps" in "\n".join(fs._long_markdown([g | {"config": "long_L250"}])).lower()
 
 
@@ -401,3 +408,20 @@ def test_collect_reads_searches_and_fixed_designs_per_width(tmp_path, monkeypatc
     record("l1000", 1000.0, 0.01, 2, 3.0, 30.0)  # its plan complete: finished
     points, _ = fs.collect(configs, references={})
     assert next(p for p in points if p["L"] == 1000.0)["finished"] is True
+
+
+def test_the_medians_a_divergence_fit_predicts():
+    import math
+
+    # k = 1 is the exponential law: its median is the mean times ln 2; k = 2 (Rayleigh):
+    # mean sqrt(pi)/2 times scale, median scale sqrt(ln 2)
+    assert fs.weibull_median(10.0, 1.0) == pytest.approx(10 * math.log(2), rel=1e-12)
+    assert fs.weibull_median(10.0, 2.0) == pytest.approx(
+        10 / (math.sqrt(math.pi) / 2) * math.sqrt(math.log(2)), rel=1e-12)
+    fit = {"t0": 1.0, "theta_c": 0.02, "p": 2.0, "k": 1.0,
+           "exponential": {"a": 0.5, "b": 0.005, "k": 1.0}}
+    pred = fs.predicted_medians(fit, [0.01, 0.02])
+    # at 0.01: the mean 1 s x (0.01 / 0.01)^2 = 1 s, and 0.5 e^2 s for the exponential law
+    assert pred[0.01] == pytest.approx((math.log(2), 0.5 * math.exp(2) * math.log(2)),
+                                       rel=1e-12)
+    assert pred[0.02][0] == math.inf  # at theta_c the power law's mean has diverged
