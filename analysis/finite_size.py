@@ -253,8 +253,8 @@ def scaling(points, rates) -> dict:
     survivors' flux does not fall with L, without one if it does; w shrinks and the decay
     falls below the threshold as well (no theta separates a phase whose decay falls from
     one whose decay does not), or does not fall above it: a crossover that sharpens with
-    L; neither: no sign of a sharp transition in these boxes. Intervals are 95 %; "shrinks", "falls" mean the whole
-    interval below 0. Points of searches still running are left out. Returns {start:
+    L; neither: no sign of a sharp transition in these boxes. Intervals are 95 %;
+    "shrinks", "falls" mean the whole interval below 0. Points of searches still running are left out. Returns {start:
     {...}}."""
     out = {}
     for start in ("rest", "saltating"):
@@ -396,8 +396,8 @@ def _cost_markdown(cost) -> list[str]:
 
 
 def weibull_median(mean: float, k: float) -> float:
-    """The median of a Weibull law of shape ``k`` with this mean (s): scale (ln 2)^(1/k),
-    the scale mean / Gamma(1 + 1/k)."""
+    """The median of a Weibull law of shape ``k`` with this mean (s): scale x (ln 2)^(1/k),
+    where scale = mean / Gamma(1 + 1/k)."""
     return mean / math.gamma(1 + 1 / k) * math.log(2) ** (1 / k) if math.isfinite(mean) \
         else math.inf
 
@@ -631,8 +631,9 @@ def figure(points, rates, out, sc=None, cost=()) -> None:
     (a, b, c), (d, e, f), (q, h, g) = axes
     widths = sorted({p["L"] for p in points})
     span = [r["theta"] for r in rates] or [0.0]
-    rate_colours = lambda theta: plt.cm.viridis(  # noqa: E731 (low theta dark)
-        (theta - min(span)) / ((max(span) - min(span)) or 1.0) * 0.9)
+
+    def rate_colours(theta):  # one colour per theta in the decay panel, low theta dark
+        return plt.cm.viridis((theta - min(span)) / ((max(span) - min(span)) or 1.0) * 0.9)
     for start, marker in (("rest", "o"), ("saltating", "s")):
         # an edge the outcomes do not yet bound on both sides (a search's first runs) is
         # left out of the panels; the table lists it
@@ -661,10 +662,10 @@ def figure(points, rates, out, sc=None, cost=()) -> None:
             # no death after the delay: the rate's 95 % upper bound, a downward triangle
             zero = [r for r in rates if r["start"] == start and r["theta"] == theta
                     and r.get("counted", 1) == 0 and math.isfinite(r.get("rate_hi", math.nan))]
-            if len(rs) > 1 or (rs and zero):  # 95 % intervals; dashed below the threshold
+            if len(rs) > 1 or (rs and zero):  # 95 % intervals; rest solid, saltating dashed
                 side = next((x["side"] for x in (sc or {}).get(start, {}).get("rates", [])
                              if x["theta"] == theta), "")
-                colour = rate_colours(theta)  # one colour per theta, both starts
+                colour = rate_colours(theta)
                 c.errorbar([r["L"] for r in rs], [r["rate"] for r in rs],
                            yerr=[[r["rate"] - r["rate_lo"] for r in rs],
                                  [r["rate_hi"] - r["rate"] for r in rs]],
