@@ -234,6 +234,40 @@ def rate_slope(rows: list[dict], confidence: float = 0.95) -> dict | None:
 
 
 MIN_WIDTHS = 3  # a verdict needs theta_50 at this many box widths at least
+EDGE_WINDOW = 0.003  # theta above the lowest theta with survivors: the flux's line near the edge
+
+
+def flux_at_threshold(points, start: str, theta_inf: dict | None) -> dict | None:
+    """The survivors' flux of an infinite box at its threshold: a weighted line q~ = a + b
+    theta through the survivors' mean flux at every width (q~ at a given theta does not
+    depend on L, docs/finite_size.md) at the theta within EDGE_WINDOW of the lowest theta
+    where two runs or more live, read at theta_inf (the line in 1/L through theta_50) and at
+    the ends of its 95 % interval, the line's own 95 % error added (so the interval covers
+    both). A continuous onset has q~ reach 0 at the threshold; a jump keeps it above 0 over
+    the whole interval. Returns {q, q_lo, q_hi, theta_0 (where the line reaches 0),
+    thetas, n, chi2, dof} or None below two theta or without theta_inf."""
+    pts = [(t, v[0], v[1]) for p in points if p["start"] == start
+           for t, v in p.get("q_by_theta", {}).items()
+           if v[2] >= 2 and math.isfinite(v[1]) and v[1] > 0]
+    if not pts or theta_inf is None or not math.isfinite(theta_inf.get("a_se", math.nan)):
+        return None
+    low = min(t for t, _, _ in pts)
+    near = [x for x in pts if x[0] <= low + EDGE_WINDOW + 1e-12]
+    line = weighted_line([x[0] for x in near], [x[1] for x in near], [x[2] for x in near])
+    if line is None:
+        return None
+
+    def q(theta):
+        se = math.sqrt(line["a_se"] ** 2 + theta ** 2 * line["b_se"] ** 2
+                       + 2 * theta * line["cov_ab"])
+        return line["a"] + line["b"] * theta, se
+    t0, t_se = theta_inf["a"], theta_inf["a_se"]
+    ends = [q(t) for t in (t0 - Z95 * t_se, t0 + Z95 * t_se)]
+    return {"q": q(t0)[0], "q_lo": min(v - Z95 * e for v, e in ends),
+            "q_hi": max(v + Z95 * e for v, e in ends),
+            "theta_0": -line["a"] / line["b"] if line["b"] else math.nan,
+            "thetas": sorted({x[0] for x in near}), "n": line["n"], "chi2": line["chi2"],
+            "dof": line["dof"]}
 
 
 def _interval(fit, z=Z95):
@@ -244,18 +278,20 @@ def scaling(points, rates) -> dict:
     """The finite-size verdict from the points and decay rates (collect): per start,
     theta_50 against 1/L (a straight line; its intercept is the infinite box's theta_50),
     the logistic width w against L (log-log slope: a sharp transition has w shrinking, < 0),
-    the survivors' flux at theta_50 + 0.002 against L (log-log slope: a jump that survives
-    has it not falling), and at every theta run at two widths or more the rate slope b
+    the survivors' flux at theta_50 + 0.002 against L (log-log slope), the survivors' flux
+    at the infinite box's threshold (flux_at_threshold), and at every theta run at two
+    widths or more the rate slope b
     (rate_slope), each theta marked above the threshold (above the 95 % interval of the
     infinite box's theta_50; with one width, above its interval), below it, or between.
     The rule (docs/finite_size.md, "Verdict"): w shrinks, the decay above the threshold
     falls with L and none below it falls: a sharp transition, with a jump if the
-    survivors' flux does not fall with L, without one if it does; w shrinks and the decay
+    survivors' flux at the infinite box's threshold is above 0 (its whole interval),
+    without one if not; w shrinks and the decay
     falls below the threshold as well (no theta separates a phase whose decay falls from
     one whose decay does not), or does not fall above it: a crossover that sharpens with
     L; neither: no sign of a sharp transition in these boxes. Intervals are 95 %;
-    "shrinks", "falls" mean the whole interval below 0. Points of searches still running are left out. Returns {start:
-    {...}}."""
+    "shrinks", "falls" mean the whole interval below 0. Points of searches still running
+    are left out of theta_50's line (their survivors' flux counts). Returns {start: {...}}."""
     out = {}
     for start in ("rest", "saltating"):
         ps = sorted((p for p in points if p["start"] == start and p.get("finished", True)
@@ -280,6 +316,7 @@ def scaling(points, rates) -> dict:
         else:  # one width: its own edge
             top = max((p["hi"] for p in ps), default=math.nan)
             bottom = min((p["lo"] for p in ps), default=math.nan)
+        res["q_edge"] = flux_at_threshold(points, start, t)
         res["rates"] = []
         for theta in sorted({r["theta"] for r in rates if r["start"] == start}):
             fit = rate_slope([r for r in rates if r["start"] == start and r["theta"] == theta])
@@ -338,14 +375,23 @@ def _verdict(res) -> tuple[str, list[str]]:
     if not below:
         why.append("no decay rate below the threshold at two widths or more")
     q = res["q_slope"]
-    q_falls = q is not None and _interval(q)[1] < 0
-    if q is not None:
+    if q is not None:  # it falls as theta_50 does (q~(theta) does not depend on L)
         qlo, qhi = _interval(q)
         why.append(f"survivors' q~ at theta_50 + {ABOVE:g} ~ L^{q['b']:.2f} ({qlo:.2f} to "
-                   f"{qhi:.2f}): " + ("falls" if q_falls else "does not fall"))
+                   f"{qhi:.2f}): " + ("falls" if qhi < 0 else "does not fall"))
+    e = res.get("q_edge")
+    jump = e is not None and e["q_lo"] > 0
+    if e is None:
+        why.append("survivors' q~ at the infinite box's threshold: needs its theta_50 and "
+                   "two theta with survivors")
+    else:
+        why.append(f"survivors' q~ at the infinite box's threshold: {e['q']:.4f} "
+                   f"({e['q_lo']:.4f} to {e['q_hi']:.4f}; a line through q~ at theta "
+                   f"{', '.join(f'{x:g}' for x in e['thetas'])}, every width, reaching 0 at "
+                   f"{e['theta_0']:.4f}): " + ("a jump" if jump else "no jump resolved"))
     if w_shrinks and falls and not below_falls:
-        return ("a sharp transition without a jump" if q_falls else
-                "a sharp transition with a jump"), why
+        return ("a sharp transition with a jump" if jump else
+                "a sharp transition without a jump"), why
     if w_shrinks:
         return "a crossover that sharpens with L", why
     if above and not falls:
@@ -358,9 +404,10 @@ def _scaling_markdown(sc) -> list[str]:
              "The rule (analysis/finite_size.py, `scaling`): the logistic width w shrinks "
              "with L, the decay rate above the threshold (at a theta above the 95 % "
              "interval of the infinite box's theta_50) falls with L and none below it "
-             "(under that interval) falls: a sharp transition, with "
-             "a jump if the survivors' flux at theta_50 + 0.002 does not fall with L, without "
-             "one if it does; w shrinks but the decay above does not fall, or it falls below "
+             "(under that interval) falls: a sharp transition, with a jump if the survivors' "
+             "flux at the infinite box's threshold (a line through q~(theta) near the edge, "
+             "every width, read at that theta_50) is above 0 over its whole interval, without "
+             "one if not; w shrinks but the decay above does not fall, or it falls below "
              "the threshold too: a crossover that sharpens with L. It needs theta_50 at "
              f"{MIN_WIDTHS} widths or more; every interval 95 %.", ""]
     for start in ("rest", "saltating"):
@@ -708,6 +755,18 @@ def figure(points, rates, out, sc=None, cost=()) -> None:
                            marker=marker, capsize=2, ms=4, lw=0.8, color=colour_of[p["L"]],
                            mfc="white" if start == "saltating" else colour_of[p["L"]],
                            label=f"{start}, L = {p['L']:g} D")
+    for start, ls in (("rest", "-"), ("saltating", "--")):  # the line near the edge, to
+        edge = (sc or {}).get(start, {}).get("q_edge")  # the infinite box's threshold
+        inf = (sc or {}).get(start, {}).get("theta_inf")
+        if edge and inf and math.isfinite(edge["theta_0"]):
+            lo, hi = inf["a"] - Z95 * inf["a_se"], inf["a"] + Z95 * inf["a_se"]
+            q.axvspan(lo, hi, color="grey", alpha=0.12 if start == "rest" else 0.06, lw=0)
+            xs = np.array([edge["theta_0"], max(edge["thetas"])])  # from where it is 0
+            slope = (edge["q"] / (inf["a"] - edge["theta_0"]) if inf["a"] != edge["theta_0"]
+                     else 0.0)
+            q.plot(xs, slope * (xs - edge["theta_0"]), "k", ls=ls, lw=0.8,
+                   label=f"{start}: line near the edge, q~ {edge['q']:.4f} at "
+                         "theta_50(L = inf) (grey)")
     for state, marker in (("rest", "o"), ("saltating", "s")):  # side by side (box_cost)
         rs = sorted((r for r in cost if r["state"] == state), key=lambda r: r["n_grains"])
         if rs:
@@ -752,9 +811,11 @@ def figure(points, rates, out, sc=None, cost=()) -> None:
     h.set_yscale("log")
     h.set_xlabel("grains")
     h.set_ylabel("CPU s per simulated s (benchmarks/box_cost.py)")
-    for ax in (a, b, d, e, f, q, h):
+    for ax in (a, b, d, e, f, h):
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=7)
+    if q.get_legend_handles_labels()[0]:  # the curves rise from lower left to upper right
+        q.legend(fontsize=6, loc="upper left")
     if c.get_legend_handles_labels()[0]:  # many theta: two columns under the curves
         c.legend(fontsize=5.5, ncol=2, loc="lower left")
     fig.suptitle("The onset against the box width")

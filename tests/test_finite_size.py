@@ -148,42 +148,52 @@ def test_the_rate_slope_of_two_widths_is_the_log_ratio_of_their_rates():
     assert fs.rate_slope(rates[:1]) is None
 
 
-def _scene(w_power, rate_fall, q_power, widths=(125.0, 250.0, 500.0, 1000.0)):
+def _scene(w_power, rate_fall, q_jump, widths=(125.0, 250.0, 500.0, 1000.0),
+           theta_inf=0.0145, shift=0.25):
     """Synthetic points and decay rates: w = 0.0007 (L / 250)^w_power with a 10 % error,
-    theta_50 = 0.0145 + 0.25 / L (+- 2e-4), survivors' q~ 0.003 (L / 250)^q_power +- 3 %,
-    and at theta 0.02 (above the edge) 40 deaths' worth of rate 0.1 exp(-rate_fall L) /s at
-    every width (exposure 400 s, counted deaths rounded), grains 2 L."""
+    theta_50 = theta_inf + shift / L (+- 2e-4), the survivors' q~ = q_jump + 0.4 (theta -
+    theta_inf) +- 3 % at theta_inf + 0.001 - 0.003 in every box (the flux at the infinite
+    box's threshold is q_jump), q~ at theta_50 + 0.002 of 0.003 (L / 250)^-0.5, and at
+    theta 0.02 (above the edge) 40 deaths' worth of rate 0.1 exp(-rate_fall L) /s at every
+    width (exposure 400 s, counted deaths rounded), grains 2 L."""
     import math
 
     points, rates = [], []
     for L in widths:
         w = 0.0007 * (L / 250) ** w_power
-        t50 = 0.0145 + 0.25 / L
-        q = 0.003 * (L / 250) ** q_power
+        t50 = theta_inf + shift / L
+        q = 0.003 * (L / 250) ** -0.5
+        curve = {round(theta_inf + d, 6): (q_jump + 0.4 * d, 0.03 * (q_jump + 0.4 * d), 4, 4)
+                 for d in (0.001, 0.002, 0.003)}
         points.append({"L": L, "start": "rest", "theta_50": t50, "lo": t50 - 2e-4,
                        "hi": t50 + 2e-4, "w": w, "w_lo": w * math.exp(-0.196),
                        "w_hi": w * math.exp(0.196), "q_above": q, "q_above_err": 0.03 * q,
-                       "n_grains": 2 * L, "cpu_s_per_s": 0.05 * 2 * L})
+                       "q_by_theta": curve, "n_grains": 2 * L, "cpu_s_per_s": 0.05 * 2 * L})
         rates.append({"L": L, "start": "rest", "theta": 0.02, "exposure": 400.0,
                       "counted": round(40 * math.exp(-rate_fall * (L - 125)))})
     return points, rates
 
 
-@pytest.mark.parametrize("w_power, rate_fall, q_power, verdict", [
-    (-1.0, 0.004, 0.0, "a sharp transition with a jump"),
-    (-1.0, 0.004, -0.5, "a sharp transition without a jump"),
+@pytest.mark.parametrize("w_power, rate_fall, q_jump, verdict", [
+    (-1.0, 0.004, 0.001, "a sharp transition with a jump"),
+    (-1.0, 0.004, 0.0, "a sharp transition without a jump"),
     (-1.0, 0.0, 0.0, "a crossover that sharpens with L"),
     (0.0, 0.0, 0.0, "no sign of a sharp transition in these boxes"),
 ])
 def test_the_verdict_follows_the_width_the_decay_above_and_the_flux(w_power, rate_fall,
-                                                                     q_power, verdict):
+                                                                     q_jump, verdict):
     # each synthetic scene built to one answer of the rule; a rule that ignored one of
     # the three observables would give two scenes the same verdict
-    sc = fs.scaling(*_scene(w_power, rate_fall, q_power))
+    sc = fs.scaling(*_scene(w_power, rate_fall, q_jump))
     assert sc["rest"]["verdict"] == verdict
     # theta_50 = 0.0145 + 0.25 / L: the infinite box's theta_50 is 0.0145 (the points lie
-    # on the line, so to rounding)
+    # on the line, so to rounding), and there the survivors' line gives q_jump (the points
+    # lie on it too; its error and theta_50's +- 2e-4 make the interval)
     assert sc["rest"]["theta_inf"]["a"] == pytest.approx(0.0145, abs=1e-9)
+    e = sc["rest"]["q_edge"]
+    assert e["q"] == pytest.approx(q_jump, abs=1e-9) and e["thetas"] == [0.0155, 0.0165,
+                                                                         0.0175]
+    assert e["theta_0"] == pytest.approx(0.0145 - q_jump / 0.4, abs=1e-9)
     assert f"**{verdict}**" in "\n".join(fs._scaling_markdown(sc))
 
 
@@ -215,7 +225,7 @@ def test_two_widths_leave_the_verdict_undecided():
 def test_a_search_still_running_is_left_out_of_the_verdict():
     # the 1000 D search has not finished: its theta_50 is no estimate yet, so the verdict
     # stands on the three other widths (and the table says it is running)
-    points, rates = _scene(-1.0, 0.004, 0.0)
+    points, rates = _scene(-1.0, 0.004, 0.001)
     points[-1] |= {"finished": False, "runs": 14, "cpu_h": 0.1}
     sc = fs.scaling(points, rates)
     assert sc["rest"]["widths"] == [125.0, 250.0, 500.0]
@@ -270,17 +280,14 @@ def test_a_theta_above_the_infinite_box_s_threshold_counts_as_above_every_edge_o
     # infinite box's 0.010, and there the decay rate falls with L: the sharp transition the
     # rule looks for. Judged against every width's edge it would be "between", and the
     # verdict only a crossover.
-    points, rates = _scene(-1.0, 0.004, 0.0)
-    for p in points:
-        t50 = 0.010 + 1.25 / p["L"]
-        p |= {"theta_50": t50, "lo": t50 - 2e-4, "hi": t50 + 2e-4}
+    points, rates = _scene(-1.0, 0.004, 0.0, theta_inf=0.010, shift=1.25)
     for r in rates:
         r["theta"] = 0.016
     sc = fs.scaling(points, rates)
     assert sc["rest"]["theta_inf"]["a"] == pytest.approx(0.010, abs=1e-9)
     (r,) = sc["rest"]["rates"]
     assert r["side"] == "above" and r["b_hi"] < 0
-    assert sc["rest"]["verdict"] == "a sharp transition with a jump"
+    assert sc["rest"]["verdict"] == "a sharp transition without a jump"
 
 
 def test_a_rate_slope_at_the_scan_s_end_is_written_as_a_bound():
@@ -294,7 +301,7 @@ def test_a_rate_slope_at_the_scan_s_end_is_written_as_a_bound():
 
 
 @pytest.mark.parametrize("below_fall, verdict", [
-    (0.0, "a sharp transition with a jump"),
+    (0.0, "a sharp transition without a jump"),
     (0.004, "a crossover that sharpens with L"),
 ])
 def test_a_decay_that_falls_below_the_threshold_too_is_no_sharp_transition(below_fall,
@@ -425,3 +432,22 @@ def test_the_medians_a_divergence_fit_predicts():
     assert pred[0.01] == pytest.approx((math.log(2), 0.5 * math.exp(2) * math.log(2)),
                                        rel=1e-12)
     assert pred[0.02][0] == math.inf  # at theta_c the power law's mean has diverged
+
+
+def test_the_flux_at_the_threshold_uses_the_lowest_survivors_only():
+    # survivors on q~ = 0.4 (theta - 0.008) from 0.010 to 0.013 and far off that line at
+    # 0.02 (curvature higher up): the line near the edge takes 0.010 - 0.013 only (the
+    # window, 0.003 above the lowest), reaches 0 at 0.008 and gives q~ = 0.4 x 0.001 at a
+    # threshold of 0.009; theta where fewer than two live are left out
+    curve = {t: (0.4 * (t - 0.008), 2e-5, 3, 4) for t in (0.010, 0.011, 0.012, 0.013)}
+    curve[0.02] = (0.01, 2e-5, 4, 4)
+    curve[0.009] = (0.0001, 2e-5, 1, 4)
+    points = [{"start": "rest", "L": 500.0, "q_by_theta": curve}]
+    e = fs.flux_at_threshold(points, "rest", {"a": 0.009, "a_se": 1e-4})
+    assert e["thetas"] == [0.010, 0.011, 0.012, 0.013]
+    assert e["theta_0"] == pytest.approx(0.008, abs=1e-9)
+    assert e["q"] == pytest.approx(0.0004, abs=1e-9)
+    # the interval: the threshold's +- 1.96e-4 moves q~ by 0.4 x 1.96e-4, the line's error
+    # adds a little more
+    assert e["q_lo"] < 0.0004 - 0.4 * 1.95e-4 and e["q_hi"] > 0.0004 + 0.4 * 1.95e-4
+    assert fs.flux_at_threshold(points, "rest", None) is None
