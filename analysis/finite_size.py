@@ -9,11 +9,15 @@ the logistic width w (survival.profile_interval), from rest theta_ign,50 where h
 ignite (survival_models.ignition_edge) and the share ignited at fixed theta, and at every
 theta run the decay rate r of transport after its
 delay (survival_models.delay_hazard, ignited starts and saltating states; 1/s, 95 %
-interval). What scaling tells: a sharp transition has a theta_50 that converges and a w
-that shrinks as L grows, and above it a decay rate that falls with L (roughly
-exponentially for a stable saltating phase); below it the rate does not depend on L.
-`scaling` turns these into the verdict of docs/finite_size.md ("Verdict"): a sharp
-transition with or without a jump, a crossover that sharpens with L, or no sign of either.
+interval). The saltating state's fixed designs (long caps, long_L*.yaml; theta below the
+threshold, below_L*.yaml) add to its decay rates, and read at the 10 s cap to its edge.
+What scaling tells: a sharp transition has a theta_50 that converges and a w that shrinks
+as L grows, and above it a decay rate that falls with L (roughly exponentially for a
+stable saltating phase); below it the rate does not depend on L. A jump survives the
+limit if the survivors' flux, which at a given theta does not depend on L, stays above 0
+at the infinite box's threshold. `scaling` turns these into the verdict of
+docs/finite_size.md ("Verdict"): a sharp transition with or without a jump, a crossover
+that sharpens with L, or no sign of either.
 
     python -m saltation.analysis.finite_size config/finite_size/*.yaml
     make finite-size-report
