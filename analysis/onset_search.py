@@ -240,7 +240,8 @@ def cost(folder: Path, runs_done: int, config: dict, done: bool) -> tuple[float,
 
 
 def status(config_paths) -> str:
-    """One line per search: runs so far, the estimate, what it does next and its cost."""
+    """One line per search: runs so far, the estimate, what it does next and its cost (for
+    a fixed design, a config without ``search``: how many of its planned runs are done)."""
     from saltation.study_config import load_and_validate
 
     lines = ["| study | runs | theta_50 | 95 % interval | next | CPU h spent | CPU h to "
@@ -250,8 +251,16 @@ def status(config_paths) -> str:
         config = load_and_validate(path)
         outcomes = read_outcomes(study_folder(path), start_of(config))
         fit = estimate(outcomes)
-        todo, why = next_runs(config, outcomes)
-        spent, left = cost(study_folder(path), len(outcomes), config, not todo)
+        if "search" in config:
+            todo, why = next_runs(config, outcomes)
+            spent, left = cost(study_folder(path), len(outcomes), config, not todo)
+        else:  # a fixed design (such as long caps): its planned runs, not a search's next
+            planned = len(config.get("lifetime", {}).get("thetas", config["thetas"])) * \
+                len(config["seeds"])
+            n = len(outcomes)
+            why = f"a fixed design: {n} of {planned} runs" + (" (done)" if n >= planned else "")
+            spent, _ = cost(study_folder(path), n, config, True)
+            left = 0.0 if n >= planned else spent / n * (planned - n) if n else math.nan
         total[0] += spent
         total[1] += left if math.isfinite(left) else 0.0
         lines.append(f"| {Path(path).parent.name}/{Path(path).stem} | {len(outcomes)} | "

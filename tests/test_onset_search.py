@@ -235,3 +235,27 @@ def test_the_cost_is_the_records_cpu_time_and_the_runs_left_at_its_mean(tmp_path
     assert onset_search.cost(tmp_path, 2, config, done=True) == pytest.approx((2.0, 0.0))
     spent, left = onset_search.cost(tmp_path / "none", 0, config, done=False)
     assert spent == 0.0 and math.isnan(left)
+
+
+def test_the_status_of_a_fixed_design_counts_its_planned_runs(tmp_path, monkeypatch):
+    # a config without ``search`` (long caps): 2 theta x 2 seeds planned, one record of
+    # 3600 s: "1 of 4 runs", 1 CPU h spent and 3 still to go at that mean
+    import yaml
+
+    monkeypatch.chdir(tmp_path)
+    path = tmp_path / "config" / "finite_size" / "long.yaml"
+    path.parent.mkdir(parents=True)
+    path.write_text(yaml.safe_dump({
+        "name": "long", "thetas": [0.03], "seeds": [1, 2], "duration": 2.0, "dump": False,
+        "records": ["saltating"], "lifetime": {"from_theta": 0.03, "thetas": [0.01, 0.011],
+                                               "duration": 30.0}}))
+    rec = tmp_path / "studies/finite_size/long/records/saltating/plain/theta0.01/seed1.json"
+    rec.parent.mkdir(parents=True)
+    rec.write_text(json.dumps({
+        "law": "normal", "start": "saltating", "scene": "plain", "theta": 0.01, "seed": 1,
+        "outcome": "died", "lifetime": 3.0, "cap": 30.0, "q_sat": 0.0, "q_sat_err": 0.0,
+        "wall_time": 3600.0, "parameters": {"contact_model": "normal"},
+        "versions": {"model": 2}}))
+    row = onset_search.status([path]).splitlines()[2]
+    assert "| finite_size/long | 1 |" in row and "a fixed design: 1 of 4 runs |" in row
+    assert row.endswith("| 1.00 | 3.0 |")
