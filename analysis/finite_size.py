@@ -683,8 +683,11 @@ def figure(points, rates, out, sc=None, cost=()) -> None:
     widths = sorted({p["L"] for p in points})
     span = [r["theta"] for r in rates] or [0.0]
 
-    def rate_colours(theta):  # one colour per theta in the decay panel, low theta dark
-        return plt.cm.viridis((theta - min(span)) / ((max(span) - min(span)) or 1.0) * 0.9)
+    rate_norm = matplotlib.colors.Normalize(min(span), max(span) if max(span) > min(span)
+                                            else min(span) + 1e-3)
+
+    def rate_colours(theta):  # one colour per theta in the decay panel (its colour bar)
+        return plt.cm.viridis(rate_norm(theta))
     for start, marker in (("rest", "o"), ("saltating", "s")):
         # an edge the outcomes do not yet bound on both sides (a search's first runs) is
         # left out of the panels; the table lists it
@@ -714,15 +717,12 @@ def figure(points, rates, out, sc=None, cost=()) -> None:
             zero = [r for r in rates if r["start"] == start and r["theta"] == theta
                     and r.get("counted", 1) == 0 and math.isfinite(r.get("rate_hi", math.nan))]
             if len(rs) > 1 or (rs and zero):  # 95 % intervals; rest solid, saltating dashed
-                side = next((x["side"] for x in (sc or {}).get(start, {}).get("rates", [])
-                             if x["theta"] == theta), "")
                 colour = rate_colours(theta)
                 c.errorbar([r["L"] for r in rs], [r["rate"] for r in rs],
                            yerr=[[r["rate"] - r["rate_lo"] for r in rs],
                                  [r["rate_hi"] - r["rate"] for r in rs]],
                            marker=marker, capsize=2, ms=4, lw=0.9, color=colour,
-                           ls="-" if start == "rest" else "--",
-                           label=f"{start}, theta {theta:g}" + (f" ({side})" if side else ""))
+                           ls="-" if start == "rest" else "--")
                 if zero:
                     c.plot([r["L"] for r in zero], [r["rate_hi"] for r in zero], "v",
                            ls="none", mfc="white", color=colour)
@@ -804,7 +804,7 @@ def figure(points, rates, out, sc=None, cost=()) -> None:
     a.set_ylabel("theta_50 (10 s cap)")
     b.set_ylabel("logistic width w (95 %)")
     b.set_yscale("log")
-    c.set_ylabel("decay rate after the delay (1/s; v: no death, 95 % bound)")
+    c.set_ylabel("decay rate after the delay (1/s)")
     c.set_yscale("log")
     d.set_ylabel("theta where half of the starts from rest ignite")
     e.set_ylabel("median lifetime (s, Kaplan-Meier)")
@@ -820,8 +820,15 @@ def figure(points, rates, out, sc=None, cost=()) -> None:
             ax.legend(fontsize=7)
     if q.get_legend_handles_labels()[0]:  # the curves rise from lower left to upper right
         q.legend(fontsize=6, loc="upper left")
-    if c.get_legend_handles_labels()[0]:  # many theta: two columns under the curves
-        c.legend(fontsize=5.5, ncol=2, loc="lower left")
+    if rates:  # theta by colour (a bar), the start by line and marker
+        fig.colorbar(plt.cm.ScalarMappable(norm=rate_norm, cmap="viridis"), ax=c,
+                     label="theta", pad=0.01)
+        from matplotlib.lines import Line2D
+        c.legend([Line2D([], [], color="k", marker="o", ls="-"),
+                  Line2D([], [], color="k", marker="s", ls="--"),
+                  Line2D([], [], color="k", marker="v", mfc="white", ls="none")],
+                 ["from rest", "saltating state", "no death after the delay (95 % bound)"],
+                 fontsize=6, loc="lower left")
     fig.suptitle("The onset against the box width")
     fig.tight_layout()
     _save(fig, out)
