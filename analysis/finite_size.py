@@ -419,6 +419,9 @@ def _scaling_markdown(sc) -> list[str]:
         t = res["theta_inf"]
         inf = (f"theta_50 in an infinite box (a line in 1/L): {t['a']:.4f} "
                f"({t['a'] - Z95 * t['a_se']:.4f} - {t['a'] + Z95 * t['a_se']:.4f})"
+               + (f"; the line's chi2 {t['chi2']:.1f} for {t['dof']} degree(s) of freedom "
+                  f"(p = {stats.chi2.sf(t['chi2'], t['dof']):.2g}: does 1/L describe the "
+                  "edges?)" if t["dof"] > 0 else "")
                if t else "theta_50 in an infinite box: needs two widths")
         lines += [f"From {start if start == 'rest' else 'the saltating state'} (L = "
                   f"{', '.join(f'{x:g}' for x in res['widths']) or 'none'} D): "

@@ -194,7 +194,10 @@ def test_the_verdict_follows_the_width_the_decay_above_and_the_flux(w_power, rat
     assert e["q"] == pytest.approx(q_jump, abs=1e-9) and e["thetas"] == [0.0155, 0.0165,
                                                                          0.0175]
     assert e["theta_0"] == pytest.approx(0.0145 - q_jump / 0.4, abs=1e-9)
-    assert f"**{verdict}**" in "\n".join(fs._scaling_markdown(sc))
+    md = "\n".join(fs._scaling_markdown(sc))
+    assert f"**{verdict}**" in md
+    # four widths on the line: chi2 0 for 2 degrees of freedom, p = 1 (1/L describes them)
+    assert "the line's chi2 0.0 for 2 degree(s) of freedom (p = 1:" in md
 
 
 def test_the_cost_is_read_from_the_side_by_side_benchmark(tmp_path):
