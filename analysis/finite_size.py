@@ -489,6 +489,8 @@ def long_caps(rows: list[dict], shorter: list[dict], width: float, sims: int = 2
         died = [r["outcome"] == "died" for r in sel]
         table.append({"theta": theta, "runs": len(sel), "deaths": int(sum(died)),
                       "cap": max(r["cap"] for r in sel),
+                      "longest_death": max((t for t, d in zip(life, died) if d),
+                                           default=math.nan),
                       "median": survival.median_lifetime(life, died),
                       "restricted_mean": survival.restricted_mean(life, died)})
     out = {"L": width, "table": table, "p_value": math.nan, "sims": 0}
@@ -549,15 +551,16 @@ def _long_markdown(longs) -> list[str]:
                 "records yet.", ""]
     lines = ["", "Long caps of the saltating state (with the same width's 10 s records for the "
              "divergence fit):", "",
-             "| config | L (D) | theta | runs | deaths | cap (s) | median lifetime (s, 95 %) | "
-             "restricted mean (s) | median the runs read at 10 s predict (s): diverging, "
-             "exponential |", "|---|---|---|---|---|---|---|---|---|"]
+             "| config | L (D) | theta | runs | deaths | cap (s) | latest death (s) | median "
+             "lifetime (s, 95 %) | restricted mean (s) | median the runs read at 10 s predict "
+             "(s): diverging, exponential |", "|---|---|---|---|---|---|---|---|---|---|"]
     for g in longs:
         for t in g["table"]:
             m = t["median"]
             pred = g.get("predicted", {}).get(t["theta"])
             lines.append(f"| {g['config']} | {g['L']:g} | {t['theta']:g} | {t['runs']} | "
-                         f"{t['deaths']} | {t['cap']:g} | {_f(m[0], '.1f') or 'inf'} "
+                         f"{t['deaths']} | {t['cap']:g} | {_f(t['longest_death'], '.1f')} | "
+                         f"{_f(m[0], '.1f') or 'inf'} "
                          f"({_f(m[1], '.1f') or 'inf'} - {_f(m[2], '.1f') or 'inf'}) | "
                          f"{_f(t['restricted_mean'], '.1f')} | "
                          + (f"{_f(pred[0], '.1f') or 'inf'}, {_f(pred[1], '.1f')}"

@@ -110,6 +110,7 @@ def test_long_caps_tabulate_lifetimes_and_fit_the_divergence_with_the_short_caps
     sel = [r for r in long if r["theta"] == 0.014]
     assert (t0["runs"], t0["cap"]) == (12, 100.0)
     assert t0["deaths"] == sum(r["outcome"] == "died" for r in sel)
+    assert t0["longest_death"] == max(r["lifetime"] for r in sel if r["outcome"] == "died")
     assert t0["median"][0] == survival.median_lifetime(
         [r["lifetime"] for r in sel], [r["outcome"] == "died" for r in sel])[0]
     # a mean lifetime that diverges at 0.0165 over theta = 0.010 - 0.016: the fit puts
