@@ -1039,11 +1039,10 @@ def _record_parameters(records) -> dict:
     """The parameters of the first plain-scene record of each contact law (the physical
     constants the flux in grains and the shear velocities need)."""
     out = {}
-    for p in map(Path, records):
-        for f in (sorted(p.rglob("*.json")) if p.is_dir() else [p]):
-            r = json.loads(f.read_text())
-            if r.get("scene", "plain") == "plain" and r["law"] not in out:
-                out[r["law"]] = r["parameters"]
+    for f in survival.record_files(records):
+        r = json.loads(f.read_text())
+        if r.get("scene", "plain") == "plain" and r["law"] not in out:
+            out[r["law"]] = r["parameters"]
     return out
 
 
@@ -1062,8 +1061,6 @@ def _saltating_design(folder=STUDY_CONFIGS) -> dict:
     return out
 
 
-
-
 CSV_EXTRA = ("ignited", "study")  # docs/onset_statistics.csv's columns after the model's
 
 
@@ -1071,11 +1068,8 @@ def other_studies(records, pool_models: bool = False) -> list[dict]:
     """The plain scene's rows of other studies' records (files or folders) for the CSV
     only (such as the finite-size searches at other box widths, studies/finite_size/):
     each study (survival.study_of) is read on its own, as its parameters differ."""
-    files = []
-    for p in map(Path, records):
-        files += sorted(p.rglob("*.json")) if p.is_dir() else [p]
     by_study = {}
-    for f in files:
+    for f in survival.record_files(records):
         by_study.setdefault(survival.study_of(f), []).append(f)
     return [r for study in sorted(by_study)
             for r in survival.read_records(by_study[study], pool_models=pool_models)

@@ -197,6 +197,14 @@ def study_of(path) -> str:
     return "/".join(p for p in parts[max(0, at - 2):at] if p != "studies")
 
 
+def record_files(paths) -> list[Path]:
+    """The record files at ``paths``: JSON files, or folders searched for them."""
+    files = []
+    for p in map(Path, paths):
+        files += sorted(p.rglob("*.json")) if p.is_dir() else [p]
+    return files
+
+
 def read_records(paths, pool_models: bool = False) -> list[dict]:
     """The rows (COLUMNS, wall_time, scene, perturbations, model, study) of the records at
     ``paths`` (JSON files, or folders searched for them), sorted by law, start, theta,
@@ -204,11 +212,8 @@ def read_records(paths, pool_models: bool = False) -> list[dict]:
     not one sample. So are records of different model versions (``versions.model``,
     saltation.provenance.MODEL_VERSION: the code computed something else), unless
     ``pool_models`` says to pool them anyway."""
-    files = []
-    for p in map(Path, paths):
-        files += sorted(p.rglob("*.json")) if p.is_dir() else [p]
     rows, made_with, seen = [], {}, {}
-    for f in files:
+    for f in record_files(paths):
         r = json.loads(f.read_text())
         run = (r["law"], r["start"], r.get("scene", "plain"), r["theta"], r["seed"])
         if run in seen:

@@ -12,8 +12,9 @@ from saltation.analysis.statistics_report import CONTROL as CONTROL_FOLDER, FIGU
 RECORDS = sorted(str(p) for p in Path("studies/statistics").glob("*/records/**/*.json"))
 # the hysteresis control's (statistics_report.CONTROL), read beside them
 CONTROL = sorted(str(p) for p in CONTROL_FOLDER.glob("**/*.json"))
-# the finite-size searches at other box widths (issue 25, config/finite_size/): rows of the
-# CSV (with their box_width, n_grains and study), not of the 250 D box's statistics
+# the finite-size studies (issue 25, config/finite_size/: searches and fixed designs at
+# every box width): rows of the CSV (with box_width, n_grains and study), not of the 250 D
+# box's statistics
 OTHERS = sorted(str(p) for p in Path("studies/finite_size").glob("*/records/**/*.json"))
 
 
