@@ -455,3 +455,18 @@ def test_the_flux_at_the_threshold_uses_the_lowest_survivors_only():
     # adds a little more
     assert e["q_lo"] < 0.0004 - 0.4 * 1.95e-4 and e["q_hi"] > 0.0004 + 0.4 * 1.95e-4
     assert fs.flux_at_threshold(points, "rest", None) is None
+
+
+def test_the_figure_draws_every_panel_of_a_scene(tmp_path):
+    # the synthetic sharp scene with its verdict and a cost table: the figure is written
+    # (a panel that fails on these inputs, as a variable shadowing an axis once did, raises)
+    points, rates = _scene(-1.0, 0.004, 0.001)
+    for r in rates:
+        r |= {"rate": r["counted"] / r["exposure"], "rate_lo": 0.5 * r["counted"] / 400,
+              "rate_hi": 2 * max(r["counted"], 1) / 400}
+    rates[-1] |= {"counted": 0, "rate": 0.0, "rate_lo": 0.0}  # drawn as an upper bound
+    cost = [{"state": s, "n_grains": g, "cpu_s_per_s": 0.01 * g, "exponent": 1.0}
+            for s in ("rest", "saltating") for g in (250.0, 500.0)]
+    out = tmp_path / "finite_size.png"
+    fs.figure(points, rates, out, fs.scaling(points, rates), cost)
+    assert out.stat().st_size > 10_000
