@@ -248,8 +248,11 @@ def flux_at_threshold(points, start: str, theta_inf: dict | None) -> dict | None
     where two runs or more live, read at theta_inf (the line in 1/L through theta_50) and at
     the ends of its 95 % interval, the line's own 95 % error added (so the interval covers
     both). A continuous onset has q~ reach 0 at the threshold; a jump keeps it above 0 over
-    the whole interval. Returns {q, q_lo, q_hi, theta_0 (where the line reaches 0),
-    thetas, n, chi2, dof} or None below two theta or without theta_inf."""
+    the whole interval. Beside it, claim 1's test on the same points
+    (survival_models.onset_shape): does a continuous onset, linear or square root, starting
+    at or above the lower end of theta_inf's interval fit them? Returns {q, q_lo, q_hi,
+    theta_0 (where the line reaches 0), thetas, n, chi2, dof, shape} or None below two
+    theta or without theta_inf."""
     pts = [(t, v[0], v[1]) for p in points if p["start"] == start
            for t, v in p.get("q_by_theta", {}).items()
            if v[2] >= 2 and math.isfinite(v[1]) and v[1] > 0]
@@ -267,11 +270,14 @@ def flux_at_threshold(points, start: str, theta_inf: dict | None) -> dict | None
         return line["a"] + line["b"] * theta, se
     t0, t_se = theta_inf["a"], theta_inf["a_se"]
     ends = [q(t) for t in (t0 - Z95 * t_se, t0 + Z95 * t_se)]
+    shape = (survival_models.onset_shape([x[0] for x in near], [x[1] for x in near],
+                                         [x[2] for x in near], t0 - Z95 * t_se)
+             if len(near) > 2 else None)
     return {"q": q(t0)[0], "q_lo": min(v - Z95 * e for v, e in ends),
             "q_hi": max(v + Z95 * e for v, e in ends),
             "theta_0": -line["a"] / line["b"] if line["b"] else math.nan,
             "thetas": sorted({x[0] for x in near}), "n": line["n"], "chi2": line["chi2"],
-            "dof": line["dof"]}
+            "dof": line["dof"], "shape": shape}
 
 
 def _interval(fit, z=Z95):
@@ -393,6 +399,14 @@ def _verdict(res) -> tuple[str, list[str]]:
                    f"({e['q_lo']:.4f} to {e['q_hi']:.4f}; a line through q~ at theta "
                    f"{', '.join(f'{x:g}' for x in e['thetas'])}, every width, reaching 0 at "
                    f"{e['theta_0']:.4f}): " + ("a jump" if jump else "no jump resolved"))
+        sh = e.get("shape")
+        if sh:  # claim 1's test with the infinite box's threshold as where transport dies
+            def p_of(f):
+                return f["p_held"] if f["held"] else f["p_value"]
+            why.append(f"a continuous onset from theta >= {sh['theta_below']:.4f} (the "
+                       f"threshold's lower end) through the same points: linear p = "
+                       f"{p_of(sh['linear']):.2g}, square root p = {p_of(sh['sqrt']):.2g}: "
+                       + ("a jump needed" if sh["jump_needed"] else "no jump needed"))
     if w_shrinks and falls and not below_falls:
         return ("a sharp transition with a jump" if jump else
                 "a sharp transition without a jump"), why

@@ -454,6 +454,13 @@ def test_the_flux_at_the_threshold_uses_the_lowest_survivors_only():
     # the interval: the threshold's +- 1.96e-4 moves q~ by 0.4 x 1.96e-4, the line's error
     # adds a little more
     assert e["q_lo"] < 0.0004 - 0.4 * 1.95e-4 and e["q_hi"] > 0.0004 + 0.4 * 1.95e-4
+    # claim 1's test beside it: the points start at 0.008, below the threshold's lower
+    # end (0.0088): a continuous onset from there cannot fit them (errors of 2e-5)
+    assert e["shape"]["theta_below"] == pytest.approx(0.009 - 1.96e-4, abs=1e-6)
+    assert e["shape"]["jump_needed"] is True
+    # the same points with the threshold at 0.008: the line itself, a linear onset, fits
+    at = fs.flux_at_threshold(points, "rest", {"a": 0.008, "a_se": 1e-4})
+    assert at["shape"]["jump_needed"] is False and at["q"] == pytest.approx(0.0, abs=1e-9)
     assert fs.flux_at_threshold(points, "rest", None) is None
 
 
