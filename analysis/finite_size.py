@@ -398,7 +398,8 @@ def _verdict(res) -> tuple[str, list[str]]:
         why.append(f"survivors' q~ at the infinite box's threshold: {e['q']:.4f} "
                    f"({e['q_lo']:.4f} to {e['q_hi']:.4f}; a line through q~ at theta "
                    f"{', '.join(f'{x:g}' for x in e['thetas'])}, every width, reaching 0 at "
-                   f"{e['theta_0']:.4f}): " + ("a jump" if jump else "no jump resolved"))
+                   f"{e['theta_0']:.4f}; chi2 {e['chi2']:.1f} for {e['dof']}): "
+                   + ("a jump" if jump else "no jump resolved"))
         sh = e.get("shape")
         if sh:  # claim 1's test with the infinite box's threshold as where transport dies
             def p_of(f):
