@@ -626,9 +626,10 @@ def markdown(points, rates) -> str:
         runs = (f"{p['runs']}" + (f" ({p['from_fixed']} of fixed designs, read at 10 s)"
                                   if p.get("from_fixed") else "")
                 + ("" if p.get("finished", True) else " (running)"))
-        lines.append(f"| {p['start']} | {p['L']:g} | {runs} | {_f(p['theta_50'])} | "
-                     f"{_f(p['lo'])} - {_f(p['hi'])} | {_f(p['w'], '.5f')} ({_f(p['w_lo'], '.5f')} - "
-                     f"{_f(p['w_hi'], '.5f')}) | "
+        edge = (f"{_f(p['theta_50'])} | {_f(p['lo'])} - {_f(p['hi'])} | {_f(p['w'], '.5f')} "
+                f"({_f(p['w_lo'], '.5f')} - {_f(p['w_hi'], '.5f')})"
+                if math.isfinite(p["theta_50"]) else "no edge yet (every run died or lived) | | ")
+        lines.append(f"| {p['start']} | {p['L']:g} | {runs} | {edge} | "
                      + (f"{_f(p['ign_50'])} ({_f(p['ign_lo'])} - {_f(p['ign_hi'])})"
                         if math.isfinite(p.get("ign_50", math.nan)) else "")
                      + " | " + " | ".join(ign)
@@ -646,8 +647,9 @@ def markdown(points, rates) -> str:
             med.append("" if m is None else f"{_f(m[0], '.2f') or 'inf'} ({_f(m[1], '.2f')} - "
                        f"{_f(m[2], '.2f') or 'inf'}; {m[3]})")
         lines.append(f"| {p['start']} | {p['L']:g} | {p.get('n_grains') or ''} | "
-                     f"{_f(p['q_above'])} +- {_f(p['q_above_err'])} ({_f(p['q_above_theta'], 'g')})"
-                     f" | " + " | ".join(med) + f" | {_f(p['cpu_s_per_s'], '.1f')} |")
+                     + (f"{_f(p['q_above'])} +- {_f(p['q_above_err'])} "
+                        f"({_f(p['q_above_theta'], 'g')})" if math.isfinite(p["q_above"]) else "")
+                     + " | " + " | ".join(med) + f" | {_f(p['cpu_s_per_s'], '.1f')} |")
     lines += ["", "The survivors' flux at the theta run at more than one width (q~ of the runs "
               "alive at the cap +- its standard error; alive / runs): does the flux at a "
               "given theta depend on the box?", ""]
