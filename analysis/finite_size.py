@@ -731,11 +731,12 @@ def figure(points, rates, out, sc=None, cost=()) -> None:
                                                         [p["w_hi"] - p["w"] for p in ps]],
                         marker=marker, capsize=3, label=start)
         running = [p for p in ps if not p.get("finished", True)]
-        if running:  # open markers: the search has not reached its precision or max_runs
+        if running:  # open markers: a search short of its precision or max_runs, a fixed
+            # design short of its planned runs
             for ax, key, drawn in ((a, "theta_50", ta), (b, "w", wb)):
                 ax.plot([p["L"] for p in running], [p[key] for p in running], marker,
                         ls="none", mfc="white", color=drawn.lines[0].get_color(), zorder=3,
-                        label=f"{start}: search running" if ax is a else None)
+                        label=f"{start}: still running" if ax is a else None)
         for theta in sorted({r["theta"] for r in rates if r["start"] == start}):
             rs = [r for r in rates if r["start"] == start and r["theta"] == theta
                   and math.isfinite(r["rate"]) and r["rate"] > 0]
