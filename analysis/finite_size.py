@@ -542,15 +542,14 @@ def collect_long(configs, references=REFERENCES, sims: int = 200) -> list[dict]:
     from saltation.study_config import load_and_validate
 
     out = []
-    for path in configs:
-        config = load_and_validate(path)
+    loaded = {path: load_and_validate(path) for path in configs}  # each config read once
+    for path, config in loaded.items():
         folder = onset_search.study_folder(path) / "records"
         if not is_long_cap(config) or not folder.is_dir():
             continue
         width = width_of(config)
         short = references["saltating"] if width == DEFAULT_WIDTH else None
-        for other in configs:  # the same width's saltating search, if it has records
-            c = load_and_validate(other)
+        for other, c in loaded.items():  # the same width's saltating search, with records
             if "search" in c and width_of(c) == width and onset_search.start_of(c) == \
                     "saltating" and (onset_search.study_folder(other) / "records").is_dir():
                 short = onset_search.study_folder(other) / "records"
