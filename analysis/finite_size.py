@@ -189,11 +189,11 @@ def collect(configs, references=REFERENCES) -> tuple[list[dict], list[dict]]:
 
 
 def missing_runs(config: dict, study) -> int:
-    """How many of a fixed design's runs (lifetime.thetas x seeds) have no record yet."""
-    life = config.get("lifetime", {})
-    folder = Path(study) / "records" / "saltating" / "plain"
-    return sum(not (folder / f"theta{theta:g}" / f"seed{seed}.json").exists()
-               for theta in life.get("thetas", ()) for seed in config.get("seeds", ()))
+    """How many of a (validated) fixed design's planned records
+    (saltation.study_config.record_files) are not in its study folder yet."""
+    from saltation.study_config import record_files
+
+    return sum(not (Path(study) / f).exists() for f in record_files(config, study))
 
 
 def with_long_caps(shorter: list[dict], long: list[dict]) -> list[dict]:

@@ -255,8 +255,9 @@ def status(config_paths) -> str:
             todo, why = next_runs(config, outcomes)
             spent, left = cost(study_folder(path), len(outcomes), config, not todo)
         else:  # a fixed design (such as long caps): its planned runs, not a search's next
-            planned = len(config.get("lifetime", {}).get("thetas", config["thetas"])) * \
-                len(config["seeds"])
+            from saltation.study_config import record_files
+
+            planned = len(record_files(config, study_folder(path)))
             n = len(outcomes)
             why = f"a fixed design: {n} of {planned} runs" + (" (done)" if n >= planned else "")
             spent, _ = cost(study_folder(path), n, config, True)
