@@ -241,7 +241,18 @@ MIN_WIDTHS = 3  # a verdict needs theta_50 at this many box widths at least
 EDGE_WINDOW = 0.003  # theta above the lowest theta with survivors: the flux's line near the edge
 
 
-def flux_at_threshold(points, start: str, theta_inf: dict | None) -> dict | None:
+def steady_flux(longs) -> dict:
+    """The long caps' survivors' flux (long_caps' table: q~ of the runs alive at their own
+    cap, the mean over its second half, 15 - 30 s at a 30 s cap, closer to steady than the
+    10 s survivors' 5 - 10 s) where two or more live: {(L, theta): (q~, its standard error,
+    alive, runs)}, the form of a point's q_by_theta."""
+    return {(g["L"], t["theta"]): (t["q"], t["q_err"], t["alive"], t["runs"])
+            for g in longs for t in g["table"]
+            if t.get("alive", 0) >= 2 and math.isfinite(t.get("q_err", math.nan))}
+
+
+def flux_at_threshold(points, start: str, theta_inf: dict | None,
+                      steady: dict | None = None) -> dict | None:
     """The survivors' flux of an infinite box at its threshold: a weighted line q~ = a + b
     theta through the survivors' mean flux at every width (q~ at a given theta does not
     depend on L, docs/finite_size.md) at the theta within EDGE_WINDOW of the lowest theta
@@ -252,9 +263,15 @@ def flux_at_threshold(points, start: str, theta_inf: dict | None) -> dict | None
     (survival_models.onset_shape): does a continuous onset, linear or square root, starting
     at or above the lower end of theta_inf's interval fit them? Returns {q, q_lo, q_hi,
     theta_0 (where the line reaches 0), thetas, n, chi2, dof, shape} or None below two
-    theta or without theta_inf."""
-    pts = [(t, v[0], v[1]) for p in points if p["start"] == start
-           for t, v in p.get("q_by_theta", {}).items()
+    theta or without theta_inf. ``steady`` (steady_flux): the long caps' survivors' flux in
+    place of the 10 s survivors' at the same (L, theta), whichever start (a sustained state's
+    flux should not depend on how it started once steady; ``replaced`` lists them)."""
+    found = {(p["L"], t): v for p in points if p["start"] == start
+             for t, v in p.get("q_by_theta", {}).items()}
+    widths = {p["L"] for p in points if p["start"] == start}
+    replaced = sorted(k for k in (steady or {}) if k[0] in widths)  # this start's widths
+    found |= {k: (steady or {})[k] for k in replaced}
+    pts = [(t, v[0], v[1]) for (_, t), v in sorted(found.items())
            if v[2] >= 2 and math.isfinite(v[1]) and v[1] > 0]
     if not pts or theta_inf is None or not math.isfinite(theta_inf.get("a_se", math.nan)):
         return None
@@ -277,25 +294,28 @@ def flux_at_threshold(points, start: str, theta_inf: dict | None) -> dict | None
             "q_hi": max(v + Z95 * e for v, e in ends),
             "theta_0": -line["a"] / line["b"] if line["b"] else math.nan,
             "thetas": sorted({x[0] for x in near}), "n": line["n"], "chi2": line["chi2"],
-            "dof": line["dof"], "shape": shape}
+            "dof": line["dof"], "shape": shape, "replaced": replaced}
 
 
 def _interval(fit, z=Z95):
     return (fit["b"] - z * fit["b_se"], fit["b"] + z * fit["b_se"])
 
 
-def scaling(points, rates) -> dict:
+def scaling(points, rates, longs=()) -> dict:
     """The finite-size verdict from the points and decay rates (collect): per start,
     theta_50 against 1/L (a straight line; its intercept is the infinite box's theta_50),
     the logistic width w against L (log-log slope: a sharp transition has w shrinking, < 0),
     the survivors' flux at theta_50 + 0.002 against L (log-log slope), the survivors' flux
-    at the infinite box's threshold (flux_at_threshold), and at every theta run at two
+    at the infinite box's threshold (flux_at_threshold; ``q_edge_steady``: the same with the
+    long caps' survivors (``longs``, collect_long; steady_flux) in place of the 10 s
+    survivors at their width and theta, None without them), and at every theta run at two
     widths or more the rate slope b
     (rate_slope), each theta marked above the threshold (above the 95 % interval of the
     infinite box's theta_50; with one width, above its interval), below it, or between.
     The rule (docs/finite_size.md, "Verdict"): w shrinks, the decay above the threshold
     falls with L and none below it falls: a sharp transition, with a jump if the
-    survivors' flux at the infinite box's threshold is above 0 (its whole interval),
+    survivors' flux at the infinite box's threshold is above 0 (its whole interval; with
+    the long caps' flux in place of the 10 s flux too, where they have survivors),
     without one if not; w shrinks and the decay
     falls below the threshold as well (no theta separates a phase whose decay falls from
     one whose decay does not), or does not fall above it: a crossover that sharpens with
@@ -327,6 +347,8 @@ def scaling(points, rates) -> dict:
             top = max((p["hi"] for p in ps), default=math.nan)
             bottom = min((p["lo"] for p in ps), default=math.nan)
         res["q_edge"] = flux_at_threshold(points, start, t)
+        steady = steady_flux(longs)
+        res["q_edge_steady"] = flux_at_threshold(points, start, t, steady) if steady else None
         res["rates"] = []
         for theta in sorted({r["theta"] for r in rates if r["start"] == start}):
             fit = rate_slope([r for r in rates if r["start"] == start and r["theta"] == theta])
@@ -400,6 +422,15 @@ def _verdict(res) -> tuple[str, list[str]]:
                    f"{', '.join(f'{x:g}' for x in e['thetas'])}, every width, reaching 0 at "
                    f"{e['theta_0']:.4f}; chi2 {e['chi2']:.1f} for {e['dof']}): "
                    + ("a jump" if jump else "no jump resolved"))
+        st = res.get("q_edge_steady")
+        if st is not None and st["replaced"]:  # the flux closer to steady (the long caps)
+            jump = jump and st["q_lo"] > 0
+            why.append(f"the same with the long caps' survivors' q~ (the second half of "
+                       "their cap) in place of the 10 s survivors' at (L, theta) = "
+                       + ", ".join(f"({L:g} D, {t:g})" for L, t in st["replaced"])
+                       + f": {st['q']:.4f} ({st['q_lo']:.4f} to {st['q_hi']:.4f}; reaching 0 "
+                       f"at {st['theta_0']:.4f}; chi2 {st['chi2']:.1f} for {st['dof']}): "
+                       + ("a jump" if st["q_lo"] > 0 else "no jump resolved"))
         sh = e.get("shape")
         if sh:  # claim 1's test with the infinite box's threshold as where transport dies
             def p_of(f):
@@ -425,8 +456,9 @@ def _scaling_markdown(sc) -> list[str]:
              "interval of the infinite box's theta_50) falls with L and none below it "
              "(under that interval) falls: a sharp transition, with a jump if the survivors' "
              "flux at the infinite box's threshold (a line through q~(theta) near the edge, "
-             "every width, read at that theta_50) is above 0 over its whole interval, without "
-             "one if not; w shrinks but the decay above does not fall, or it falls below "
+             "every width, read at that theta_50) is above 0 over its whole interval, also "
+             "with the long caps' survivors' flux in place of the 10 s survivors' where they "
+             "have survivors, without one if not; w shrinks but the decay above does not fall, or it falls below "
              "the threshold too: a crossover that sharpens with L. It needs theta_50 at "
              f"{MIN_WIDTHS} widths or more; every interval 95 %.", ""]
     for start in ("rest", "saltating"):
@@ -488,7 +520,8 @@ def long_caps(rows: list[dict], shorter: list[dict], width: float, sims: int = 2
     """The long caps of one width (``rows``: lifetimes of the saltating state with a long
     cap at a few theta) with the same width's 10 s records of states made the same way
     (``shorter``): per theta of the long caps the Kaplan-Meier median and the restricted
-    mean lifetime, deaths and runs; over both together the divergence fit of claim 3
+    mean lifetime, deaths and runs, and the survivors' flux at the cap (q, q_err, alive:
+    the mean q~ over the second half of the runs alive at their cap); over both together the divergence fit of claim 3
     (survival.fit_divergence: power law against exponential growth of the mean lifetime,
     runs right-censored at their own caps) and its p-value by simulation from the fitted
     exponential law at this design (survival_models.divergence_power); and what the same
@@ -502,7 +535,9 @@ def long_caps(rows: list[dict], shorter: list[dict], width: float, sims: int = 2
         sel = [r for r in rows if r["theta"] == theta]
         life = [r["lifetime"] for r in sel]
         died = [r["outcome"] == "died" for r in sel]
+        alive = survival.survivors_flux_above(sel, theta, 0.0)  # at their own cap
         table.append({"theta": theta, "runs": len(sel), "deaths": int(sum(died)),
+                      "q": alive["q"], "q_err": alive["q_err"], "alive": alive["alive"],
                       "cap": max(r["cap"] for r in sel),
                       "longest_death": max((t for t, d in zip(life, died) if d),
                                            default=math.nan),
@@ -559,7 +594,17 @@ def collect_long(configs, references=REFERENCES, sims: int = 200) -> list[dict]:
     return out
 
 
-def _long_markdown(longs) -> list[str]:
+def _q_cell(q) -> str:
+    """q~ +- its standard error (alive / runs) of a q_by_theta entry or a long cap's row."""
+    value, err, alive, runs = q
+    if not alive or not math.isfinite(value):
+        return f"({alive}/{runs})"
+    return f"{_f(value)}{' +- ' + _f(err) if math.isfinite(err) else ''} ({alive}/{runs})"
+
+
+def _long_markdown(longs, points=()) -> list[str]:
+    """The long caps' table and fits; beside each theta's survivors' flux at the cap, that of
+    the 10 s survivors of the same width and theta (``points``' q_by_theta, each start)."""
     if not longs:
         return ["", "Long caps (config/finite_size/long_L*.yaml, `make finite-size-long`): no "
                 "records yet.", ""]
@@ -567,18 +612,25 @@ def _long_markdown(longs) -> list[str]:
              "divergence fit):", "",
              "| config | L (D) | theta | runs | deaths | cap (s) | latest death (s) | median "
              "lifetime (s, 95 %) | restricted mean (s) | median the runs read at 10 s predict "
-             "(s): diverging, exponential |", "|---|---|---|---|---|---|---|---|---|---|"]
+             "(s): diverging, exponential | survivors' q~ at the cap (second half; alive / "
+             "runs) | 10 s survivors' q~ at this L and theta |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for g in longs:
         for t in g["table"]:
             m = t["median"]
             pred = g.get("predicted", {}).get(t["theta"])
+            tens = "; ".join(f"{p['start']}: {_q_cell(p['q_by_theta'][t['theta']])}"
+                             for p in points if p["L"] == g["L"]
+                             and t["theta"] in p.get("q_by_theta", {})
+                             and math.isfinite(p["q_by_theta"][t["theta"]][0]))
+            at_cap = _q_cell((t["q"], t["q_err"], t["alive"], t["runs"]))
             lines.append(f"| {g['config']} | {g['L']:g} | {t['theta']:g} | {t['runs']} | "
                          f"{t['deaths']} | {t['cap']:g} | {_f(t['longest_death'], '.1f')} | "
                          f"{_f(m[0], '.1f') or 'inf'} "
                          f"({_f(m[1], '.1f') or 'inf'} - {_f(m[2], '.1f') or 'inf'}) | "
                          f"{_f(t['restricted_mean'], '.1f')} | "
                          + (f"{_f(pred[0], '.1f') or 'inf'}, {_f(pred[1], '.1f')}"
-                            if pred else "") + " |")
+                            if pred else "") + f" | {at_cap} | {tens} |")
     for g in longs:
         sf = g.get("short_fit")
         if sf:
@@ -660,12 +712,8 @@ def markdown(points, rates) -> str:
         for theta in sorted({t for q in at.values() for t in q}):
             if sum(theta in q and q[theta][2] > 0 for q in at.values()) < 2:
                 continue
-            cells = []
-            for w in widths:
-                q = at.get(w, {}).get(theta)
-                cells.append("" if q is None else f"({q[2]}/{q[3]})" if not q[2] else
-                             f"{_f(q[0])}{' +- ' + _f(q[1]) if math.isfinite(q[1]) else ''} "
-                             f"({q[2]}/{q[3]})")
+            cells = ["" if at.get(w, {}).get(theta) is None else _q_cell(at[w][theta])
+                     for w in widths]
             lines.append(f"| {start} | {theta:g} | " + " | ".join(cells) + " |")
     lines += ["", "Decay rates at the theta run at more than one width:", "",
               "| start | theta | " + " | ".join(f"L = {w:g} D" for w in
@@ -695,7 +743,7 @@ def csv_text(points) -> str:
     return "\n".join(lines) + "\n"
 
 
-def figure(points, rates, out, sc=None, cost=()) -> None:
+def figure(points, rates, out, sc=None, cost=(), longs=()) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -785,6 +833,15 @@ def figure(points, rates, out, sc=None, cost=()) -> None:
                            marker=marker, capsize=2, ms=4, lw=0.8, color=colour_of[p["L"]],
                            mfc="white" if start == "saltating" else colour_of[p["L"]],
                            label=f"{start}, L = {p['L']:g} D")
+    for group in longs:  # the long caps' survivors (the second half of their cap)
+        qs = [t for t in group["table"] if t["alive"] and math.isfinite(t["q"])]
+        if qs:
+            q.errorbar([t["theta"] for t in qs], [t["q"] for t in qs],
+                       yerr=[t["q_err"] if math.isfinite(t["q_err"]) else 0 for t in qs],
+                       marker="D", ms=6, mfc="none", ls="none", capsize=2,
+                       color=colour_of.get(group["L"], "k"),
+                       label=f"L = {group['L']:g} D, alive at its {max(t['cap'] for t in qs):g} s "
+                             "cap (second half)")
     for start, ls in (("rest", "-"), ("saltating", "--")):  # the line near the edge, to
         edge = (sc or {}).get(start, {}).get("q_edge")  # the infinite box's threshold
         inf = (sc or {}).get(start, {}).get("theta_inf")
@@ -844,8 +901,8 @@ def figure(points, rates, out, sc=None, cost=()) -> None:
     for ax in (a, b, d, e, f, h):
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=7)
-    if q.get_legend_handles_labels()[0]:  # the curves rise from lower left to upper right
-        q.legend(fontsize=6, loc="upper left")
+    if q.get_legend_handles_labels()[0]:  # the curves rise from lower left to upper right:
+        q.legend(fontsize=6, loc="lower right")  # the lower right is empty
     if rates:  # theta by colour (a bar), the start by line and marker
         fig.colorbar(plt.cm.ScalarMappable(norm=rate_norm, cmap="viridis"), ax=c,
                      label="theta", pad=0.01)
@@ -873,12 +930,12 @@ def main(argv=None) -> int:
         check_writable(path, "finite-size report's file")
     points, rates = collect(args.configs)
     longs = collect_long(args.configs)
-    sc = scaling(points, rates)
+    sc = scaling(points, rates, longs)
     cost = measured_cost(docs / "benchmarks" / "box_cost.csv")
     write_text(outs[0], markdown(points, rates) + "\n".join(
-        _scaling_markdown(sc) + _cost_markdown(cost) + _long_markdown(longs)))
+        _scaling_markdown(sc) + _cost_markdown(cost) + _long_markdown(longs, points)))
     write_text(outs[1], csv_text(points))
-    figure(points, rates, outs[2], sc, cost)
+    figure(points, rates, outs[2], sc, cost, longs)
     print(outs[0].read_text())
     return 0
 

@@ -475,5 +475,36 @@ def test_the_figure_draws_every_panel_of_a_scene(tmp_path):
     cost = [{"state": s, "n_grains": g, "cpu_s_per_s": 0.01 * g, "exponent": 1.0}
             for s in ("rest", "saltating") for g in (250.0, 500.0)]
     out = tmp_path / "finite_size.png"
-    fs.figure(points, rates, out, fs.scaling(points, rates), cost)
+    longs = [{"L": 1000.0, "table": [{"theta": 0.0155, "runs": 12, "alive": 12, "q": 0.0015,
+                                      "q_err": 1e-5, "cap": 30.0}]}]  # its open diamond
+    fs.figure(points, rates, out, fs.scaling(points, rates, longs), cost, longs)
     assert out.stat().st_size > 10_000
+
+
+def test_the_long_caps_flux_takes_the_place_of_the_10_s_flux_at_its_width_and_theta():
+    # a jump of 0.001 in the 10 s survivors' flux (q~ = 0.001 + 0.4 (theta - 0.0145) at
+    # every width); a 30 s cap at 1000 D whose survivors at 0.0155 carry much less (their
+    # flux still falling at 10 s): in its place the line steepens and the jump is no longer
+    # resolved, so the rule no longer says "with a jump"; a long cap at a width with no
+    # point of the start replaces nothing
+    points, rates = _scene(-1.0, 0.004, 0.001)
+    assert fs.scaling(points, rates)["rest"]["verdict"] == "a sharp transition with a jump"
+    table = [{"theta": 0.0155, "runs": 12, "alive": 12, "q": 0.0002, "q_err": 1e-5},
+             {"theta": 0.0165, "runs": 12, "alive": 1, "q": 0.005, "q_err": float("nan")}]
+    longs = [{"L": 1000.0, "table": table}, {"L": 2000.0, "table": table}]
+    steady = fs.steady_flux(longs)  # one survivor (no standard error) is not a mean
+    assert set(steady) == {(1000.0, 0.0155), (2000.0, 0.0155)}
+    sc = fs.scaling(points, rates, longs)
+    st = sc["rest"]["q_edge_steady"]
+    assert st["replaced"] == [(1000.0, 0.0155)]
+    assert st["q"] < sc["rest"]["q_edge"]["q"] and st["q_lo"] < 0
+    assert sc["rest"]["verdict"] == "a sharp transition without a jump"
+    assert any("(1000 D, 0.0155)" in w and "no jump resolved" in w for w in sc["rest"]["why"])
+    # the long caps' table sets their survivors' flux beside the 10 s survivors' there
+    g = {"config": "long_L1000", "L": 1000.0, "fit": {"error": "none"},
+         "table": [t | {"cap": 30.0, "deaths": 0, "longest_death": float("nan"),
+                        "median": (float("inf"),) * 3, "restricted_mean": 30.0}
+                   for t in table]}
+    row = next(x for x in fs._long_markdown([g], points) if "| 0.0155 |" in x)
+    q10 = points[-1]["q_by_theta"][0.0155][0]
+    assert "0.0002 +- 0.0000 (12/12)" in row and f"rest: {q10:.4f}" in row
