@@ -496,13 +496,6 @@ def _cost_markdown(cost) -> list[str]:
             + "; ".join(parts) + "."]
 
 
-def weibull_median(mean: float, k: float) -> float:
-    """The median of a Weibull law of shape ``k`` with this mean (s): scale x (ln 2)^(1/k),
-    where scale = mean / Gamma(1 + 1/k)."""
-    return mean / math.gamma(1 + 1 / k) * math.log(2) ** (1 / k) if math.isfinite(mean) \
-        else math.inf
-
-
 def predicted_medians(fit: dict, thetas) -> dict:
     """The median lifetime (s) that a divergence fit (survival.fit_divergence) and its
     exponential rival give at each theta: {theta: (power law's, exponential law's)}."""
@@ -510,9 +503,9 @@ def predicted_medians(fit: dict, thetas) -> dict:
     e = fit["exponential"]
     for theta in thetas:
         power = float(survival.divergence_model(theta, fit["t0"], fit["theta_c"], fit["p"]))
-        out[theta] = (weibull_median(power, fit["k"]),
-                      weibull_median(float(survival.exponential_model(theta, e["a"], e["b"])),
-                                     e["k"]))
+        out[theta] = (survival.median_of_weibull(power, fit["k"]),
+                      survival.median_of_weibull(
+                          float(survival.exponential_model(theta, e["a"], e["b"])), e["k"]))
     return out
 
 

@@ -121,7 +121,7 @@ def test_long_caps_tabulate_lifetimes_and_fit_the_divergence_with_the_short_caps
     # are its law's (k = 1: the mean times ln 2)
     sf = g["short_fit"]
     assert sf["n_runs"] == g["runs_in_fit"] and set(g["predicted"]) == {0.014, 0.015, 0.016}
-    assert g["predicted"][0.014][0] == pytest.approx(fs.weibull_median(float(
+    assert g["predicted"][0.014][0] == pytest.approx(survival.median_of_weibull(float(
         survival.divergence_model(np.array([0.014]), sf["t0"], sf["theta_c"], sf["p"])[0]),
         sf["k"]), rel=1e-9)
     assert "long caps" in "\n".join(fs._long_markdown([g | {"config": "long_L250"}])).lower()
@@ -426,8 +426,10 @@ def test_the_medians_a_divergence_fit_predicts():
 
     # k = 1 is the exponential law: its median is the mean times ln 2; k = 2 (Rayleigh):
     # mean sqrt(pi)/2 times scale, median scale sqrt(ln 2)
-    assert fs.weibull_median(10.0, 1.0) == pytest.approx(10 * math.log(2), rel=1e-12)
-    assert fs.weibull_median(10.0, 2.0) == pytest.approx(
+    from saltation.analysis import survival
+
+    assert survival.median_of_weibull(10.0, 1.0) == pytest.approx(10 * math.log(2), rel=1e-12)
+    assert survival.median_of_weibull(10.0, 2.0) == pytest.approx(
         10 / (math.sqrt(math.pi) / 2) * math.sqrt(math.log(2)), rel=1e-12)
     fit = {"t0": 1.0, "theta_c": 0.02, "p": 2.0, "k": 1.0,
            "exponential": {"a": 0.5, "b": 0.005, "k": 1.0}}
