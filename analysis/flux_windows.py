@@ -1,0 +1,127 @@
+"""Is the survivors' flux steady by the cap? The mean q~ of a study's runs that lived to
+their cap over windows of their run time, per theta, from the study's run files (the
+HDF5 results under STUDY/results/: they stay on the machine that ran the study and are not
+committed; the records hold only the mean over the second half, q_sat). A flux that still
+falls from one window to the next was not steady when q_sat was taken.
+
+    python -m saltation.analysis.flux_windows studies/finite_size/rest_L1000 \\
+        --windows 0.5 2 5 7.5 10
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from saltation.parameters import ConfigError, exits_on_bad_input
+
+# where the workflow writes a run's HDF5 file, by the record's start (workflow/rules/)
+RUN_FOLDERS = {"rest": "results/runs", "flux": "results/runs",
+               "saltating": "results/lifetime"}
+
+
+def run_file(study, record_path) -> Path:
+    """The HDF5 file of the run whose record is ``record_path``
+    (STUDY/records/START/SCENE/thetaT/seedS.json -> STUDY/RUN_FOLDER/SCENE/thetaT/seedS.h5)."""
+    rel = Path(record_path).relative_to(Path(study) / "records")
+    start, *rest = rel.parts
+    if start not in RUN_FOLDERS:
+        raise ConfigError(f"{record_path}: a record of start {start!r}, not one of "
+                         f"{sorted(RUN_FOLDERS)}")
+    return Path(study, RUN_FOLDERS[start], *rest).with_suffix(".h5")
+
+
+def window_means(t, q, edges) -> list[float]:
+    """The mean q~ over each window [edges[i], edges[i+1]) s (NaN where no sample falls)."""
+    t, q = np.asarray(t, dtype=float), np.asarray(q, dtype=float)
+    out = []
+    for a, b in zip(edges[:-1], edges[1:]):
+        sel = (t >= a) & (t < b)
+        out.append(float(q[sel].mean()) if sel.any() else math.nan)
+    return out
+
+
+def table(study, edges, thetas=None) -> list[dict]:
+    """Per (start, theta): the runs alive at their cap that have a run file, and the mean
+    over them of each window's mean q~ with its standard error (the scatter between runs).
+    Returns [{start, theta, alive, runs, missing (alive without a run file), means,
+    errors}]."""
+    import h5py
+
+    study = Path(study)
+    groups = {}
+    for f in sorted((study / "records").rglob("*.json")):
+        r = json.loads(f.read_text())
+        if thetas and not any(math.isclose(r["theta"], t) for t in thetas):
+            continue
+        g = groups.setdefault((r["start"], r["theta"]), {"runs": 0, "missing": 0, "q": []})
+        g["runs"] += 1
+        if r["outcome"] != "alive":
+            continue
+        h5 = run_file(study, f)
+        if not h5.exists():
+            g["missing"] += 1
+            continue
+        with h5py.File(h5, "r") as data:
+            g["q"].append(window_means(data["flux/time"][:], data["flux/q"][:], edges))
+    out = []
+    for (start, theta), g in sorted(groups.items()):
+        q = np.array(g["q"]).reshape(len(g["q"]), len(edges) - 1)
+        n = np.sum(np.isfinite(q), axis=0)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            means = np.nanmean(q, axis=0) if len(q) else np.full(len(edges) - 1, math.nan)
+            errors = np.where(n > 1, np.nanstd(q, axis=0, ddof=1) / np.sqrt(n), math.nan) \
+                if len(q) > 1 else np.full(len(edges) - 1, math.nan)
+        out.append({"start": start, "theta": theta, "alive": len(g["q"]) + g["missing"],
+                    "runs": g["runs"], "missing": g["missing"],
+                    "means": [float(x) for x in means], "errors": [float(x) for x in errors]})
+    return out
+
+
+def markdown(rows, edges) -> str:
+    head = [f"{a:g} - {b:g} s" for a, b in zip(edges[:-1], edges[1:])]
+    lines = ["| start | theta | alive / runs | " + " | ".join(head) + " |",
+             "|---|---|---|" + "---|" * len(head)]
+    for r in rows:
+        cells = ["" if not math.isfinite(m) else f"{m:.5f}" + (
+            f" +- {e:.5f}" if math.isfinite(e) else "") for m, e in zip(r["means"], r["errors"])]
+        alive = f"{r['alive']}/{r['runs']}" + (f" ({r['missing']} without a run file)"
+                                                if r["missing"] else "")
+        lines.append(f"| {r['start']} | {r['theta']:g} | {alive} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+@exits_on_bad_input
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("study", help="a study folder with records/ and results/ "
+                                  "(studies/finite_size/rest_L1000)")
+    ap.add_argument("--windows", nargs="+", type=float, default=[0.5, 2.0, 5.0, 7.5, 10.0],
+                    help="the windows' edges (s, increasing; default 0.5 2 5 7.5 10)")
+    ap.add_argument("--theta", nargs="*", type=float, help="only these theta")
+    args = ap.parse_args(argv)
+    edges = args.windows
+    if len(edges) < 2 or any(b <= a for a, b in zip(edges[:-1], edges[1:])):
+        raise ConfigError(f"--windows {' '.join(map(str, edges))}: give two or more edges in "
+                         "increasing order (s), e.g. --windows 0.5 2 5 10")
+    study = Path(args.study)
+    if not (study / "records").is_dir():
+        raise ConfigError(f"{study} has no records/ folder: give a study folder "
+                         "(studies/finite_size/rest_L1000)")
+    rows = table(study, edges, args.theta)
+    if rows and all(r["missing"] == r["alive"] for r in rows):
+        raise ConfigError(f"no run file under {study}/results for any run alive at its cap: "
+                         "the flux over time needs the runs' HDF5 files, which stay on the "
+                         "machine that ran the study (rerun the study there, or copy its "
+                         "results/ folder)")
+    print(f"The survivors' mean q~ over windows of their run ({study}; +- the standard "
+          "error over the runs):\n")
+    print(markdown(rows, edges))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

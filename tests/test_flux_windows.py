@@ -1,0 +1,68 @@
+"""The survivors' flux over windows of their run (analysis/flux_windows.py) on a synthetic
+study whose flux is known."""
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from saltation.analysis import flux_windows as fw
+
+
+def _study(tmp_path):
+    """Records at theta 0.011: two runs from rest alive at the 10 s cap whose q~ relaxes as
+    0.001 (1 + k e^(-t / 2 s)) (k = 0.5 and 1.5), one that died, and a saltating state alive
+    at its cap with no run file (its HDF5 stayed on another machine)."""
+    import h5py
+
+    t = np.arange(0.0, 10.0, 1e-3)
+    for seed, (outcome, k) in enumerate([("alive", 0.5), ("alive", 1.5), ("died", 0.0)], 1):
+        rec = tmp_path / "records" / "rest" / "plain" / "theta0.011" / f"seed{seed}.json"
+        rec.parent.mkdir(parents=True, exist_ok=True)
+        rec.write_text(json.dumps({"start": "rest", "theta": 0.011, "outcome": outcome}))
+        h5 = fw.run_file(tmp_path, rec)
+        assert h5 == tmp_path / "results/runs/plain/theta0.011" / f"seed{seed}.h5"
+        h5.parent.mkdir(parents=True, exist_ok=True)
+        with h5py.File(h5, "w") as f:
+            f["flux/time"], f["flux/q"] = t, 0.001 * (1 + k * np.exp(-t / 2))
+    rec = tmp_path / "records" / "saltating" / "plain" / "theta0.011" / "seed1.json"
+    rec.parent.mkdir(parents=True)
+    rec.write_text(json.dumps({"start": "saltating", "theta": 0.011, "outcome": "alive"}))
+    return tmp_path
+
+
+def test_the_window_means_follow_the_relaxing_flux(tmp_path):
+    study = _study(tmp_path)
+    rows = fw.table(study, [0.5, 5.0, 10.0])
+    rest, salt = rows
+    assert (rest["start"], rest["alive"], rest["runs"], rest["missing"]) == ("rest", 2, 3, 0)
+    # the mean of 0.001 (1 + k e^(-t/2)) over [a, b): 0.001 (1 + k 2 (e^(-a/2) - e^(-b/2)) /
+    # (b - a)), averaged over k = 0.5 and 1.5 (k = 1); samples every 1 ms: the sum differs
+    # from the integral by about the step over the window's length, 1e-3 / 4.5 (a 2e-4
+    # relative tolerance would miss it: 1e-3 holds it)
+    for (a, b), m in zip([(0.5, 5.0), (5.0, 10.0)], rest["means"]):
+        exact = 0.001 * (1 + 2 * (math.exp(-a / 2) - math.exp(-b / 2)) / (b - a))
+        assert m == pytest.approx(exact, rel=1e-3)
+    # the scatter between the two runs: their window means differ by d (k differs by 1);
+    # two values' standard deviation is d / sqrt(2), the standard error d / 2
+    d = 0.001 * 2 * (math.exp(-0.25) - math.exp(-2.5)) / 4.5
+    assert rest["errors"][0] == pytest.approx(d / 2, rel=1e-3)
+    # the saltating state: alive, but its run file is elsewhere
+    assert (salt["alive"], salt["missing"]) == (1, 1) and math.isnan(salt["means"][0])
+    md = fw.markdown(rows, [0.5, 5.0, 10.0])
+    assert "| saltating | 0.011 | 1/1 (1 without a run file) |" in md
+
+
+def test_bad_windows_and_a_study_without_run_files_are_refused(tmp_path, capsys):
+    study = _study(tmp_path)
+    assert fw.main([str(study), "--windows", "5", "1"]) == 2
+    assert "increasing order" in capsys.readouterr().err
+    assert fw.main([str(tmp_path / "nowhere")]) == 2
+    assert "no records/ folder" in capsys.readouterr().err
+    assert fw.main([str(study), "--theta", "0.011"]) == 0
+    for f in (study / "results").rglob("*.h5"):
+        f.unlink()
+    assert fw.main([str(study)]) == 2
+    assert "HDF5 files" in capsys.readouterr().err
