@@ -23,7 +23,7 @@ help:
 	@echo "make sensitivity-status  where each search of config/sensitivity/ stands"
 	@echo "make sensitivity-report  docs/sensitivity.md, .csv and the tornado figure from the records so far"
 	@echo "make finite-size  the onset searches at box widths 125, 500 and 1000 D (config/finite_size/; on the defaults docs/model.md decides)"
-	@echo "make finite-size-long  the saltating state's fixed designs: long caps (100 s at 250 D, 30 s at 1000 D: config/finite_size/long_L*.yaml) and the decay below the threshold (below_L*.yaml)"
+	@echo "make finite-size-long  the fixed designs: the saltating state's long caps (100 s at 250 D, 30 s at 1000 D: config/finite_size/long_L*.yaml), starts from rest capped at 30 s (long_rest_L1000.yaml) and the decay below the threshold (below_L*.yaml)"
 	@echo "make finite-size-report  docs/finite_size.md, .csv and figure from the records so far"
 	@echo "make flux-law  the saturated flux with seeds at ten theta, the bed-depletion check and claim 7 in other units (config/flux_law/)"
 	@echo "make flux-law-report  docs/flux_law.md, .csv and figures (claims 4-7, the field site) from the flux records so far"
@@ -115,10 +115,11 @@ finite-size: setup
 	@$(BIN)/python -m saltation.analysis.onset_search status config/finite_size/*.yaml
 	$(MAKE) finite-size-report
 
-# the saltating state's fixed designs (issue 25), one run per core: the long caps (100 s at
+# the fixed designs (issue 25), one run per core: the saltating state's long caps (100 s at
 # 250 D, 30 s at 1000 D) and the decay below the threshold at every width (10 s caps, theta
-# 0.006 - 0.008): make finite-size-long [LONG="long_L250 below_L500"]
-LONG ?= below_L125 below_L250 below_L500 below_L1000 long_L250 long_L1000
+# 0.006 - 0.008), and starts from rest capped at 30 s at 1000 D (long_rest_L1000): make
+# finite-size-long [LONG="long_L250 below_L500"]
+LONG ?= below_L125 below_L250 below_L500 below_L1000 long_L250 long_L1000 long_rest_L1000
 finite-size-long: setup
 	status=0; for s in $(LONG); do \
 		$(BIN)/snakemake records --cores $(CORES) --directory studies/finite_size/$$s \

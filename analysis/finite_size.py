@@ -53,12 +53,20 @@ ABOVE = 0.002  # the survivors' flux is taken this far above theta_50 (as in sen
 SEARCH_CAP = 10.0  # s, the searches' cap: a fixed design with a longer one is a long cap
 
 
+def cap_of(config: dict) -> float:
+    """The cap (s) of a config's lifetimes: its lifetime block's for the saltating state,
+    its runs' duration from rest (onset_search.start_of)."""
+    if onset_search.start_of(config) == "saltating":
+        return float(config["lifetime"]["duration"])
+    return float(config.get("duration", 0.0))
+
+
 def is_long_cap(config: dict) -> bool:
     """A fixed design (no ``search``) of lifetimes capped beyond the searches' 10 s: the
-    long caps of the divergence test (long_L*.yaml); the 10 s fixed designs (below_L*.yaml)
-    only add decay rates."""
-    return "search" not in config and \
-        float(config.get("lifetime", {}).get("duration", 0.0)) > SEARCH_CAP
+    saltating state's long caps of the divergence test (long_L*.yaml) and the starts from
+    rest capped longer (long_rest_L*.yaml); the 10 s fixed designs (below_L*.yaml) only add
+    decay rates."""
+    return "search" not in config and cap_of(config) > SEARCH_CAP
 
 
 def read_at_cap(rows: list[dict], cap: float = SEARCH_CAP) -> list[dict]:
@@ -145,45 +153,46 @@ def decay_rates(rows: list[dict], width: float, start: str) -> list[dict]:
 def collect(configs, references=REFERENCES) -> tuple[list[dict], list[dict]]:
     """(points, decay rows) of every config whose study has records, and the references;
     each point says whether its search has finished (``finished``; the references have).
-    The saltating state's decay rates take in the fixed designs of its width (the long
-    caps, long_L*.yaml, and the theta below the threshold, below_L*.yaml; with_long_caps);
-    theta_50 is read at the searches' 10 s cap, its fixed designs' runs too (read_at_cap),
-    and at a width with fixed designs but no saltating search (1000 D) from those alone,
-    finished when every planned run has its record."""
+    A start's decay rates take in the fixed designs of its width and start (the saltating
+    state's long caps, long_L*.yaml, and theta below the threshold, below_L*.yaml; the
+    starts from rest capped longer, long_rest_L*.yaml; with_long_caps); theta_50 is read at
+    the searches' 10 s cap, its fixed designs' runs too (read_at_cap; their survivors' flux
+    is not used), and at a width with fixed designs but no search of their start (the
+    saltating state at 1000 D) from those alone, finished when every planned run has its
+    record."""
     from saltation.study_config import load_and_validate
 
     sources = [(DEFAULT_WIDTH, start, folder, True) for start, folder in references.items()
                if folder.exists()]
-    longs = {}  # width: the saltating state's fixed designs' records (long_L*, below_L*)
-    fixed_done = {}  # width: have its fixed designs every record they plan?
+    longs = {}  # (width, start): its fixed designs' records (long_L*, below_L*, long_rest_L*)
+    fixed_done = {}  # (width, start): have its fixed designs every record they plan?
     for path in configs:
         config = load_and_validate(path)
         study = onset_search.study_folder(path)
+        key = (width_of(config), onset_search.start_of(config))
         if "search" not in config:
-            width = width_of(config)
-            fixed_done[width] = fixed_done.get(width, True) and not missing_runs(config, study)
+            fixed_done[key] = fixed_done.get(key, True) and not missing_runs(config, study)
         if not (study / "records").is_dir():
             continue
         if "search" not in config:  # fixed designs: lifetimes (decay rates), not an edge
-            longs.setdefault(width_of(config), []).extend(
-                survival.read_records([study / "records"]))
+            longs.setdefault(key, []).extend(survival.read_records([study / "records"]))
         else:
             sources.append((width_of(config), onset_search.start_of(config),
                             study / "records", not onset_search.plan(config, study)))
     points, rates = [], []
     for width, start, folder, finished in sorted(sources, key=lambda s: (s[1], s[0])):
         rows = survival.read_records([folder])
-        fixed = longs.pop(width, []) if start == "saltating" else []
+        fixed = longs.pop((width, start), [])
         ran = {(r["theta"], r["seed"]) for r in rows if r["start"] == start}
         points.append(point(rows, width, start, read_at_cap(
             [r for r in fixed if (r["theta"], r["seed"]) not in ran])) | {"finished": finished})
         if fixed:  # the decay rate with the fixed designs' runs (their long caps) too
             rows = with_long_caps(rows, fixed)
         rates += decay_rates(rows, width, start)
-    for width, rows in sorted(longs.items()):  # fixed designs at a width with no search
-        points.append(point([], width, "saltating", read_at_cap(rows))
-                      | {"finished": fixed_done.get(width, False)})
-        rates += decay_rates(rows, width, "saltating")
+    for (width, start), rows in sorted(longs.items()):  # fixed designs with no search
+        points.append(point([], width, start, read_at_cap(rows))
+                      | {"finished": fixed_done.get((width, start), False)})
+        rates += decay_rates(rows, width, start)
     points.sort(key=lambda p: (p["start"], p["L"]))
     return points, rates
 
@@ -197,13 +206,12 @@ def missing_runs(config: dict, study) -> int:
 
 
 def with_long_caps(shorter: list[dict], long: list[dict]) -> list[dict]:
-    """The fixed designs' runs (``long``) and those of ``shorter`` (the search's, the
-    saltating state made the same way) that none of them covers: a 10 s run of a (theta,
-    seed) that a long run also has started from the same state is the same trajectory cut
-    earlier, not another sample."""
-    covered = {(r["theta"], r["seed"]) for r in long}
-    return long + [r for r in shorter if r["start"] == "saltating"
-                   and (r["theta"], r["seed"]) not in covered]
+    """The fixed designs' runs (``long``) and those of ``shorter`` (the search's, its start
+    made the same way) that none of them covers: a 10 s run of a (start, theta, seed) that a
+    long run also has is the same trajectory cut earlier (a seed fixes a run), not another
+    sample."""
+    covered = {(r["start"], r["theta"], r["seed"]) for r in long}
+    return long + [r for r in shorter if (r["start"], r["theta"], r["seed"]) not in covered]
 
 
 RATE_SLOPES = np.linspace(-0.03, 0.03, 2401)  # 1/D: e^(-0.03 x 875 D) = 4e-12 end to end
@@ -241,14 +249,18 @@ MIN_WIDTHS = 3  # a verdict needs theta_50 at this many box widths at least
 EDGE_WINDOW = 0.003  # theta above the lowest theta with survivors: the flux's line near the edge
 
 
-def steady_flux(longs) -> dict:
+def steady_flux(longs, start: str = "saltating") -> dict:
     """The long caps' survivors' flux (long_caps' table: q~ of the runs alive at their own
     cap, the mean over its second half, 15 - 30 s at a 30 s cap, closer to steady than the
     10 s survivors' 5 - 10 s) where two or more live: {(L, theta): (q~, its standard error,
-    alive, runs)}, the form of a point's q_by_theta."""
-    return {(g["L"], t["theta"]): (t["q"], t["q_err"], t["alive"], t["runs"])
-            for g in longs for t in g["table"]
-            if t.get("alive", 0) >= 2 and math.isfinite(t.get("q_err", math.nan))}
+    alive, runs)}, the form of a point's q_by_theta; where long caps of both starts have
+    survivors at one (L, theta), those of ``start``."""
+    out = {}
+    for g in sorted(longs, key=lambda g: g.get("start", "saltating") == start):
+        out |= {(g["L"], t["theta"]): (t["q"], t["q_err"], t["alive"], t["runs"])
+                for t in g["table"]
+                if t.get("alive", 0) >= 2 and math.isfinite(t.get("q_err", math.nan))}
+    return out
 
 
 def flux_at_threshold(points, start: str, theta_inf: dict | None,
@@ -265,7 +277,8 @@ def flux_at_threshold(points, start: str, theta_inf: dict | None,
     theta_0 (where the line reaches 0), thetas, n, chi2, dof, shape} or None below two
     theta or without theta_inf. ``steady`` (steady_flux): the long caps' survivors' flux in
     place of the 10 s survivors' at the same (L, theta), whichever start (a sustained state's
-    flux should not depend on how it started once steady; ``replaced`` lists them)."""
+    flux should not depend on how it started once steady, and where both starts have long
+    caps there, this start's are used: steady_flux; ``replaced`` lists them)."""
     found = {(p["L"], t): v for p in points if p["start"] == start
              for t, v in p.get("q_by_theta", {}).items()}
     widths = {p["L"] for p in points if p["start"] == start}
@@ -347,7 +360,7 @@ def scaling(points, rates, longs=()) -> dict:
             top = max((p["hi"] for p in ps), default=math.nan)
             bottom = min((p["lo"] for p in ps), default=math.nan)
         res["q_edge"] = flux_at_threshold(points, start, t)
-        steady = steady_flux(longs)
+        steady = steady_flux(longs, start)
         res["q_edge_steady"] = flux_at_threshold(points, start, t, steady) if steady else None
         res["rates"] = []
         for theta in sorted({r["theta"] for r in rates if r["start"] == start}):
@@ -510,19 +523,21 @@ def predicted_medians(fit: dict, thetas) -> dict:
 
 
 def long_caps(rows: list[dict], shorter: list[dict], width: float, sims: int = 200) -> dict:
-    """The long caps of one width (``rows``: lifetimes of the saltating state with a long
-    cap at a few theta) with the same width's 10 s records of states made the same way
+    """The long caps of one width (``rows``: lifetimes of one start with a long cap at a
+    few theta) with the same width's 10 s records of states made the same way
     (``shorter``): per theta of the long caps the Kaplan-Meier median and the restricted
     mean lifetime, deaths and runs, and the survivors' flux at the cap (q, q_err, alive:
-    the mean q~ over the second half of the runs alive at their cap); over both together the divergence fit of claim 3
+    the mean q~ over the second half of the runs alive at their cap); for the saltating
+    state (claim 3's settle time; starts from rest get the table only, their lifetimes
+    count the ignition too), over both together the divergence fit of claim 3
     (survival.fit_divergence: power law against exponential growth of the mean lifetime,
     runs right-censored at their own caps) and its p-value by simulation from the fitted
     exponential law at this design (survival_models.divergence_power); and what the same
     runs read at the 10 s cap (read_at_cap) predict: the medians of their divergence fit
     and of its exponential rival at the long caps' theta (``predicted``: {theta: (power,
     exponential)}, or an error), to set beside the medians the long caps measured.
-    Returns {L, table, fit (or error), runs_in_fit, p_value, sims, power (at the fitted
-    power law), predicted}."""
+    Returns {L, start, table, fit (or error), runs_in_fit, p_value, sims, power (at the
+    fitted power law), predicted}."""
     table = []
     for theta in sorted({r["theta"] for r in rows}):
         sel = [r for r in rows if r["theta"] == theta]
@@ -536,7 +551,12 @@ def long_caps(rows: list[dict], shorter: list[dict], width: float, sims: int = 2
                                            default=math.nan),
                       "median": survival.median_lifetime(life, died),
                       "restricted_mean": survival.restricted_mean(life, died)})
-    out = {"L": width, "table": table, "p_value": math.nan, "sims": 0}
+    start = rows[0]["start"] if rows else "saltating"
+    out = {"L": width, "start": start, "table": table, "p_value": math.nan, "sims": 0}
+    if start != "saltating":
+        out |= {"fit": {"error": "starts from rest: the table only"}, "runs_in_fit": 0,
+                "predicted": {}}
+        return out
     both = with_long_caps(shorter, rows)
     out["runs_in_fit"] = len(both)
     short = read_at_cap(both)
@@ -566,7 +586,8 @@ def long_caps(rows: list[dict], shorter: list[dict], width: float, sims: int = 2
 
 def collect_long(configs, references=REFERENCES, sims: int = 200) -> list[dict]:
     """long_caps of every long-cap config (is_long_cap) whose study has records,
-    with the 10 s records of its width (the 250 D reference for the default box)."""
+    with the 10 s records of its width and start (the 250 D reference for the default
+    box)."""
     from saltation.study_config import load_and_validate
 
     out = []
@@ -575,11 +596,11 @@ def collect_long(configs, references=REFERENCES, sims: int = 200) -> list[dict]:
         folder = onset_search.study_folder(path) / "records"
         if not is_long_cap(config) or not folder.is_dir():
             continue
-        width = width_of(config)
-        short = references["saltating"] if width == DEFAULT_WIDTH else None
-        for other, c in loaded.items():  # the same width's saltating search, with records
+        width, start = width_of(config), onset_search.start_of(config)
+        short = references.get(start) if width == DEFAULT_WIDTH else None
+        for other, c in loaded.items():  # the same width's search of its start, with records
             if "search" in c and width_of(c) == width and onset_search.start_of(c) == \
-                    "saltating" and (onset_search.study_folder(other) / "records").is_dir():
+                    start and (onset_search.study_folder(other) / "records").is_dir():
                 short = onset_search.study_folder(other) / "records"
         shorter = survival.read_records([short]) if short and Path(short).exists() else []
         out.append(long_caps(survival.read_records([folder]), shorter, width, sims) |
@@ -601,13 +622,14 @@ def _long_markdown(longs, points=()) -> list[str]:
     if not longs:
         return ["", "Long caps (config/finite_size/long_L*.yaml, `make finite-size-long`): no "
                 "records yet.", ""]
-    lines = ["", "Long caps of the saltating state (with the same width's 10 s records for the "
-             "divergence fit):", "",
-             "| config | L (D) | theta | runs | deaths | cap (s) | latest death (s) | median "
+    lines = ["", "Long caps: the saltating state's (with the same width's 10 s records for the "
+             "divergence fit) and starts from rest capped longer (lifetimes from wind-on, the "
+             "ignition included; no fit):", "",
+             "| config | start | L (D) | theta | runs | deaths | cap (s) | latest death (s) | median "
              "lifetime (s, 95 %) | restricted mean (s) | median the runs read at 10 s predict "
              "(s): diverging, exponential | survivors' q~ at the cap (second half; alive / "
              "runs) | 10 s survivors' q~ at this L and theta |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for g in longs:
         for t in g["table"]:
             m = t["median"]
@@ -617,7 +639,8 @@ def _long_markdown(longs, points=()) -> list[str]:
                              and t["theta"] in p.get("q_by_theta", {})
                              and math.isfinite(p["q_by_theta"][t["theta"]][0]))
             at_cap = _q_cell((t["q"], t["q_err"], t["alive"], t["runs"]))
-            lines.append(f"| {g['config']} | {g['L']:g} | {t['theta']:g} | {t['runs']} | "
+            lines.append(f"| {g['config']} | {g.get('start', 'saltating')} | {g['L']:g} | "
+                         f"{t['theta']:g} | {t['runs']} | "
                          f"{t['deaths']} | {t['cap']:g} | {_f(t['longest_death'], '.1f')} | "
                          f"{_f(m[0], '.1f') or 'inf'} "
                          f"({_f(m[1], '.1f') or 'inf'} - {_f(m[2], '.1f') or 'inf'}) | "
@@ -633,6 +656,8 @@ def _long_markdown(longs, points=()) -> list[str]:
                          "is the table's last column, beside the exponential law's (a = "
                          f"{sf['exponential']['a']:.3g} s, b = {sf['exponential']['b']:.4f}).")
         f = g["fit"]
+        if g.get("start", "saltating") != "saltating":
+            continue  # the table only
         if "error" in f:
             lines.append(f"\n{g['config']}: no divergence fit yet ({f['error']}).")
         else:
@@ -654,9 +679,10 @@ def markdown(points, rates) -> str:
     lines = ["# The onset against the box width (finite-size scaling)", "",
              "Generated by `make finite-size-report` (analysis/finite_size.py) from the "
              "records of `make finite-size` (the searches of config/finite_size/), `make "
-             "finite-size-long` (its fixed designs: long caps, long_L*.yaml, and theta below "
-             "the threshold, below_L*.yaml; they join the saltating state's decay rates, and "
-             "read at the 10 s cap its edge) and the 250 D references. "
+             "finite-size-long` (its fixed designs: long caps, long_L*.yaml and "
+             "long_rest_L*.yaml, and theta below the threshold, below_L*.yaml; they join "
+             "their start's decay rates, and read at the 10 s cap its edge) and the 250 D "
+             "references. "
              "theta_50: half of the starts alive at the 10 s cap, with its 95 % "
              "profile-likelihood interval and the logistic width w; the decay rate r "
              "(1/s) of transport after its delay, with its 95 % interval (Poisson, given the delay).", "",

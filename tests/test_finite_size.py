@@ -334,6 +334,8 @@ def test_only_fixed_designs_capped_beyond_the_search_are_long_caps():
     # the 10 s designs below the threshold add decay rates, not a divergence test
     assert not fs.is_long_cap({"lifetime": life | {"duration": 10.0}})
     assert not fs.is_long_cap({"lifetime": life, "search": {}})
+    # from rest (no lifetime block) the cap is the runs' duration
+    assert fs.is_long_cap({"duration": 30.0}) and not fs.is_long_cap({"duration": 10.0})
 
 
 def test_a_longer_cap_is_read_at_the_search_s_cap():
@@ -375,25 +377,28 @@ def test_collect_reads_searches_and_fixed_designs_per_width(tmp_path, monkeypatc
 
     monkeypatch.chdir(tmp_path)
 
-    def config(name, width, thetas, cap, search):
+    def config(name, width, thetas, cap, search, start="saltating"):
         c = {"name": name, "thetas": [0.03], "scenes": ["plain"], "seeds": [1, 2],
-             "duration": 2.0, "dump": False, "records": ["saltating"],
+             "duration": 2.0, "dump": False, "records": [start],
              "lifetime": {"from_theta": 0.03, "thetas": thetas, "duration": cap},
              "parameters": {"contact_model": "normal", "box_width": width,
                             "n_grains": int(2 * width)}} | ({"search": {}} if search else {})
+        if start == "rest":  # runs from rest at the thetas, capped at their duration
+            del c["lifetime"]
+            c |= {"thetas": thetas, "duration": cap}
         path = tmp_path / "config" / "finite_size" / f"{name}.yaml"
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text(yaml.safe_dump(c))
         return path
 
-    def record(name, width, theta, seed, lifetime, cap):
-        r = {"law": "normal", "start": "saltating", "scene": "plain", "theta": theta,
+    def record(name, width, theta, seed, lifetime, cap, start="saltating"):
+        r = {"law": "normal", "start": start, "scene": "plain", "theta": theta,
              "seed": seed, "outcome": "died" if lifetime < cap else "alive",
              "lifetime": min(lifetime, cap), "cap": cap, "q_sat": 0.0, "q_sat_err": 0.0,
              "wall_time": 10.0, "versions": {"saltation": "0", "model": 2},
              "parameters": {"contact_model": "normal", "box_width": width,
                             "n_grains": int(2 * width)}}
-        path = (tmp_path / "studies" / "finite_size" / name / "records" / "saltating" /
+        path = (tmp_path / "studies" / "finite_size" / name / "records" / start /
                 "plain" / f"theta{theta:g}" / f"seed{seed}.json")
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text(json.dumps(r))
@@ -406,8 +411,24 @@ def test_collect_reads_searches_and_fixed_designs_per_width(tmp_path, monkeypatc
         record("s500", 500.0, 0.012, seed, 20.0, 10.0)
         record("b500", 500.0, 0.008, seed, 0.5 * seed, 10.0)
     record("l1000", 1000.0, 0.01, 1, 25.0, 30.0)
+    # from rest at 1000 D: a search (seed 1 alive at 10 s, seed 2 never ignited) and a 30 s
+    # fixed design of the same seeds, in which seed 1 dies at 20 s: the same trajectory
+    # followed longer, so the edge still has two runs and the decay rate counts that death
+    configs += [config("r1000", 1000.0, [0.011], 10.0, True, "rest"),
+                config("lr1000", 1000.0, [0.011], 30.0, False, "rest")]
+    for name, cap in (("r1000", 10.0), ("lr1000", 30.0)):
+        record(name, 1000.0, 0.011, 1, 20.0, cap, "rest")
+        record(name, 1000.0, 0.011, 2, 0.2, cap, "rest")
     points, rates = fs.collect(configs, references={})
-    by_width = {p["L"]: p for p in points}
+    rest = next(p for p in points if p["start"] == "rest")
+    assert (rest["L"], rest["runs"], rest["from_fixed"]) == (1000.0, 2, 0)
+    decay = next(r for r in rates if r["start"] == "rest")
+    assert (decay["theta"], decay["runs"], decay["deaths"]) == (0.011, 1, 1)
+    longs = fs.collect_long(configs, references={}, sims=0)
+    lr = next(g for g in longs if g["config"] == "lr1000")
+    assert lr["start"] == "rest" and "error" in lr["fit"]  # from rest: the table only
+    assert lr["table"][0]["deaths"] == 2
+    by_width = {p["L"]: p for p in points if p["start"] == "saltating"}
     assert (by_width[500.0]["runs"], by_width[500.0]["from_fixed"]) == (6, 2)
     # the 1000 D edge from its one fixed run, alive at 10 s; one run of two still missing
     assert (by_width[1000.0]["runs"], by_width[1000.0]["from_fixed"]) == (1, 1)
@@ -415,10 +436,11 @@ def test_collect_reads_searches_and_fixed_designs_per_width(tmp_path, monkeypatc
     # decay rates: 500 D at 0.008 from the fixed design, at 0.01 from the search
     assert {(r["L"], r["theta"]) for r in rates} >= {(500.0, 0.008), (500.0, 0.01)}
     # the 30 s design is a long cap, the 10 s one is not
-    assert [g["config"] for g in fs.collect_long(configs, references={}, sims=0)] == ["l1000"]
+    assert [g["config"] for g in longs] == ["l1000", "lr1000"]
     record("l1000", 1000.0, 0.01, 2, 3.0, 30.0)  # its plan complete: finished
     points, _ = fs.collect(configs, references={})
-    assert next(p for p in points if p["L"] == 1000.0)["finished"] is True
+    assert next(p for p in points if p["L"] == 1000.0
+                and p["start"] == "saltating")["finished"] is True
 
 
 def test_the_medians_a_divergence_fit_predicts():
@@ -502,6 +524,11 @@ def test_the_long_caps_flux_takes_the_place_of_the_10_s_flux_at_its_width_and_th
     assert st["q"] < sc["rest"]["q_edge"]["q"] and st["q_lo"] < 0
     assert sc["rest"]["verdict"] == "a sharp transition without a jump"
     assert any("(1000 D, 0.0155)" in w and "no jump resolved" in w for w in sc["rest"]["why"])
+    # long caps of both starts at one (L, theta): a start's own are used
+    rest = {"L": 1000.0, "start": "rest", "table": [table[0] | {"q": 0.0014}]}
+    salt = [g | {"start": "saltating"} for g in longs]
+    assert fs.steady_flux(salt + [rest], "rest")[(1000.0, 0.0155)][0] == 0.0014
+    assert fs.steady_flux([rest] + salt, "saltating")[(1000.0, 0.0155)][0] == 0.0002
     # the long caps' table sets their survivors' flux beside the 10 s survivors' there
     g = {"config": "long_L1000", "L": 1000.0, "fit": {"error": "none"},
          "table": [t | {"cap": 30.0, "deaths": 0, "longest_death": float("nan"),
