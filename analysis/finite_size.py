@@ -762,6 +762,9 @@ def csv_text(points) -> str:
     return "\n".join(lines) + "\n"
 
 
+Q_PANEL_TOP = 0.02  # the q~(theta) panel's right end: the widths overlap up to here
+
+
 def figure(points, rates, out, sc=None, cost=(), longs=()) -> None:
     import matplotlib
 
@@ -851,7 +854,7 @@ def figure(points, rates, out, sc=None, cost=(), longs=()) -> None:
                            yerr=[v[1] if math.isfinite(v[1]) else 0 for _, v in qs],
                            marker=marker, capsize=2, ms=4, lw=0.8, color=colour_of[p["L"]],
                            mfc="white" if start == "saltating" else colour_of[p["L"]],
-                           label=f"{start}, L = {p['L']:g} D")
+                           label=None)
     for group in longs:  # the long caps' survivors (the second half of their cap)
         qs = [t for t in group["table"] if t["alive"] and math.isfinite(t["q"])]
         if qs:
@@ -859,8 +862,7 @@ def figure(points, rates, out, sc=None, cost=(), longs=()) -> None:
                        yerr=[t["q_err"] if math.isfinite(t["q_err"]) else 0 for t in qs],
                        marker="D", ms=6, mfc="none", ls="none", capsize=2,
                        color=colour_of.get(group["L"], "k"),
-                       label=f"L = {group['L']:g} D, alive at its {max(t['cap'] for t in qs):g} s "
-                             "cap (second half)")
+                       label=None)
     for start, ls in (("rest", "-"), ("saltating", "--")):  # the line near the edge, to
         edge = (sc or {}).get(start, {}).get("q_edge")  # the infinite box's threshold
         inf = (sc or {}).get(start, {}).get("theta_inf")
@@ -871,8 +873,7 @@ def figure(points, rates, out, sc=None, cost=(), longs=()) -> None:
             slope = (edge["q"] / (inf["a"] - edge["theta_0"]) if inf["a"] != edge["theta_0"]
                      else 0.0)
             q.plot(xs, slope * (xs - edge["theta_0"]), "k", ls=ls, lw=0.8,
-                   label=f"{start}: line near the edge, q~ {edge['q']:.4f} at "
-                         "theta_50(L = inf) (grey)")
+                   label=None)
     for state, marker in (("rest", "o"), ("saltating", "s")):  # side by side (box_cost)
         rs = sorted((r for r in cost if r["state"] == state), key=lambda r: r["n_grains"])
         if rs:
@@ -906,26 +907,44 @@ def figure(points, rates, out, sc=None, cost=(), longs=()) -> None:
     a.set_ylabel("theta_50 (10 s cap)")
     b.set_ylabel("logistic width w (95 %)")
     b.set_yscale("log")
-    c.set_ylabel("decay rate after the delay (1/s)")
+    c.set_ylabel("decay rate after the delay (1/s)", labelpad=1)
     c.set_yscale("log")
-    d.set_ylabel("theta where half of the starts from rest ignite")
+    d.set_ylabel("theta (from rest)")
     e.set_ylabel("median lifetime (s, Kaplan-Meier)")
     f.set_ylabel("survivors' q~ at theta_50 + 0.002")
     q.xaxis.set_major_locator(MaxNLocator(5))
-    q.set_xlabel("theta")
+    shown = [t for p in points for t, v in p.get("q_by_theta", {}).items() if v[2] > 0]
+    if shown and max(shown) > Q_PANEL_TOP:  # the edge's neighbourhood, where the widths meet
+        q.set_xlim(right=Q_PANEL_TOP)
+        q.autoscale(axis="y")
+        q.set_ylim(0, 1.1 * max((v[0] for p in points for t, v in p.get("q_by_theta", {}).items()
+                                 if v[2] > 0 and t <= Q_PANEL_TOP and math.isfinite(v[0])),
+                                default=0.01))
+    q.set_xlabel(f"theta (up to {Q_PANEL_TOP:g}: the table has the rest)")
     q.set_ylabel("survivors' q~ (runs alive at the cap)")
     h.set_yscale("log")
     h.set_xlabel("grains")
     h.set_ylabel("CPU s per simulated s (benchmarks/box_cost.py)")
-    for ax in (a, b, d, e, f, h):
+    for ax in (a, b, d, e, f, h):  # (q has its own, below)
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=7)
-    if q.get_legend_handles_labels()[0]:  # the curves rise from lower left to upper right:
-        q.legend(fontsize=6, loc="lower right")  # the lower right is empty
+    from matplotlib.lines import Line2D
+
+    # one legend entry per width (colour), start (marker) and kind: the curves rise from
+    # lower left to upper right, the legend sits in the empty upper left
+    keys = [Line2D([], [], color=colour_of[L], lw=2) for L in widths] + [
+        Line2D([], [], color="k", marker="o", ls="none"),
+        Line2D([], [], color="k", marker="s", mfc="white", ls="none"),
+        Line2D([], [], color="k", marker="D", mfc="none", ls="none"),
+        Line2D([], [], color="k", lw=0.8)]
+    q.legend(keys, [f"L = {L:g} D" for L in widths] + [
+        "from rest, alive at 10 s", "saltating, alive at 10 s",
+        "alive at a long cap (second half)",
+        "line near the edge (saltating dashed); grey: theta_50(L = inf)"],
+        fontsize=5.5, loc="upper left")
     if rates:  # theta by colour (a bar), the start by line and marker
         fig.colorbar(plt.cm.ScalarMappable(norm=rate_norm, cmap="viridis"), ax=c,
                      label="theta", pad=0.01)
-        from matplotlib.lines import Line2D
         c.legend([Line2D([], [], color="k", marker="o", ls="-"),
                   Line2D([], [], color="k", marker="s", ls="--"),
                   Line2D([], [], color="k", marker="v", mfc="white", ls="none")],
