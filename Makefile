@@ -4,7 +4,7 @@ VENV    := .venv
 BIN     := $(VENV)/bin
 CORES   ?= 2
 
-.PHONY: sensitivity sensitivity-status sensitivity-report finite-size finite-size-long finite-size-report flux-law flux-law-report field-site
+.PHONY: sensitivity sensitivity-status sensitivity-report finite-size finite-size-long finite-size-report finite-size-flux flux-law flux-law-report field-site
 .PHONY: setup test test-fast test-slurm study onset variants seeds variants-table claim7 statistics statistics-report statistics-status report bench bench-flux-0.02 clean help
 
 help:
@@ -25,6 +25,7 @@ help:
 	@echo "make finite-size  the onset searches at box widths 125, 500 and 1000 D (config/finite_size/; on the defaults docs/model.md decides)"
 	@echo "make finite-size-long  the fixed designs: the saltating state's long caps (100 s at 250 D, 30 s at 1000 D: config/finite_size/long_L*.yaml), starts from rest capped at 30 s (long_rest_L1000.yaml) and the decay below the threshold (below_L*.yaml)"
 	@echo "make finite-size-report  docs/finite_size.md, .csv and figure from the records so far"
+	@echo "make finite-size-flux  docs/finite_size_flux.md: the survivors' flux over windows of their runs near the edge (needs the runs' HDF5 files)"
 	@echo "make flux-law  the saturated flux with seeds at ten theta, the bed-depletion check and claim 7 in other units (config/flux_law/)"
 	@echo "make flux-law-report  docs/flux_law.md, .csv and figures (claims 4-7, the field site) from the flux records so far"
 	@echo "make field-site  the model at the Oceano field site's grain size (0.40 mm, real air): flux records and its impact threshold (config/field_site/)"
@@ -125,6 +126,13 @@ finite-size-long: setup
 		$(BIN)/snakemake records --cores $(CORES) --directory studies/finite_size/$$s \
 			--configfile config/finite_size/$$s.yaml --workflow-profile workflow/profiles/default \
 			|| status=1; done; exit $$status
+
+# is the survivors' flux steady by the cap? docs/finite_size_flux.md from the runs' HDF5 files
+# near the edge (on the machine that ran the studies: the files are not committed)
+FLUX_STUDIES ?= rest_L500 saltating_L500 rest_L1000 long_L1000 long_rest_L1000
+finite-size-flux: setup
+	$(BIN)/python -m saltation.analysis.flux_windows $(addprefix studies/finite_size/,$(FLUX_STUDIES)) \
+		--windows 0.5 2 5 7.5 10 15 20 25 30 --theta 0.01 0.011 0.012 --out docs/finite_size_flux.md
 
 # docs/finite_size.md, .csv and figure from the records so far (and the 250 D references)
 finite-size-report: setup

@@ -264,7 +264,7 @@ def steady_flux(longs, start: str = "saltating") -> dict:
 
 
 def flux_at_threshold(points, start: str, theta_inf: dict | None,
-                      steady: dict | None = None) -> dict | None:
+                      steady: dict | None = None, skip_lowest: bool = False) -> dict | None:
     """The survivors' flux of an infinite box at its threshold: a weighted line q~ = a + b
     theta through the survivors' mean flux at every width (q~ at a given theta does not
     depend on L, docs/finite_size.md) at the theta within EDGE_WINDOW of the lowest theta
@@ -278,7 +278,9 @@ def flux_at_threshold(points, start: str, theta_inf: dict | None,
     theta or without theta_inf. ``steady`` (steady_flux): the long caps' survivors' flux in
     place of the 10 s survivors' at the same (L, theta), whichever start (a sustained state's
     flux should not depend on how it started once steady, and where both starts have long
-    caps there, this start's are used: steady_flux; ``replaced`` lists them)."""
+    caps there, this start's are used: steady_flux; ``replaced`` lists them). How much the
+    reading rests on the lowest survivors: ``without_lowest``, the same without the theta
+    where the window starts (``skip_lowest``), and ``lowest``, that theta."""
     found = {(p["L"], t): v for p in points if p["start"] == start
              for t, v in p.get("q_by_theta", {}).items()}
     widths = {p["L"] for p in points if p["start"] == start}
@@ -286,6 +288,8 @@ def flux_at_threshold(points, start: str, theta_inf: dict | None,
     found |= {k: (steady or {})[k] for k in replaced}
     pts = [(t, v[0], v[1]) for (_, t), v in sorted(found.items())
            if v[2] >= 2 and math.isfinite(v[1]) and v[1] > 0]
+    if pts and skip_lowest:
+        pts = [x for x in pts if x[0] > min(t for t, _, _ in pts)]
     if not pts or theta_inf is None or not math.isfinite(theta_inf.get("a_se", math.nan)):
         return None
     low = min(t for t, _, _ in pts)
@@ -307,7 +311,9 @@ def flux_at_threshold(points, start: str, theta_inf: dict | None,
             "q_hi": max(v + Z95 * e for v, e in ends),
             "theta_0": -line["a"] / line["b"] if line["b"] else math.nan,
             "thetas": sorted({x[0] for x in near}), "n": line["n"], "chi2": line["chi2"],
-            "dof": line["dof"], "shape": shape, "replaced": replaced}
+            "dof": line["dof"], "shape": shape, "replaced": replaced, "lowest": low,
+            "without_lowest": None if skip_lowest else flux_at_threshold(
+                points, start, theta_inf, steady, skip_lowest=True)}
 
 
 def _interval(fit, z=Z95):
@@ -434,7 +440,7 @@ def _verdict(res) -> tuple[str, list[str]]:
                    f"({e['q_lo']:.4f} to {e['q_hi']:.4f}; a line through q~ at theta "
                    f"{', '.join(f'{x:g}' for x in e['thetas'])}, every width, reaching 0 at "
                    f"{e['theta_0']:.4f}; chi2 {e['chi2']:.1f} for {e['dof']}): "
-                   + ("a jump" if jump else "no jump resolved"))
+                   + ("a jump" if jump else "no jump resolved") + _without_lowest(e))
         st = res.get("q_edge_steady")
         if st is not None and st["replaced"]:  # the flux closer to steady (the long caps)
             jump = jump and st["q_lo"] > 0
@@ -443,7 +449,8 @@ def _verdict(res) -> tuple[str, list[str]]:
                        + ", ".join(f"({L:g} D, {t:g})" for L, t in st["replaced"])
                        + f": {st['q']:.4f} ({st['q_lo']:.4f} to {st['q_hi']:.4f}; reaching 0 "
                        f"at {st['theta_0']:.4f}; chi2 {st['chi2']:.1f} for {st['dof']}): "
-                       + ("a jump" if st["q_lo"] > 0 else "no jump resolved"))
+                       + ("a jump" if st["q_lo"] > 0 else "no jump resolved")
+                       + _without_lowest(st))
         sh = e.get("shape")
         if sh:  # claim 1's test with the infinite box's threshold as where transport dies
             def p_of(f):
@@ -460,6 +467,16 @@ def _verdict(res) -> tuple[str, list[str]]:
     if above and not falls:
         return "no sign of a sharp transition in these boxes", why
     return "undecided", why
+
+
+def _without_lowest(e) -> str:
+    """How the flux at the threshold reads without its lowest survivors (flux_at_threshold's
+    ``without_lowest``): a clause for the verdict's lines."""
+    w = e.get("without_lowest")
+    if not w:
+        return ""
+    return (f"; without the survivors at theta {e['lowest']:g}: {w['q']:.2g} ({w['q_lo']:.2g} "
+            f"to {w['q_hi']:.2g})")
 
 
 def _scaling_markdown(sc) -> list[str]:

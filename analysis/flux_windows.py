@@ -6,6 +6,7 @@ falls from one window to the next was not steady when q_sat was taken.
 
     python -m saltation.analysis.flux_windows studies/finite_size/rest_L1000 \\
         --windows 0.5 2 5 7.5 10
+    make finite-size-flux   (the finite-size studies near the edge: docs/finite_size_flux.md)
 """
 from __future__ import annotations
 
@@ -16,7 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-from saltation.parameters import ConfigError, exits_on_bad_input
+from saltation.atomic import write_text
+from saltation.parameters import ConfigError, check_writable, exits_on_bad_input
 
 # where the workflow writes a run's HDF5 file, by the record's start (workflow/rules/)
 RUN_FOLDERS = {"rest": "results/runs", "flux": "results/runs",
@@ -69,15 +71,15 @@ def table(study, edges, thetas=None) -> list[dict]:
             g["q"].append(window_means(data["flux/time"][:], data["flux/q"][:], edges))
     out = []
     for (start, theta), g in sorted(groups.items()):
-        q = np.array(g["q"]).reshape(len(g["q"]), len(edges) - 1)
-        n = np.sum(np.isfinite(q), axis=0)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            means = np.nanmean(q, axis=0) if len(q) else np.full(len(edges) - 1, math.nan)
-            errors = np.where(n > 1, np.nanstd(q, axis=0, ddof=1) / np.sqrt(n), math.nan) \
-                if len(q) > 1 else np.full(len(edges) - 1, math.nan)
+        q = np.array(g["q"], dtype=float).reshape(len(g["q"]), len(edges) - 1)
+        means, errors = [], []
+        for column in q.T:  # each window over the runs with a sample in it
+            v = column[np.isfinite(column)]
+            means.append(float(v.mean()) if v.size else math.nan)
+            errors.append(float(v.std(ddof=1) / math.sqrt(v.size)) if v.size > 1 else math.nan)
         out.append({"start": start, "theta": theta, "alive": len(g["q"]) + g["missing"],
                     "runs": g["runs"], "missing": g["missing"],
-                    "means": [float(x) for x in means], "errors": [float(x) for x in errors]})
+                    "means": means, "errors": errors})
     return out
 
 
@@ -97,29 +99,45 @@ def markdown(rows, edges) -> str:
 @exits_on_bad_input
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("study", help="a study folder with records/ and results/ "
-                                  "(studies/finite_size/rest_L1000)")
+    ap.add_argument("studies", nargs="+", help="study folders with records/ and results/ "
+                                               "(studies/finite_size/rest_L1000)")
     ap.add_argument("--windows", nargs="+", type=float, default=[0.5, 2.0, 5.0, 7.5, 10.0],
                     help="the windows' edges (s, increasing; default 0.5 2 5 7.5 10)")
     ap.add_argument("--theta", nargs="*", type=float, help="only these theta")
+    ap.add_argument("--out", help="also write the tables to this markdown file")
     args = ap.parse_args(argv)
     edges = args.windows
     if len(edges) < 2 or any(b <= a for a, b in zip(edges[:-1], edges[1:])):
         raise ConfigError(f"--windows {' '.join(map(str, edges))}: give two or more edges in "
                          "increasing order (s), e.g. --windows 0.5 2 5 10")
-    study = Path(args.study)
-    if not (study / "records").is_dir():
-        raise ConfigError(f"{study} has no records/ folder: give a study folder "
-                         "(studies/finite_size/rest_L1000)")
-    rows = table(study, edges, args.theta)
-    if rows and all(r["missing"] == r["alive"] for r in rows):
-        raise ConfigError(f"no run file under {study}/results for any run alive at its cap: "
-                         "the flux over time needs the runs' HDF5 files, which stay on the "
-                         "machine that ran the study (rerun the study there, or copy its "
-                         "results/ folder)")
-    print(f"The survivors' mean q~ over windows of their run ({study}; +- the standard "
-          "error over the runs):\n")
-    print(markdown(rows, edges))
+    if args.out:
+        check_writable(Path(args.out), "flux windows' file")
+    parts = []
+    for study in map(Path, args.studies):  # every study checked before any is read
+        if not (study / "records").is_dir():
+            raise ConfigError(f"{study} has no records/ folder: give a study folder "
+                              "(studies/finite_size/rest_L1000)")
+    for study in map(Path, args.studies):
+        rows = table(study, edges, args.theta)
+        if rows and all(r["missing"] == r["alive"] for r in rows):
+            raise ConfigError(f"no run file under {study}/results for any run alive at its "
+                              "cap: the flux over time needs the runs' HDF5 files, which stay "
+                              "on the machine that ran the study (rerun the study there, or "
+                              "copy its results/ folder)")
+        parts.append(f"## {study}\n\nThe survivors' mean q~ over windows of their run (+- "
+                     "the standard error over the runs; blank: no sample in the window):\n\n"
+                     + markdown(rows, edges))
+    text = "\n".join(parts)
+    print(text)
+    if args.out:
+        command = " ".join(["python -m saltation.analysis.flux_windows", *args.studies,
+                            "--windows", *(f"{e:g}" for e in edges)]
+                           + (["--theta", *(f"{t:g}" for t in args.theta)] if args.theta
+                              else []))
+        write_text(args.out, "# Is the survivors' flux steady by the cap?\n\nGenerated by `"
+                   + command + "` (analysis/flux_windows.py) from the runs' HDF5 files, which "
+                   "stay on the machine that ran the studies (the records hold only q_sat, "
+                   "the mean over the second half of each run).\n\n" + text)
     return 0
 
 

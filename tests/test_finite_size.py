@@ -482,6 +482,11 @@ def test_the_flux_at_the_threshold_uses_the_lowest_survivors_only():
     # end (0.0088): a continuous onset from there cannot fit them (errors of 2e-5)
     assert e["shape"]["theta_below"] == pytest.approx(0.009 - 1.96e-4, abs=1e-6)
     assert e["shape"]["jump_needed"] is True
+    # without the lowest survivors (0.010) the window is 0.011 - 0.013 (0.02 still beyond
+    # it): the same line, the same q~
+    w = e["without_lowest"]
+    assert e["lowest"] == 0.010 and w["thetas"] == [0.011, 0.012, 0.013]
+    assert w["q"] == pytest.approx(0.0004, abs=1e-9) and w["without_lowest"] is None
     # the same points with the threshold at 0.008: the line itself, a linear onset, fits
     at = fs.flux_at_threshold(points, "rest", {"a": 0.008, "a_se": 1e-4})
     assert at["shape"]["jump_needed"] is False and at["q"] == pytest.approx(0.0, abs=1e-9)

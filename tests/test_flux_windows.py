@@ -62,6 +62,16 @@ def test_bad_windows_and_a_study_without_run_files_are_refused(tmp_path, capsys)
     assert fw.main([str(tmp_path / "nowhere")]) == 2
     assert "no records/ folder" in capsys.readouterr().err
     assert fw.main([str(study), "--theta", "0.011"]) == 0
+    # two studies (here the same one twice) into one file, with the command that made it
+    out = tmp_path / "docs" / "flux.md"
+    assert fw.main([str(study), str(study), "--windows", "0.5", "5", "--out", str(out)]) == 0
+    text = out.read_text()
+    assert text.count(f"## {study}") == 2 and "--windows 0.5 5`" in text
+    assert "| rest | 0.011 | 2/3 |" in text
+    # a study without records refused before anything is read or written
+    out.unlink()
+    assert fw.main([str(study), str(tmp_path / "nowhere"), "--out", str(out)]) == 2
+    assert not out.exists()
     for f in (study / "results").rglob("*.h5"):
         f.unlink()
     assert fw.main([str(study)]) == 2

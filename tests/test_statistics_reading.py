@@ -619,7 +619,8 @@ def test_the_box_width_section_quotes_only_the_finite_size_report():
     md = (ROOT / "docs/results.md").read_text()
     section = _between(md, "## The onset against the box width")
     assert section, "docs/results.md has no section 'The onset against the box width'"
-    own = ("docs/finite_size.md", "docs/finite_size.csv", "docs/benchmarks/box_cost.md")
+    own = ("docs/finite_size.md", "docs/finite_size.csv", "docs/benchmarks/box_cost.md",
+           "docs/finite_size_flux.md")  # make finite-size-flux (the runs' flux over time)
     # the sentences that set the onset against the letter's and the field's thresholds may
     # quote those too (docs/sensitivity.md and docs/flux_law.md print them)
     sentences = _sentences(section)
