@@ -488,8 +488,8 @@ def _scaling_markdown(sc) -> list[str]:
              "flux at the infinite box's threshold (a line through q~(theta) near the edge, "
              "every width, read at that theta_50) is above 0 over its whole interval, also "
              "with the long caps' survivors' flux in place of the 10 s survivors' where they "
-             "have survivors, without one if not; w shrinks but the decay above does not fall, or it falls below "
-             "the threshold too: a crossover that sharpens with L. It needs theta_50 at "
+             "have survivors, without one if not; w shrinks but the decay above does not "
+             "fall, or it falls below the threshold too: a crossover that sharpens with L. It needs theta_50 at "
              f"{MIN_WIDTHS} widths or more; every interval 95 %.", ""]
     for start in ("rest", "saltating"):
         res = sc[start]
@@ -642,8 +642,8 @@ def _long_markdown(longs, points=()) -> list[str]:
     lines = ["", "Long caps: the saltating state's (with the same width's 10 s records for the "
              "divergence fit) and starts from rest capped longer (lifetimes from wind-on, the "
              "ignition included; no fit):", "",
-             "| config | start | L (D) | theta | runs | deaths | cap (s) | latest death (s) | median "
-             "lifetime (s, 95 %) | restricted mean (s) | median the runs read at 10 s predict "
+             "| config | start | L (D) | theta | runs | deaths | cap (s) | latest death (s) | "
+             "median lifetime (s, 95 %) | restricted mean (s) | median the runs read at 10 s predict "
              "(s): diverging, exponential | survivors' q~ at the cap (second half; alive / "
              "runs) | 10 s survivors' q~ at this L and theta |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -702,7 +702,8 @@ def markdown(points, rates) -> str:
              "references. "
              "theta_50: half of the starts alive at the 10 s cap, with its 95 % "
              "profile-likelihood interval and the logistic width w; the decay rate r "
-             "(1/s) of transport after its delay, with its 95 % interval (Poisson, given the delay).", "",
+             "(1/s) of transport after its delay, with its 95 % interval (Poisson, given the "
+             "delay).", "",
              "| start | L (D) | runs | theta_50 | 95 % interval | w (95 %) | "
              "theta_ign,50 (half ignite, 95 %) | "
              + " | ".join(f"ignited at {t:g}" for t in FIXED_THETAS) + " | CPU h |",
@@ -870,16 +871,14 @@ def figure(points, rates, out, sc=None, cost=(), longs=()) -> None:
                 q.errorbar([t for t, _ in qs], [v[0] for _, v in qs],
                            yerr=[v[1] if math.isfinite(v[1]) else 0 for _, v in qs],
                            marker=marker, capsize=2, ms=4, lw=0.8, color=colour_of[p["L"]],
-                           mfc="white" if start == "saltating" else colour_of[p["L"]],
-                           label=None)
+                           mfc="white" if start == "saltating" else colour_of[p["L"]])
     for group in longs:  # the long caps' survivors (the second half of their cap)
         qs = [t for t in group["table"] if t["alive"] and math.isfinite(t["q"])]
         if qs:
             q.errorbar([t["theta"] for t in qs], [t["q"] for t in qs],
                        yerr=[t["q_err"] if math.isfinite(t["q_err"]) else 0 for t in qs],
                        marker="D", ms=6, mfc="none", ls="none", capsize=2,
-                       color=colour_of.get(group["L"], "k"),
-                       label=None)
+                       color=colour_of.get(group["L"], "k"))
     for start, ls in (("rest", "-"), ("saltating", "--")):  # the line near the edge, to
         edge = (sc or {}).get(start, {}).get("q_edge")  # the infinite box's threshold
         inf = (sc or {}).get(start, {}).get("theta_inf")
@@ -889,8 +888,7 @@ def figure(points, rates, out, sc=None, cost=(), longs=()) -> None:
             xs = np.array([edge["theta_0"], max(edge["thetas"])])  # from where it is 0
             slope = (edge["q"] / (inf["a"] - edge["theta_0"]) if inf["a"] != edge["theta_0"]
                      else 0.0)
-            q.plot(xs, slope * (xs - edge["theta_0"]), "k", ls=ls, lw=0.8,
-                   label=None)
+            q.plot(xs, slope * (xs - edge["theta_0"]), "k", ls=ls, lw=0.8)
     for state, marker in (("rest", "o"), ("saltating", "s")):  # side by side (box_cost)
         rs = sorted((r for r in cost if r["state"] == state), key=lambda r: r["n_grains"])
         if rs:
@@ -933,7 +931,6 @@ def figure(points, rates, out, sc=None, cost=(), longs=()) -> None:
     shown = [t for p in points for t, v in p.get("q_by_theta", {}).items() if v[2] > 0]
     if shown and max(shown) > Q_PANEL_TOP:  # the edge's neighbourhood, where the widths meet
         q.set_xlim(right=Q_PANEL_TOP)
-        q.autoscale(axis="y")
         q.set_ylim(0, 1.1 * max((v[0] for p in points for t, v in p.get("q_by_theta", {}).items()
                                  if v[2] > 0 and t <= Q_PANEL_TOP and math.isfinite(v[0])),
                                 default=0.01))
