@@ -23,7 +23,7 @@ help:
 	@echo "make sensitivity-status  where each search of config/sensitivity/ stands"
 	@echo "make sensitivity-report  docs/sensitivity.md, .csv and the tornado figure from the records so far"
 	@echo "make finite-size  the onset searches at box widths 125, 500 and 1000 D (config/finite_size/; on the defaults docs/model.md decides)"
-	@echo "make finite-size-long  the fixed designs: the saltating state's long caps (100 s at 250 D, 30 s at 1000 D: config/finite_size/long_L*.yaml), starts from rest capped at 30 s (long_rest_L1000.yaml) and the decay below the threshold (below_L*.yaml)"
+	@echo "make finite-size-long  the fixed designs: the saltating state's long caps (100 s at 250 D, 30 s at 1000 D: config/finite_size/long_L*.yaml), starts from rest capped at 30 s (long_rest_L1000.yaml, long_rest_edge_L1000.yaml) and the decay below the threshold (below_L*.yaml)"
 	@echo "make finite-size-report  docs/finite_size.md, .csv and figure from the records so far"
 	@echo "make finite-size-flux  docs/finite_size_flux.md: the survivors' flux over windows of their runs near the edge (needs the runs' HDF5 files)"
 	@echo "make flux-law  the saturated flux with seeds at ten theta, the bed-depletion check and claim 7 in other units (config/flux_law/)"
@@ -118,9 +118,11 @@ finite-size: setup
 
 # the fixed designs (issue 25), one run per core: the saltating state's long caps (100 s at
 # 250 D, 30 s at 1000 D) and the decay below the threshold at every width (10 s caps, theta
-# 0.006 - 0.008), and starts from rest capped at 30 s at 1000 D (long_rest_L1000): make
+# 0.006 - 0.008), and starts from rest capped at 30 s at 1000 D (long_rest_L1000, and the
+# lowest survivors at 0.010: long_rest_edge_L1000): make
 # finite-size-long [LONG="long_L250 below_L500"]
-LONG ?= below_L125 below_L250 below_L500 below_L1000 long_L250 long_L1000 long_rest_L1000
+LONG ?= below_L125 below_L250 below_L500 below_L1000 long_L250 long_L1000 long_rest_L1000 \
+	long_rest_edge_L1000
 finite-size-long: setup
 	status=0; for s in $(LONG); do \
 		$(BIN)/snakemake records --cores $(CORES) --directory studies/finite_size/$$s \
@@ -129,7 +131,7 @@ finite-size-long: setup
 
 # is the survivors' flux steady by the cap? docs/finite_size_flux.md from the runs' HDF5 files
 # near the edge (on the machine that ran the studies: the files are not committed)
-FLUX_STUDIES ?= rest_L500 saltating_L500 rest_L1000 long_L1000 long_rest_L1000
+FLUX_STUDIES ?= rest_L500 saltating_L500 rest_L1000 long_L1000 long_rest_L1000 long_rest_edge_L1000
 finite-size-flux: setup
 	$(BIN)/python -m saltation.analysis.flux_windows $(addprefix studies/finite_size/,$(FLUX_STUDIES)) \
 		--windows 0.5 2 5 7.5 10 15 20 25 30 --theta 0.01 0.011 0.012 --out docs/finite_size_flux.md
