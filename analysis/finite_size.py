@@ -436,8 +436,8 @@ def _verdict(res) -> tuple[str, list[str]]:
         why.append("survivors' q~ at the infinite box's threshold: needs its theta_50 and "
                    "two theta with survivors")
     else:
-        why.append(f"survivors' q~ at the infinite box's threshold: {e['q']:.4f} "
-                   f"({e['q_lo']:.4f} to {e['q_hi']:.4f}; a line through q~ at theta "
+        why.append(f"survivors' q~ at the infinite box's threshold: {_q(e['q'])} "
+                   f"({_q(e['q_lo'])} to {_q(e['q_hi'])}; a line through q~ at theta "
                    f"{', '.join(f'{x:g}' for x in e['thetas'])}, every width, reaching 0 at "
                    f"{e['theta_0']:.4f}; chi2 {e['chi2']:.1f} for {e['dof']}): "
                    + ("a jump" if jump else "no jump resolved") + _without_lowest(e))
@@ -447,18 +447,19 @@ def _verdict(res) -> tuple[str, list[str]]:
             why.append(f"the same with the long caps' survivors' q~ (the second half of "
                        "their cap) in place of the 10 s survivors' at (L, theta) = "
                        + ", ".join(f"({L:g} D, {t:g})" for L, t in st["replaced"])
-                       + f": {st['q']:.4f} ({st['q_lo']:.4f} to {st['q_hi']:.4f}; reaching 0 "
+                       + f": {_q(st['q'])} ({_q(st['q_lo'])} to {_q(st['q_hi'])}; reaching 0 "
                        f"at {st['theta_0']:.4f}; chi2 {st['chi2']:.1f} for {st['dof']}): "
                        + ("a jump" if st["q_lo"] > 0 else "no jump resolved")
                        + _without_lowest(st))
-        sh = e.get("shape")
-        if sh:  # claim 1's test with the infinite box's threshold as where transport dies
-            def p_of(f):
-                return f["p_held"] if f["held"] else f["p_value"]
-            why.append(f"a continuous onset from theta >= {sh['theta_below']:.4f} (the "
-                       f"threshold's lower end) through the same points: linear p = "
-                       f"{p_of(sh['linear']):.2g}, square root p = {p_of(sh['sqrt']):.2g}: "
-                       + ("a jump needed" if sh["jump_needed"] else "no jump needed"))
+        for edge, which in ((e, "the 10 s survivors' points"), (st, "the long caps' points")):
+            sh = edge.get("shape") if edge is not None and (edge is e or edge["replaced"]) \
+                else None
+            if sh:  # claim 1's test with the infinite box's threshold as where transport dies
+                why.append(f"a continuous onset from theta >= {sh['theta_below']:.4f} (the "
+                           f"threshold's lower end) through {which}: linear p = "
+                           f"{_p_of(sh['linear']):.2g}, square root p = "
+                           f"{_p_of(sh['sqrt']):.2g}: "
+                           + ("a jump needed" if sh["jump_needed"] else "no jump needed"))
     if w_shrinks and falls and not below_falls:
         return ("a sharp transition with a jump" if jump else
                 "a sharp transition without a jump"), why
@@ -467,6 +468,16 @@ def _verdict(res) -> tuple[str, list[str]]:
     if above and not falls:
         return "no sign of a sharp transition in these boxes", why
     return "undecided", why
+
+
+def _p_of(fit) -> float:
+    """The p-value of an onset_shape fit (where its onset was held at the bound, that one)."""
+    return fit["p_held"] if fit["held"] else fit["p_value"]
+
+
+def _q(x) -> str:
+    """A flux for the verdict's lines: four decimals, or two digits below 1e-4 (no -0.0000)."""
+    return f"{x:.2g}" if x and abs(x) < 1e-4 else f"{x:.4f}"
 
 
 def _without_lowest(e) -> str:
