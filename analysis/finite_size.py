@@ -500,7 +500,8 @@ def _scaling_markdown(sc) -> list[str]:
              "every width, read at that theta_50) is above 0 over its whole interval, also "
              "with the long caps' survivors' flux in place of the 10 s survivors' where they "
              "have survivors, without one if not; w shrinks but the decay above does not "
-             "fall, or it falls below the threshold too: a crossover that sharpens with L. It needs theta_50 at "
+             "fall, or it falls below the threshold too: a crossover that sharpens with L. It "
+             "needs theta_50 at "
              f"{MIN_WIDTHS} widths or more; every interval 95 %.", ""]
     for start in ("rest", "saltating"):
         res = sc[start]
@@ -654,7 +655,8 @@ def _long_markdown(longs, points=()) -> list[str]:
              "divergence fit) and starts from rest capped longer (lifetimes from wind-on, the "
              "ignition included; no fit):", "",
              "| config | start | L (D) | theta | runs | deaths | cap (s) | latest death (s) | "
-             "median lifetime (s, 95 %) | restricted mean (s) | median the runs read at 10 s predict "
+             "median lifetime (s, 95 %) | restricted mean (s) | median the runs read at 10 s "
+             "predict "
              "(s): diverging, exponential | survivors' q~ at the cap (second half; alive / "
              "runs) | 10 s survivors' q~ at this L and theta |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -914,11 +916,22 @@ def figure(points, rates, out, sc=None, cost=(), longs=()) -> None:
     if sc is not None:  # the verdict where people look
         text = []
         for start in ("rest", "saltating"):
-            text.append(f"from {start}: {sc[start]['verdict']}")
-            text += [line for w in sc[start]["why"] for line in
-                     textwrap.wrap(w, 75, initial_indent="  ", subsequent_indent="    ")]
-        g.text(0.0, 1.0, "\n".join(text), va="top", ha="left", fontsize=7,
-               transform=g.transAxes)
+            res = sc[start]
+            text.append(f"from {start}: {res['verdict']}")
+            # the decay rates in one line (each theta's is in docs/finite_size.md)
+            rates = res["rates"]
+            summary = []
+            for side in ("below", "above"):
+                at = [r for r in rates if r["side"] == side]
+                if at:
+                    summary.append(f"decay rate with L: falls at {sum(r['b_hi'] < 0 for r in at)} "
+                                   f"of {len(at)} theta {side} the threshold")
+            lines = [w for w in res["why"] if not w.startswith("decay rate at theta")]
+            text += [line for w in lines[:1] + ["; ".join(summary)] * bool(summary) + lines[1:]
+                     for line in textwrap.wrap(w, 90, initial_indent="  ",
+                                               subsequent_indent="    ")]
+        g.text(-0.08, 1.0, "\n".join(text), va="top", ha="left", fontsize=5.8,
+               transform=g.transAxes).set_in_layout(False)  # the panels keep their size
     from matplotlib.ticker import MaxNLocator, NullFormatter, ScalarFormatter
 
     grains = sorted({r["n_grains"] for r in cost}) or [250]
