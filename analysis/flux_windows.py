@@ -20,7 +20,8 @@ import numpy as np
 from saltation.atomic import write_text
 from saltation.parameters import ConfigError, check_writable, exits_on_bad_input
 
-# where the workflow writes a run's HDF5 file, by the record's start (workflow/rules/)
+# where the workflow writes a run's HDF5 file, by the record's start (workflow/rules/
+# simulate.smk and analyse.smk; tests/test_flux_windows.py checks the two agree)
 RUN_FOLDERS = {"rest": "results/runs", "flux": "results/runs",
                "saltating": "results/lifetime"}
 

@@ -76,3 +76,15 @@ def test_bad_windows_and_a_study_without_run_files_are_refused(tmp_path, capsys)
         f.unlink()
     assert fw.main([str(study)]) == 2
     assert "HDF5 files" in capsys.readouterr().err
+
+
+def test_the_run_folders_are_where_the_workflow_writes_the_runs():
+    # flux_windows finds a record's run file by the workflow's paths: a rule that moved its
+    # output (workflow/rules/simulate.smk, analyse.smk) would leave every run "without a
+    # run file"
+    from pathlib import Path
+
+    rules = "".join(p.read_text() for p in
+                    (Path(__file__).parents[1] / "workflow" / "rules").glob("*.smk"))
+    for folder in set(fw.RUN_FOLDERS.values()):
+        assert f'"{folder}/{{scene}}/theta{{theta}}/seed{{seed}}.h5"' in rules, folder
