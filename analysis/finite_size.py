@@ -952,11 +952,10 @@ def figure(points, rates, out, sc=None, cost=(), longs=()) -> None:
     e.set_ylabel("median lifetime (s, Kaplan-Meier)")
     f.set_ylabel("survivors' q~ at theta_50 + 0.002")
     q.xaxis.set_major_locator(MaxNLocator(5))
-    shown = [t for p in points for t, v in p.get("q_by_theta", {}).items() if v[2] > 0]
-    if shown and max(shown) > Q_PANEL_TOP:  # the edge's neighbourhood, where the widths meet
-        q.set_xlim(right=Q_PANEL_TOP)
-        q.set_ylim(0, 1.1 * max((v[0] for p in points for t, v in p.get("q_by_theta", {}).items()
-                                 if v[2] > 0 and t <= Q_PANEL_TOP and math.isfinite(v[0])),
+    shown = [(t, v[0]) for p in points for t, v in p.get("q_by_theta", {}).items() if v[2] > 0]
+    if shown and max(t for t, _ in shown) > Q_PANEL_TOP:  # the edge's neighbourhood, where
+        q.set_xlim(right=Q_PANEL_TOP)                      # the widths meet
+        q.set_ylim(0, 1.1 * max((x for t, x in shown if t <= Q_PANEL_TOP and math.isfinite(x)),
                                 default=0.01))
     q.set_xlabel(f"theta (up to {Q_PANEL_TOP:g}: the table has the rest)")
     q.set_ylabel("survivors' q~ (runs alive at the cap)")

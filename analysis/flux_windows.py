@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from saltation.analysis import survival
 from saltation.atomic import write_text
 from saltation.parameters import ConfigError, check_writable, exits_on_bad_input
 
@@ -56,7 +57,7 @@ def table(study, edges, thetas=None) -> list[dict]:
 
     study = Path(study)
     groups = {}
-    for f in sorted((study / "records").rglob("*.json")):
+    for f in survival.record_files([study / "records"]):
         r = json.loads(f.read_text())
         if thetas and not any(math.isclose(r["theta"], t) for t in thetas):
             continue
