@@ -84,7 +84,7 @@ statistics: setup
 	$(MAKE) statistics-report || status=1; exit $$status
 
 # the sensitivity of the onset (issue 24): one adaptive onset search per config of
-# config/sensitivity/ (analysis/onset_search.py), two at once (one per core), in the order
+# config/sensitivity/ (analysis/survival/onset_search.py), two at once (one per core), in the order
 # below (the two choices that may change the defaults first); each resumes from its
 # committed records in studies/sensitivity/NAME/records/
 SENSITIVITY ?= contact_time_2.0e-5 grain_stress_moving contact_time_1.0e-4 contact_time_1.0e-5 \
@@ -101,15 +101,15 @@ sensitivity: setup
 	( printf 'config/sensitivity/%s.yaml\n' $(SENSITIVITY); \
 	  printf 'config/sensitivity_saltating/%s.yaml\n' $(SENSITIVITY_SALTATING); \
 	  printf 'config/sensitivity_combination/%s.yaml\n' $(SENSITIVITY_COMBINATION) ) | \
-		xargs -P $(CORES) -I{} $(BIN)/python -m saltation.analysis.onset_search run {}
+		xargs -P $(CORES) -I{} $(BIN)/python -m saltation.analysis.survival.onset_search run {}
 	$(MAKE) sensitivity-status sensitivity-report
 
 sensitivity-status: setup
-	@$(BIN)/python -m saltation.analysis.onset_search status config/sensitivity*/*.yaml
+	@$(BIN)/python -m saltation.analysis.survival.onset_search status config/sensitivity*/*.yaml
 
 # docs/sensitivity.md, docs/sensitivity.csv and the tornado figure from the records so far
 sensitivity-report: setup
-	$(BIN)/python -m saltation.analysis.sensitivity_report config/sensitivity*/*.yaml
+	$(BIN)/python -m saltation.analysis.reports.sensitivity config/sensitivity*/*.yaml
 
 # the system thickness from every start (issue 38): the searches of
 # config/sensitivity_thickness/ (the saltating state, the perturb and the lift scenes at
@@ -120,8 +120,8 @@ THICKNESS ?= rest_T0.2 saltating_T0.2 perturb_T0.2 lift_T0.2 saltating_T0.125 li
 	perturb_T2.0
 thickness: setup
 	printf 'config/sensitivity_thickness/%s.yaml\n' $(THICKNESS) | \
-		xargs -P $(CORES) -I{} $(BIN)/python -m saltation.analysis.onset_search run {}
-	@$(BIN)/python -m saltation.analysis.onset_search status config/sensitivity_thickness/*.yaml
+		xargs -P $(CORES) -I{} $(BIN)/python -m saltation.analysis.survival.onset_search run {}
+	@$(BIN)/python -m saltation.analysis.survival.onset_search status config/sensitivity_thickness/*.yaml
 
 # finite-size scaling (issue 25): the onset searches of config/finite_size/ (box widths
 # 125, 500 and 1000 D, from rest and of the saltating state), two at once; to be run with
@@ -129,8 +129,8 @@ thickness: setup
 FINITE_SIZE ?= rest_L125 rest_L500 saltating_L125 saltating_L500 rest_L1000
 finite-size: setup
 	printf 'config/finite_size/%s.yaml\n' $(FINITE_SIZE) | \
-		xargs -P $(CORES) -I{} $(BIN)/python -m saltation.analysis.onset_search run {}
-	@$(BIN)/python -m saltation.analysis.onset_search status config/finite_size/*.yaml
+		xargs -P $(CORES) -I{} $(BIN)/python -m saltation.analysis.survival.onset_search run {}
+	@$(BIN)/python -m saltation.analysis.survival.onset_search status config/finite_size/*.yaml
 	$(MAKE) finite-size-report
 
 # the fixed designs (issue 25), one run per core: the saltating state's long caps (100 s at
@@ -150,12 +150,12 @@ finite-size-long: setup
 # near the edge (on the machine that ran the studies: the files are not committed)
 FLUX_STUDIES ?= rest_L500 saltating_L500 rest_L1000 long_L1000 long_rest_L1000 long_rest_edge_L1000
 finite-size-flux: setup
-	$(BIN)/python -m saltation.analysis.flux_windows $(addprefix studies/finite_size/,$(FLUX_STUDIES)) \
+	$(BIN)/python -m saltation.analysis.reports.flux_windows $(addprefix studies/finite_size/,$(FLUX_STUDIES)) \
 		--windows 0.5 2 5 7.5 10 15 20 25 30 --theta 0.01 0.011 0.012 --out docs/finite_size_flux.md
 
 # docs/finite_size.md, .csv and figure from the records so far (and the 250 D references)
 finite-size-report: setup
-	$(BIN)/python -m saltation.analysis.finite_size config/finite_size/*.yaml
+	$(BIN)/python -m saltation.analysis.reports.finite_size config/finite_size/*.yaml
 
 # the flux law (issue 26): the saturated flux at ten theta and the bed-depletion check
 # (config/flux_law/), flux records in studies/flux_law/NAME/records/; after issue 24's
@@ -169,7 +169,7 @@ flux-law: setup
 
 # docs/flux_law.md, .csv and figures from the flux records so far (claims 4-7)
 flux-law-report: setup
-	$(BIN)/python -m saltation.analysis.flux_law
+	$(BIN)/python -m saltation.analysis.reports.flux_law
 
 # the letter's Fig. 3 at T_letter = 0.2 D (issue 38, item 2; config/letter/): the flux law
 # with 8 seeds at 8 theta up to 0.3 and the settle times below theta_c; the onsets of
@@ -182,7 +182,7 @@ letter: setup
 			|| status=1; done; exit $$status
 
 letter-report: setup
-	$(BIN)/python -m saltation.analysis.letter
+	$(BIN)/python -m saltation.analysis.reports.letter
 
 # does a band at T_letter survive a larger box (issue 38, item 3): the onset searches of
 # config/finite_size_letter/ (500 and 1000 D at T = 0.2 D, from rest and of the saltating
@@ -190,23 +190,23 @@ letter-report: setup
 FINITE_SIZE_LETTER ?= rest_T0.2_L500 saltating_T0.2_L500 rest_T0.2_L1000 saltating_T0.2_L1000
 finite-size-letter: setup
 	printf 'config/finite_size_letter/%s.yaml\n' $(FINITE_SIZE_LETTER) | \
-		xargs -P $(CORES) -I{} $(BIN)/python -m saltation.analysis.onset_search run {}
-	@$(BIN)/python -m saltation.analysis.onset_search status config/finite_size_letter/*.yaml
+		xargs -P $(CORES) -I{} $(BIN)/python -m saltation.analysis.survival.onset_search run {}
+	@$(BIN)/python -m saltation.analysis.survival.onset_search status config/finite_size_letter/*.yaml
 
 # docs/results.md's opening table, the answer first, from the generated reports
 claims: setup
-	$(BIN)/python -m saltation.analysis.claims
+	$(BIN)/python -m saltation.analysis.reports.claims
 
 # the model at Oceano's grain size (issue 26, item 3, config/field_site/): flux records at
 # the site's winds and the saltating state's theta_50 there (the simulated impact threshold)
 field-site: setup
 	$(BIN)/snakemake records --cores $(CORES) --directory studies/field_site/oceano \
 		--configfile config/field_site/oceano.yaml --workflow-profile workflow/profiles/default
-	$(BIN)/python -m saltation.analysis.onset_search run config/field_site/oceano_saltating.yaml \
+	$(BIN)/python -m saltation.analysis.survival.onset_search run config/field_site/oceano_saltating.yaml \
 		--cores $(CORES)
 
 statistics-status: setup
-	@$(BIN)/python -m saltation.analysis.statistics_report --status config/statistics/*.yaml
+	@$(BIN)/python -m saltation.analysis.reports.statistics --status config/statistics/*.yaml
 
 # always rebuilt (a minute): its inputs are whatever records exist, and a fresh clone has
 # no Snakemake metadata to notice a removed one
@@ -226,21 +226,21 @@ seeds: setup
 	for v in $(SEEDS); do \
 		$(BIN)/snakemake --directory studies/seeds_$$v --configfile config/seeds/$$v.yaml \
 			--workflow-profile workflow/profiles/default || exit 1; done
-	$(BIN)/python -m saltation.analysis.compare --out docs/seeds.md --seeds \
+	$(BIN)/python -m saltation.analysis.run.compare --out docs/seeds.md --seeds \
 		defaults=studies/onset,studies/seeds_defaults \
 		restitution_0.2=studies/restitution_0.2,studies/seeds_restitution_0.2 \
 		schiller_naumann=studies/schiller_naumann,studies/seeds_schiller_naumann
 
 # the table and the figure of docs/variants.md from the variant studies present
 variants-table: setup
-	$(BIN)/python -m saltation.analysis.compare studies/onset $(addprefix studies/,$(VARIANTS)) \
+	$(BIN)/python -m saltation.analysis.run.compare studies/onset $(addprefix studies/,$(VARIANTS)) \
 		--out docs/variants.md --figure docs/figures/variants.png
 
 claim7: setup
 	for v in reference scaled; do \
 		$(BIN)/snakemake --directory studies/claim7_$$v --configfile config/claim7/$$v.yaml \
 			--workflow-profile workflow/profiles/default || exit 1; done
-	$(BIN)/python -m saltation.analysis.compare --scaling studies/claim7_reference \
+	$(BIN)/python -m saltation.analysis.run.compare --scaling studies/claim7_reference \
 		studies/claim7_scaled --out docs/claim7.md --figure docs/figures/claim7.png
 
 report: setup

@@ -22,7 +22,7 @@ import numpy as np
 from common import DOCS, table, write_doc
 
 from saltation import parameters, physics
-from saltation.analysis.dump import read_dump
+from saltation.analysis.run.dump import read_dump
 from saltation.checks import flight_reference, restitution_over_phases, single_grain_run
 
 DEFAULTS = parameters.resolve()

@@ -8,7 +8,7 @@ saltating state (theta = 0.1 for 0.4 s from rest, made once per width) continued
 search below its edge). A round's ratio is a width's wall time over the 250 D box's in that
 round, so load shared by the round cancels; the exponent is the slope of log(ratio) against
 log(grains), fitted per round (1 is linear). Prints and writes docs/benchmarks/box_cost.md
-and box_cost.csv (read by the finite-size report: analysis/finite_size.py, "Cost").
+and box_cost.csv (read by the finite-size report: analysis/reports/finite_size/, "Cost").
 
     python benchmarks/box_cost.py --rounds 3 --duration 1
 """

@@ -5,7 +5,7 @@ the normal law, 0.03 for the letter's) and continue them at lower theta with the
 velocities and the wind's relaxed grain stress. The grain stress of the higher theta can
 exceed rho_a u*^2 of the lower one: the slabs where it does have their wind cut to zero
 (clipped) until the profile relaxes. Each row: the state of a seed made at `from`, continued
-at `theta` for `--duration` s; the wind diagnostics of the records (analysis/survival.py,
+at `theta` for `--duration` s; the wind diagnostics of the records (analysis/survival/records.py,
 wind_summary) over the first second and the rest: the share of clipped slabs, the grain
 stress at the bed over rho_a u*^2 and the wind 5 D above the bed.
 

@@ -3,7 +3,7 @@
 Synthetic worlds of the logistic law P(alive) = 1 / (1 + exp(-(theta - theta_50) / w)) with
 the normal law's theta_50 = 0.0145 and w = 0.0007 (docs/statistics/), and with a wider and
 a narrower w: each world fixes the outcome of every (theta, seed) as a record would, and the
-search of analysis/onset_search.py runs in it from the coarse pass to its stop, exactly as
+search of analysis/survival/onset_search.py runs in it from the coarse pass to its stop, exactly as
 it places real runs. Printed: per w, the share of worlds whose final 95 % interval covers
 the true theta_50 (with its binomial standard error), how often the target width was met,
 and the runs used (median and range). A search that stops once its interval is narrow
@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from saltation.analysis import onset_search
+from saltation.analysis.survival import onset_search
 
 DOCS = Path(__file__).resolve().parents[1] / "docs" / "benchmarks"
 T50 = 0.0145
@@ -69,7 +69,7 @@ def main(argv=None) -> int:
     lines = ["# The adaptive onset search: coverage and cost", "",
              f"Produced by `python benchmarks/search_coverage.py --worlds {args.worlds}`: "
              f"synthetic logistic worlds with theta_50 = {T50} and width w, the search of "
-             "analysis/onset_search.py with its defaults (coarse pass 0.010 - 0.020 x 4 "
+             "analysis/survival/onset_search.py with its defaults (coarse pass 0.010 - 0.020 x 4 "
              f"seeds, rounds of {s['batch']}, target width {s['target_width']}, "
              f"{s['min_runs']} - {s['max_runs']} runs) run in each to its stop.", "",
              "| w | worlds | final 95 % interval covers theta_50 | target met | runs "

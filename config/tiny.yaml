@@ -11,7 +11,7 @@ continuation:
   from_theta: 0.1
   thetas: [0.05]
   duration: 0.05
-lifetime:            # the saturated state at 0.1 continued at 0.05 (analysis/survival.py)
+lifetime:            # the saturated state at 0.1 continued at 0.05 (analysis/survival/records.py)
   from_theta: 0.1
   thetas: [0.05]
   duration: 0.03

@@ -133,7 +133,7 @@ def main(argv=None) -> int:
             if config.get(key):
                 runs.append(f"{len(config[key]['thetas']) * seeds} {what}")
         if config.get("search") is not None:
-            from saltation.analysis.onset_search import settings
+            from saltation.analysis.survival.onset_search import settings
 
             s = settings(config)
             what = "from rest" if len(runs) == 1 else "of the saltating state"
@@ -143,7 +143,7 @@ def main(argv=None) -> int:
         print(f"{args.config}: a valid study config ({', '.join(runs)})")
         return 0
     if args.command == "movie":
-        from saltation.analysis.movie import render_movie
+        from saltation.analysis.run.movie import render_movie
 
         n = render_movie(args.dump, args.out, fps=args.fps, window=args.window,
                          every=args.every, top=args.top)

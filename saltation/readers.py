@@ -173,7 +173,7 @@ def _perturbations(kicks) -> bool:
         and isinstance(k["restarted"], bool) for k in kicks)
 
 
-# The fields of a per-run record (analysis/survival.py `record` writes them): field ->
+# The fields of a per-run record (analysis/survival/records.py `record` writes them): field ->
 # (what it holds and must be, the test of its value). NaN stands only where a value can be
 # undefined; every record has each field of RECORD_FIELDS and may have those of
 # RECORD_OPTIONAL; no record has any other.
@@ -344,7 +344,7 @@ def read_result(path, datasets=(), attrs=(), finite=(), nonempty=(),
     return Result(path, found, data)
 
 
-# A run's profiles file (analysis/profiles.py: analyse_run writes what steady_profiles
+# A run's profiles file (analysis/run/profiles.py: analyse_run writes what steady_profiles
 # returns): every dataset, and the attributes that figures 4-6 and the Bagnold focus use.
 PROFILE_DATASETS = ("grain_heights", "concentration", "flux_density", "q_dump_time", "q_dump",
                     "wind_heights", "u", "tau_heights", "tau_g", "f_heights", "f")

@@ -37,7 +37,7 @@ def run_saturated_flux(t, q, settled: bool) -> tuple[float, float, float]:
     """A run's saturated flux (q_sat, standard error, start of the window in s): 0 (no
     window) when transport died, else ``saturated_flux``. The one rule for what a run
     reports (saltation/simulation.py) and what the study table reads back from its file
-    (analysis/results.py)."""
+    (analysis/run/results.py)."""
     if settled or len(q) == 0:
         return 0.0, 0.0, float("nan")
     return saturated_flux(t, q)

@@ -137,7 +137,7 @@ def keys_table() -> str:
 
     lines = ["# The keys of a study config", "",
              "Generated from the schema (saltation/study_config.py, the search block from "
-             "analysis/onset_search.py) by `saltation check --keys > docs/config.md`; "
+             "analysis/survival/onset_search.py) by `saltation check --keys > docs/config.md`; "
              "`saltation check CONFIG` checks a config against it. A key in a block is "
              "written block/key: in YAML, nested under the block.", "",
              "| key | type | default | meaning |", "|---|---|---|---|"]
@@ -171,7 +171,7 @@ def _check_unknown_keys(value, sch: dict, where=()) -> None:
 
 
 def _search_schema() -> dict:
-    from saltation.analysis.onset_search import SCHEMA
+    from saltation.analysis.survival.onset_search import SCHEMA
 
     return SCHEMA
 
@@ -268,10 +268,10 @@ def _check_no_repeats(config: dict) -> None:
 
 
 def _check_search(config: dict) -> None:
-    """An adaptive onset search (analysis/onset_search.py) places runs of one scene (from
+    """An adaptive onset search (analysis/survival/onset_search.py) places runs of one scene (from
     rest: plain, perturb or lift; the saltating state: plain): its config asks for those
     records and nothing it cannot place."""
-    from saltation.analysis.onset_search import settings
+    from saltation.analysis.survival.onset_search import settings
 
     start = "saltating" if config.get("lifetime") else "rest"
     if len(config["scenes"]) != 1 or (start == "saltating" and config["scenes"] != ["plain"]):
@@ -354,7 +354,7 @@ def theta_label(theta: float) -> str:
     return f"{float(theta):.6g}"
 
 
-# where a run's per-run record goes in its study folder (analysis/survival.py writes it;
+# where a run's per-run record goes in its study folder (analysis/survival/records.py writes it;
 # the workflow's record rules and `records` target, and `make statistics-status`, use this)
 RECORD_PATH = "records/{start}/{scene}/theta{theta}/seed{seed}.json"
 
@@ -363,10 +363,10 @@ def record_files(config: dict, folder=".") -> list[str]:
     """The per-run records a validated study config plans (its `records`): of its runs
     from rest and of its lifetime runs, as paths in its study folder. With a `search`
     block, the runs from rest are the next round of the adaptive onset search given the
-    records already in ``folder`` (analysis/onset_search.py): the records present and
+    records already in ``folder`` (analysis/survival/onset_search.py): the records present and
     the round it asks for."""
     if config.get("search") is not None:
-        from saltation.analysis.onset_search import outcomes_of, plan, scene_of, start_of
+        from saltation.analysis.survival.onset_search import outcomes_of, plan, scene_of, start_of
 
         start, scene = start_of(config), scene_of(config)
         runs = list(outcomes_of(config, folder)) + plan(config, folder)

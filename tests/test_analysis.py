@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 
 from saltation import parameters, physics
-from saltation.analysis import aggregate
-from saltation.analysis.dump import flux, open_dump, read_dump
-from saltation.analysis.profiles import GrainProfiles, wind_profiles
+from saltation.analysis.run import aggregate
+from saltation.analysis.run.dump import flux, open_dump, read_dump
+from saltation.analysis.run.profiles import GrainProfiles, wind_profiles
 
 D = 2.0e-4
 W, H = 50 * D, 75 * D
@@ -189,7 +189,7 @@ def test_onset_bracket_and_means_over_seeds():
 
 
 def test_measured_flux_laws_at_a_worked_point():
-    from saltation.analysis import field
+    from saltation.analysis.reports import field
 
     p = parameters.resolve({"diameter": 2.5e-4})  # Bagnold's reference size: no size factor
     laws = {r["name"]: r for r in field.read_table()}
@@ -208,7 +208,7 @@ def _study_dir(root, name, fluxes, changes=None):
     """A finished study directory: summary.csv (plain, from rest; q 0 = died) and study.json."""
     import json
 
-    from saltation.analysis.results import write_summary
+    from saltation.analysis.run.results import write_summary
 
     d = root / name / "results"
     d.mkdir(parents=True)
@@ -224,7 +224,7 @@ def _study_dir(root, name, fluxes, changes=None):
 def test_scaling_table_compares_the_flux_theta_by_theta(tmp_path):
     """Claim 7's table from two study directories: only common theta, ratio and the
     difference in units of the combined error, all by hand (to 1e-12: exact arithmetic)."""
-    from saltation.analysis import compare
+    from saltation.analysis.run import compare
 
     def study(name, fluxes, changes):
         return _study_dir(tmp_path, name, {th: dict(enumerate(qs, 1))
@@ -273,7 +273,7 @@ def test_jump_test_tells_a_finite_flux_from_a_continuous_onset():
 def test_seed_table_merges_the_seeds_of_several_studies(tmp_path):
     """Seed 1 from the variant study, seeds 2 and 3 from the seed study; only the seed
     study's theta; died shows as died and counts in the sustained share."""
-    from saltation.analysis import compare
+    from saltation.analysis.run import compare
 
     a = _study_dir(tmp_path, "onset", {0.007: {1: 0.0}, 0.008: {1: 0.001}, 0.1: {1: 0.04}})
     b = _study_dir(tmp_path, "seeds", {0.007: {2: 0.0, 3: 0.0009}, 0.008: {2: 0.0, 3: 0.0}})

@@ -54,10 +54,10 @@ def test_a_page_that_would_lose_rows_is_not_written(tmp_path):
 
 
 def test_a_report_on_a_path_without_records_exits_without_writing(tmp_path, capsys):
-    from saltation.analysis import survival
+    from saltation.analysis.survival import records as survival_records
     out = tmp_path / "runs.csv"
     out.write_text("a\n1\n")
     (tmp_path / "empty").mkdir()
-    assert survival.main([str(tmp_path / "empty"), "--out", str(out)]) == 2
+    assert survival_records.main([str(tmp_path / "empty"), "--out", str(out)]) == 2
     assert "no record of a plain run" in capsys.readouterr().err
     assert out.read_text() == "a\n1\n"

@@ -1,4 +1,4 @@
-"""docs/results.md opens with the generated claims table (analysis/claims.py), whose every
+"""docs/results.md opens with the generated claims table (analysis/reports/claims.py), whose every
 number comes from a generated report: a cell and its source may not differ."""
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from saltation.analysis import claims
+from saltation.analysis.reports import claims
 from saltation.parameters import ConfigError
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -165,16 +165,16 @@ def test_bad_bed_input(tmp_path, unwritable, capsys, extra, words):
 # UNWRITABLE as above, RECORDS a folder of records (none: the output is checked first)
 WRITER_CASES = [
     ("saltation.cli", ["params", "--readme", "UNWRITABLE/nope/README.md"], "cannot read"),
-    ("saltation.analysis.statistics_report", ["RECORDS", "--docs", "UNWRITABLE/nope"],
+    ("saltation.analysis.reports.statistics", ["RECORDS", "--docs", "UNWRITABLE/nope"],
      "cannot write the statistics report's file UNWRITABLE/nope/onset_statistics.csv: "
      "cannot create the folder UNWRITABLE/nope"),
-    ("saltation.analysis.survival", ["RECORDS", "--out", "UNWRITABLE/nope/runs.csv"],
+    ("saltation.analysis.survival.records", ["RECORDS", "--out", "UNWRITABLE/nope/runs.csv"],
      "cannot write the table of runs"),
-    ("saltation.analysis.survival", ["RECORDS", "--out", "OUT/runs.csv", "--table",
+    ("saltation.analysis.survival.records", ["RECORDS", "--out", "OUT/runs.csv", "--table",
                                      "UNWRITABLE/t.md"], "cannot write the per-theta table"),
-    ("saltation.analysis.compare", ["OUT", "--out", "UNWRITABLE/nope/variants.md"],
+    ("saltation.analysis.run.compare", ["OUT", "--out", "UNWRITABLE/nope/variants.md"],
      "cannot write the table UNWRITABLE/nope/variants.md: cannot create the folder"),
-    ("saltation.analysis.compare", ["OUT", "--out", "OUT/v.md", "--figure",
+    ("saltation.analysis.run.compare", ["OUT", "--out", "OUT/v.md", "--figure",
                                     "UNWRITABLE/nope/v.png"], "cannot write the figure"),
 ]
 
@@ -381,7 +381,7 @@ def test_a_run_says_its_saturated_flux_as_the_study_table_reads_it(bed_file, tmp
     kg/(m s), the very numbers the study table (analysis.results.summarise) reads back
     from the file: one rule (statistics.run_saturated_flux), so equal to round-off."""
     from saltation import physics
-    from saltation.analysis.results import summarise
+    from saltation.analysis.run.results import summarise
     from saltation.output import read_attrs
 
     out = tmp_path / "r.h5"

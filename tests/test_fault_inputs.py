@@ -13,8 +13,12 @@ import pytest
 import yaml
 
 from saltation import cli
-from saltation.analysis import finite_size, flux_law, onset_search, sensitivity_report, \
-    statistics_report, survival
+from saltation.analysis import survival
+from saltation.analysis.survival import records as survival_records
+from saltation.analysis.reports import finite_size, flux_law
+from saltation.analysis.reports import sensitivity as sensitivity_report
+from saltation.analysis.reports import statistics as statistics_report
+from saltation.analysis.survival import onset_search
 from saltation.parameters import ConfigError, parse_assignments
 from saltation.readers import read_record
 from saltation.study_config import load_and_validate
@@ -198,7 +202,7 @@ def test_the_survival_report_on_a_bad_record_exits_2(tmp_path, capsys, fault, co
     """`survival RECORD --out CSV`: exit 2, one line naming the record, no CSV written."""
     path = _record_at(tmp_path, content)
     before = hashes(tmp_path)
-    assert survival.main([str(path), "--out", str(tmp_path / "docs" / "runs.csv")]) == 2
+    assert survival_records.main([str(path), "--out", str(tmp_path / "docs" / "runs.csv")]) == 2
     _one_line(capsys.readouterr().err, str(path), words)
     assert hashes(tmp_path) == before
 
@@ -243,7 +247,7 @@ def _reports(folder: Path, docs: Path) -> list:
     """(command, argv) of each report or status command given ``folder`` as its records or
     study folder (a config whose study is there, where it takes configs)."""
     config = _write(docs.parent / "config" / "sens" / "search.yaml", yaml.safe_dump(SEARCH))
-    return [(survival.main, [str(folder), "--out", str(docs / "runs.csv")]),
+    return [(survival_records.main, [str(folder), "--out", str(docs / "runs.csv")]),
             (statistics_report.main, [str(folder), "--docs", str(docs)]),
             (onset_search.main, ["replay", str(folder)]),
             (finite_size.main, [str(config), "--docs", str(docs)]),

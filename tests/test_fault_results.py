@@ -10,10 +10,10 @@ import h5py
 import numpy as np
 import pytest
 
-from saltation.analysis import flux_windows
-from saltation.analysis.dump import read_dump
-from saltation.analysis.profiles import analyse_run, steady_profiles
-from saltation.analysis.results import summarise
+from saltation.analysis.reports import flux_windows
+from saltation.analysis.run.dump import read_dump
+from saltation.analysis.run.profiles import analyse_run, steady_profiles
+from saltation.analysis.run.results import summarise
 from saltation.cli import main
 from saltation.parameters import ConfigError
 from saltation.readers import DUMP_COLUMNS, index_dump, read_profiles, read_result

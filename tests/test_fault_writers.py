@@ -72,7 +72,8 @@ def test_too_little_space_for_the_outputs_is_refused_before_the_run(bed_file, tm
 
 def test_a_report_never_empties_a_committed_page(tmp_path, capsys):
     """The study reports on a path without records: exit 2, the page as it was."""
-    from saltation.analysis import sensitivity_report, survival
+    from saltation.analysis.reports import sensitivity as sensitivity_report
+    from saltation.analysis.survival import records as survival_records
 
     page = tmp_path / "page.csv"
     page.write_text("a\n1\n")
@@ -81,7 +82,7 @@ def test_a_report_never_empties_a_committed_page(tmp_path, capsys):
     for main, argv in (
             (sensitivity_report.main, [str(tmp_path / "empty.yaml"), "--docs",
                                        str(tmp_path)]),
-            (survival.main, [str(tmp_path / "empty"), "--out", str(page)])):
+            (survival_records.main, [str(tmp_path / "empty"), "--out", str(page)])):
         code = main(argv)
         err = capsys.readouterr().err.strip()
         assert code == 2 and "\n" not in err and "Traceback" not in err, err

@@ -7,9 +7,9 @@ Q to 2, so checks that recompute a reported number allow for that rounding and n
 import numpy as np
 import pytest
 
-from saltation.analysis.field import (FIELD_FLUX_FITS, FIELD_FLUXES, flux_bins,
+from saltation.analysis.reports.field import (FIELD_FLUX_FITS, FIELD_FLUXES, flux_bins,
                                            flux_fits, read_table, shields_number)
-from saltation.analysis.field import FIELD_THRESHOLDS
+from saltation.analysis.reports.field import FIELD_THRESHOLDS
 
 THRESHOLDS = {r["site"]: r for r in read_table(FIELD_THRESHOLDS)}
 BINS = flux_bins()

@@ -1,9 +1,9 @@
-"""The finite-size table (analysis/finite_size.py) on synthetic records whose answer is known."""
+"""The finite-size table (analysis/reports/finite_size/) on synthetic records whose answer is known."""
 from __future__ import annotations
 
 import pytest
 
-from saltation.analysis import finite_size as fs
+from saltation.analysis.reports import finite_size as fs
 
 
 def _rows(width_deaths, start="saltating"):
@@ -124,7 +124,7 @@ def test_long_caps_tabulate_lifetimes_and_fit_the_divergence_with_the_short_caps
     assert g["predicted"][0.014][0] == pytest.approx(survival.median_of_weibull(float(
         survival.divergence_model(np.array([0.014]), sf["t0"], sf["theta_c"], sf["p"])[0]),
         sf["k"]), rel=1e-9)
-    assert "long caps" in "\n".join(fs._long_markdown([g | {"config": "long_L250"}])).lower()
+    assert "long caps" in "\n".join(fs.write._long_markdown([g | {"config": "long_L250"}])).lower()
 
 
 def test_the_rate_slope_of_two_widths_is_the_log_ratio_of_their_rates():
@@ -195,7 +195,7 @@ def test_the_verdict_follows_the_width_the_decay_above_and_the_flux(w_power, rat
     assert e["q"] == pytest.approx(q_jump, abs=1e-9) and e["thetas"] == [0.0155, 0.0165,
                                                                          0.0175]
     assert e["theta_0"] == pytest.approx(0.0145 - q_jump / 0.4, abs=1e-9)
-    md = "\n".join(fs._scaling_markdown(sc))
+    md = "\n".join(fs.write._scaling_markdown(sc))
     assert f"**{verdict}**" in md
     # four widths on the line: chi2 0 for 2 degrees of freedom, p = 1 (1/L describes them)
     assert "the line's chi2 0.0 for 2 degree(s) of freedom (p = 1:" in md
@@ -213,11 +213,11 @@ def test_the_cost_is_read_from_the_side_by_side_benchmark(tmp_path):
         for L, c in ((250, 10.0), (1000, 26.4))) + "\n")
     cost = fs.measured_cost(csv)
     assert len(cost) == 4 and cost[0]["n_grains"] == 500.0 and cost[0]["state"] == "saltating"
-    md = "\n".join(fs._cost_markdown(cost))
+    md = "\n".join(fs.write._cost_markdown(cost))
     assert "saltating: ~ grains^0.70 (rounds 0.60 - 0.80), less than linear" in md
     assert "rest: ~ grains^1.00 (rounds 0.90 - 1.20), linear" in md
     assert fs.measured_cost(tmp_path / "none.csv") == []
-    assert "not measured yet" in "\n".join(fs._cost_markdown([]))
+    assert "not measured yet" in "\n".join(fs.write._cost_markdown([]))
 
 
 def test_two_widths_leave_the_verdict_undecided():
@@ -539,6 +539,6 @@ def test_the_long_caps_flux_takes_the_place_of_the_10_s_flux_at_its_width_and_th
          "table": [t | {"cap": 30.0, "deaths": 0, "longest_death": float("nan"),
                         "median": (float("inf"),) * 3, "restricted_mean": 30.0}
                    for t in table]}
-    row = next(x for x in fs._long_markdown([g], points) if "| 0.0155 |" in x)
+    row = next(x for x in fs.write._long_markdown([g], points) if "| 0.0155 |" in x)
     q10 = points[-1]["q_by_theta"][0.0155][0]
     assert "0.0002 +- 0.0000 (12/12)" in row and f"rest: {q10:.4f}" in row

@@ -1,4 +1,4 @@
-"""The flux-law analysis (analysis/flux_law.py, issue 26) on synthetic records whose answer
+"""The flux-law analysis (analysis/reports/flux_law/, issue 26) on synthetic records whose answer
 is known: the laws' fits, the bootstrap, the comparison, bed depletion, the profile
 measures of claims 5 and 6, the focus and the field-site units."""
 import math
@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from saltation import parameters, physics
-from saltation.analysis import flux_law as fl
+from saltation.analysis.reports import flux_law as fl
 
 THETAS = [0.015, 0.02, 0.03, 0.05, 0.07, 0.1, 0.15, 0.2, 0.3, 0.45]
 
@@ -41,7 +41,7 @@ def test_the_comparison_prefers_the_law_that_made_the_data():
     # range but must not beat the truth by more than the noise allows (2 units)
     rng = np.random.default_rng(3)
     th = np.array(THETAS)
-    q = fl._linear(th, 0.25, 0.011)
+    q = fl.fit._linear(th, 0.25, 0.011)
     pts = [{"theta": t, "q": float(x * (1 + 0.02 * rng.standard_normal())), "q_err": 0.02 * x}
            for t, x in zip(th, q)]
     (rows,) = [fl.compare_laws(pts, [(0.0, 1.0)])]
@@ -55,7 +55,7 @@ def test_the_bootstrap_interval_covers_the_truth():
     # C and theta_t contain the truth and are narrower than 20 % of it (the scatter of a
     # mean of 8 at 5 % is 1.8 %: an interval of a few per cent)
     rng = np.random.default_rng(11)
-    records = [_record(t, s, float(fl._three_halves(t, 1.6, 0.013) * (1 + 0.05 *
+    records = [_record(t, s, float(fl.fit._three_halves(t, 1.6, 0.013) * (1 + 0.05 *
                                                                       rng.standard_normal())))
                for t in THETAS for s in range(1, 9)]
     pts = fl.per_theta(records)
@@ -131,7 +131,7 @@ def test_the_focus_is_where_the_wind_profiles_cross():
             u = 3.0 + a * np.log(y / 10.0)
             records.append(_record(t, s, 0.01, profiles={"wind_heights_D": y.tolist(),
                                                          "u_over_u_star": (u / u_star).tolist()}))
-    f = fl.focus(records, 0.02, D, fl._u_star_of, n_boot=100)
+    f = fl.focus(records, 0.02, D, fl.read._u_star_of, n_boot=100)
     assert f["n_pairs"] == 3
     assert f["height_mm"] == pytest.approx(10 * D * 1e3, rel=0.02)
     assert f["low_mm"] <= f["height_mm"] <= f["high_mm"]
@@ -208,7 +208,7 @@ def test_the_field_linear_law_errors_follow_the_covariance_and_a_falling_law_is_
 
 
 def test_against_laws_puts_the_seed_mean_and_each_law_at_the_same_u_star():
-    from saltation.analysis import field
+    from saltation.analysis.reports import field
 
     par = parameters.defaults()
     u = physics.u_star_from_theta(0.1, par)
@@ -253,7 +253,7 @@ def test_the_letter_law_at_the_edge_holds_theta_c_and_fits_the_other_two():
     # exactly (two parameters, AIC 4); an unknown edge (NaN) adds no law
     laws = fl.with_edge(0.0146)
     th = np.array(THETAS)
-    q = fl._letter(th, 0.002, 1.5, 0.0146)
+    q = fl.fit._letter(th, 0.002, 1.5, 0.0146)
     fit = fl.fit_law("letter_at_edge", th, q, 0.01 * q, laws)
     assert list(fit["params"].values()) == pytest.approx([0.002, 1.5], rel=1e-6)
     assert fit["aic"] == pytest.approx(4.0, abs=1e-6)

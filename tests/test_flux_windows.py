@@ -1,4 +1,4 @@
-"""The survivors' flux over windows of their run (analysis/flux_windows.py) on a synthetic
+"""The survivors' flux over windows of their run (analysis/reports/flux_windows.py) on a synthetic
 study whose flux is known."""
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from saltation.analysis import flux_windows as fw
+from saltation.analysis.reports import flux_windows as fw
 
 
 def _study(tmp_path, write_record):

@@ -1,9 +1,9 @@
-"""The letter's page (analysis/letter.py): its verdicts and its table."""
+"""The letter's page (analysis/reports/letter.py): its verdicts and its table."""
 from __future__ import annotations
 
 import math
 
-from saltation.analysis import letter
+from saltation.analysis.reports import letter
 
 
 def test_a_verdict_says_whether_the_letters_number_lies_in_our_interval():

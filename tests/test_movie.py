@@ -39,7 +39,7 @@ def test_the_grain_is_drawn_at_its_true_size(tiny_run):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from saltation.analysis.figures import grain_discs
+    from saltation.analysis.run.figures import grain_discs
 
     fig, ax = plt.subplots(figsize=(4, 4), dpi=100)
     ax.set_xlim(0, 4)
@@ -105,7 +105,7 @@ def test_the_movie_moves_the_grains(tiny_run, tmp_path):
     grain has moved (it flies 0.5 m/s, 6 D in 12 ms). A movie that moved the marker and
     the title but not the grains would make the two equal in every frame. The height
     shown is fixed (by default it follows the grains' heights, which differ)."""
-    from saltation.analysis.movie import render_movie
+    from saltation.analysis.run.movie import render_movie
 
     frames = {}
     for name, dump in (("moving", tiny_run.with_suffix(".dump")),

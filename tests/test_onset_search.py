@@ -1,4 +1,4 @@
-"""The adaptive onset search (analysis/onset_search.py) and the profile-likelihood
+"""The adaptive onset search (analysis/survival/onset_search.py) and the profile-likelihood
 interval it stops on (survival.profile_interval), on synthetic outcomes whose law is known."""
 from __future__ import annotations
 
@@ -7,7 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from saltation.analysis import onset_search, survival
+from saltation.analysis.survival import onset_search
+from saltation.analysis import survival
 from saltation.study_config import record_files, validate
 
 TRUE_T50, TRUE_W = 0.0145, 0.0007  # the normal law's fit from rest (docs/statistics/)

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from saltation import datafile, physics
-from saltation.analysis.dump import flux, read_dump
+from saltation.analysis.run.dump import flux, read_dump
 from saltation.scenes import surface_grains
 from saltation.simulation import RunError, check_run, run
 
@@ -162,7 +162,7 @@ def test_perturbations_are_applied_and_logged(bed_file, tmp_path):
     # about 250 columns of one D, each surface grain lifted with probability 0.2: ~50;
     # binomial spread ~6, so 25..80 fails only for a broken selection
     assert np.all((25 < n) & (n < 80))
-    # the run's record (analysis/survival.py) judges each kick: the first one hits the
+    # the run's record (analysis/survival/records.py) judges each kick: the first one hits the
     # bed at rest (nothing released)
     from saltation.analysis import survival
 

@@ -1,4 +1,4 @@
-"""The sensitivity table (analysis/sensitivity_report.py) on records whose answer is known."""
+"""The sensitivity table (analysis/reports/sensitivity.py) on records whose answer is known."""
 from __future__ import annotations
 
 import math
@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from saltation.analysis import sensitivity_report as sr
+from saltation.analysis.reports import sensitivity as sr
 
 
 def _rows(outcomes, q=0.003, died_at=None):

@@ -21,7 +21,7 @@ from scipy.integrate import solve_ivp
 
 from saltation import parameters, physics
 from saltation.checks import flight_reference, reference_drag_coefficient
-from saltation.analysis.dump import read_dump
+from saltation.analysis.run.dump import read_dump
 
 from conftest import D, single_grain_run
 

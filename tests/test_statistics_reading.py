@@ -1,5 +1,5 @@
 """The onset statistics read right (issue 23): ignition and decay apart, theta_50 against
-the cap, the tests with their power (analysis/survival_models.py, the report's use of
+the cap, the tests with their power (analysis/survival/models.py, the report's use of
 them), and docs/results.md quoting only numbers that docs/statistics/numbers.json holds.
 
 Tolerances are stated beside each check: sampling checks use fixed seeds (so they are
@@ -14,7 +14,7 @@ import pytest
 from scipy import stats
 
 from saltation.analysis import survival
-from saltation.analysis import survival_models as models
+from saltation.analysis.survival import models
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -249,8 +249,8 @@ def test_the_quick_likelihood_and_its_gradient_are_fit_divergences():
         num = [(s.power_nll(x + h)[0] - s.power_nll(x - h)[0]) / 2e-6 for h in np.eye(4) * 1e-6]
         nume = [(s.exponential_nll(xe + h)[0] - s.exponential_nll(xe - h)[0]) / 2e-6
                 for h in np.eye(3) * 1e-6]
-    assert v == pytest.approx(survival._neg_log_likelihood(x, theta, t, died, s.floor), rel=1e-9)
-    assert ve == pytest.approx(survival._exponential_nll(xe, theta, t, died), rel=1e-9)
+    assert v == pytest.approx(survival.lifetimes._neg_log_likelihood(x, theta, t, died, s.floor), rel=1e-9)
+    assert ve == pytest.approx(survival.lifetimes._exponential_nll(xe, theta, t, died), rel=1e-9)
     np.testing.assert_allclose(g, num, rtol=1e-5)
     np.testing.assert_allclose(ge, nume, rtol=1e-5)
     # the quick statistic is fit_divergence's (to 1e-4: both converge to 1e-6 or better)
@@ -319,22 +319,22 @@ def test_flight_speed_sum_is_the_flux_in_grains_times_speed():
 def test_the_report_holds_ignition_decay_cap_and_tests(monkeypatch):
     # a small study of both starts (deaths at 4 theta in the saltating state, so the
     # lifetime fit and its power run, with few samples to stay quick)
-    from saltation.analysis import statistics_report as report
+    from saltation.analysis.reports import statistics as report
 
     import functools
 
-    monkeypatch.setattr(report, "POWER_SIMS", 4)
-    monkeypatch.setattr(report, "DECAY_SIMS", 5)
-    monkeypatch.setattr(report, "POWER_DESIGNS", ((30.0, 4),))
+    monkeypatch.setattr(report.fit, "POWER_SIMS", 4)
+    monkeypatch.setattr(report.fit, "DECAY_SIMS", 5)
+    monkeypatch.setattr(report.fit, "POWER_DESIGNS", ((30.0, 4),))
     # the older fits are not what this test is about: few bootstrap resamples, and the
     # lifetime fit (a second each) a fixed law of the kind it gives
     for name in ("fit_share", "share_gap"):
-        monkeypatch.setattr(report.survival, name,
+        monkeypatch.setattr(survival, name,
                             functools.partial(getattr(survival, name), bootstrap=4))
     law = {"t0": 1.0, "theta_c": 0.02, "p": 1.5, "k": 1.2, "delta_aic": -1.0,
            "exponential": {"a": 0.05, "b": 0.002, "k": 1.2, "neg_log_likelihood": 0.0}}
     law |= {f"{n}_{e}": law[n] for n in ("t0", "theta_c", "p", "k") for e in ("low", "high")}
-    monkeypatch.setattr(report.survival, "fit_divergence", lambda *a, **k: law)
+    monkeypatch.setattr(survival, "fit_divergence", lambda *a, **k: law)
     rng = np.random.default_rng(12)
     rows = []
     for theta in (0.011, 0.012, 0.013, 0.014, 0.015):
@@ -550,7 +550,7 @@ def test_the_hysteresis_control_is_tested_against_the_own_state_and_the_starts_f
     # and its starts from rest at theta_50 = 0.0140, the control's states at 0.0160; 40 runs
     # per theta at 0.012-0.018: the control's delta against both is +0.0020 within 0.0006
     # (about three standard errors of a theta_50 difference at this design) and resolved
-    from saltation.analysis import statistics_report as report
+    from saltation.analysis.reports import statistics as report
 
     rng = np.random.default_rng(4)
 
@@ -576,7 +576,7 @@ def test_the_hysteresis_control_is_tested_against_the_own_state_and_the_starts_f
 def test_samples_of_different_caps_are_read_at_the_shortest_and_one_group_has_one_cap():
     # a run that died at 7 s of a 10 s cap carried transport at 5 s, the shorter cap of the
     # other sample; one that died at 3 s did not; one alive at its 5 s cap did
-    from saltation.analysis import statistics_report as report
+    from saltation.analysis.reports import statistics as report
 
     sel = [_row(0.014, 1, 7.0), _row(0.014, 2, 3.0), _row(0.014, 3, 0, alive=True, cap=5.0)]
     assert report.alive_at_common_cap(sel) == [True, False, True]

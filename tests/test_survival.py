@@ -1,4 +1,4 @@
-"""Survival statistics against closed forms (analysis/survival.py)."""
+"""Survival statistics against closed forms (analysis/survival/records.py)."""
 import json
 import math
 from pathlib import Path
@@ -117,7 +117,7 @@ def test_a_record_knows_its_study_from_its_path():
 def test_other_studies_join_the_csv_each_read_on_its_own(tmp_path):
     # two box widths are two parameter sets: read together they are refused (one sample
     # per law), read as two studies each keeps its box and the CSV names the study
-    from saltation.analysis.statistics_report import CSV_EXTRA, other_studies
+    from saltation.analysis.reports.statistics import CSV_EXTRA, other_studies
 
     for width, seeds in ((125.0, (1, 2)), (500.0, (1,))):
         for seed in seeds:
@@ -152,12 +152,12 @@ def test_a_parameter_added_later_compares_equal_at_its_old_value(tmp_path):
 
 
 def test_the_statistics_report_passes_pool_models_on(tmp_path, monkeypatch):
-    from saltation.analysis import statistics_report
+    from saltation.analysis.reports import statistics as statistics_report
 
     seen = {}
-    monkeypatch.setattr(statistics_report, "build",
+    monkeypatch.setattr(statistics_report.write, "build",
                         lambda *a, pool_models=False, **k: seen.setdefault("pool", pool_models))
-    monkeypatch.setattr(statistics_report.Path, "read_text", lambda self: "")
+    monkeypatch.setattr(statistics_report.write.Path, "read_text", lambda self: "")
     statistics_report.main([str(tmp_path), "--docs", str(tmp_path)])
     statistics_report.main([str(tmp_path), "--docs", str(tmp_path), "--pool-models"])
     assert seen == {"pool": False}  # setdefault: the first call's value
@@ -256,7 +256,7 @@ def test_restart_shares_resample_runs_not_perturbations():
     # two runs per theta, each with 10 perturbations all restarting or all failing: the
     # outcomes of one run are one sample, so the interval of theta_t is wide (resampling
     # perturbations would make it look ten times better informed)
-    from saltation.analysis import statistics_report
+    from saltation.analysis.reports import statistics as statistics_report
 
     def run(theta, seed, restarted):
         return {"law": "normal", "scene": "perturb", "theta": theta, "seed": seed,
@@ -281,7 +281,7 @@ def test_lift_runs_are_their_own_branch_not_the_plain_starts():
     # plain starts from rest die below 0.014 and live above; with lift the same beds live
     # from 0.011: the lift branch's theta_50 must come from the lift runs only, and the
     # plain groups must not see them
-    from saltation.analysis import statistics_report
+    from saltation.analysis.reports import statistics as statistics_report
 
     def run(scene, theta, seed, alive):
         return {"law": "normal", "start": "rest", "scene": scene, "theta": theta,
@@ -315,7 +315,7 @@ def test_survivors_jump_brackets_from_the_last_theta_where_none_lived():
     # none alive at 0.012, one at 0.013 (left out: no error over runs), three at 0.014:
     # a linear onset from 0.012 with the chord to 0.016 (slope 0.25) allows
     # 0.25 * 0.002 = 0.0005 at 0.014, against 0.0024 - t(2 dof) 0.0002 = 0.00154: a jump
-    from saltation.analysis.statistics_report import survivors_jump
+    from saltation.analysis.reports.statistics import survivors_jump
 
     def point(theta, alive, q=math.nan, err=math.nan):
         return {"law": "normal", "start": "rest", "theta": theta, "alive": alive,
@@ -334,7 +334,7 @@ def test_survivors_jump_brackets_from_the_last_theta_where_none_lived():
 def test_status_counts_records_against_the_plan(tmp_path):
     from pathlib import Path
 
-    from saltation.analysis.statistics_report import status
+    from saltation.analysis.reports.statistics import status
 
     cfg = Path(__file__).resolve().parents[1] / "config" / "statistics" / "normal_rest.yaml"
     for seed in (1, 7):
@@ -402,7 +402,7 @@ def test_the_hysteresis_is_rest_minus_saltating():
     # the saltating states live from 0.011 (0.0105): the saltating state lives to the cap
     # 0.003 lower than a resting bed ignites, a positive gap. The outcomes separate, so
     # every resample gives the same gap: its interval is the gap itself (to round-off).
-    from saltation.analysis import statistics_report
+    from saltation.analysis.reports import statistics as statistics_report
 
     rows = [_row(t, s, "alive" if t >= 0.014 else "died", 10.0 if t >= 0.014 else 0.4,
                  q=0.002 * (t >= 0.014), q_err=1e-4 * (t >= 0.014))
@@ -448,7 +448,7 @@ def _as_if(run_h5, out, **attrs):
 
 
 def test_the_record_of_a_run_that_died_and_of_one_alive_at_the_cap(finished_run, tmp_path):
-    from saltation.analysis.results import summarise
+    from saltation.analysis.run.results import summarise
 
     # died: last active at 0.37 s, stopped once transport had stayed dead (at 0.57 s), far
     # before its cap of 10 s: the lifetime is the settle time, not the time simulated, and
@@ -516,7 +516,7 @@ def test_a_record_keeps_the_wind_diagnostics_of_its_first_second_and_the_rest():
 def test_bed_series_samples_the_surface_every_tenth_of_a_second_in_diameters():
     # wind updates every 0.01 s over 1 s, a surface falling by one D per second: eleven
     # samples 0.1 s apart (the first and last update included), in D, exact
-    from saltation.analysis.profiles import bed_series
+    from saltation.analysis.run.profiles import bed_series
 
     D = 2e-4
     t = np.round(np.arange(0.0, 1.0 + 1e-9, 0.01), 10)
@@ -548,7 +548,7 @@ def test_an_optimum_at_the_scans_end_says_which_end():
     high = survival.profile_interval(theta, [0, 1, 0] * 5)
     mid = survival.profile_interval(theta, [0, 0, 1] * 5)
     assert (low["at_end"], high["at_end"], mid["at_end"]) == ("low", "high", False)
-    from saltation.analysis.statistics_report import _profile
+    from saltation.analysis.reports.statistics.write import _profile
 
     assert _profile(low).startswith("below ") and _profile(high).startswith("above ")
 

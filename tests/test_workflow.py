@@ -184,7 +184,9 @@ def test_tiny_sweep_killed_resumed_and_extended(tmp_path):
 def test_records_are_never_redone_and_a_missing_one_redoes_only_its_run(tmp_path):
     """The statistics studies' contract (issue 12, item 5): a study whose per-run records
     are committed goes on, on another machine, without redoing the runs that have one."""
-    from saltation.analysis import statistics_report, survival
+    from saltation.analysis.reports import statistics as statistics_report
+    from saltation.analysis.reports.field import FIELD_THRESHOLDS
+    from saltation.analysis import survival
 
     cfg = ROOT / "config" / "tiny.yaml"
     args = ("records", "--configfile", cfg, "--directory", tmp_path, "--cores", "1")
@@ -223,7 +225,7 @@ def test_records_are_never_redone_and_a_missing_one_redoes_only_its_run(tmp_path
     # the tables and figures from whatever records there are
     docs = tmp_path / "docs"
     figures = {n: docs / f"{n}.png" for n in statistics_report.FIGURES}
-    num = statistics_report.build([tmp_path / "records"], statistics_report.FIELD_THRESHOLDS,
+    num = statistics_report.build([tmp_path / "records"], FIELD_THRESHOLDS,
                                   docs / "onset_statistics.csv", docs / "README.md",
                                   docs / "numbers.json", figures)
     assert (docs / "onset_statistics.csv").read_text().count("\n") == 1 + 2

@@ -7,10 +7,10 @@
 # The studies themselves: make statistics (config/statistics/*.yaml).
 from pathlib import Path
 
-from saltation.analysis.statistics_report import CONTROL as CONTROL_FOLDER, FIGURES
+from saltation.analysis.reports.statistics import CONTROL as CONTROL_FOLDER, FIGURES
 
 RECORDS = sorted(str(p) for p in Path("studies/statistics").glob("*/records/**/*.json"))
-# the hysteresis control's (statistics_report.CONTROL), read beside them
+# the hysteresis control's (reports.statistics.CONTROL), read beside them
 CONTROL = sorted(str(p) for p in CONTROL_FOLDER.glob("**/*.json"))
 # the finite-size studies (issue 25, config/finite_size/: searches and fixed designs at
 # every box width): rows of the CSV (with box_width, n_grains and study), not of the 250 D

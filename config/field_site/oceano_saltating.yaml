@@ -1,6 +1,6 @@
 # The simulated impact threshold at Oceano's grain size (issue 26, item 3): the saltating
 # state's theta_50 (half of the states alive at the 10 s cap), by the adaptive onset search
-# (analysis/onset_search.py), with the grains and air of config/field_site/oceano.yaml. Each
+# (analysis/survival/onset_search.py), with the grains and air of config/field_site/oceano.yaml. Each
 # seed's state is made 2 s x 2^(1/2) from rest at theta = 0.02934 (u* = 0.50 m/s) and
 # continued at lower theta until transport dies or the cap.
 #   make field-site

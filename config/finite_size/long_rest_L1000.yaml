@@ -1,7 +1,7 @@
 # Finite-size scaling of the onset (issue 25): is the 10 s survivors' flux from rest steady?
 # At 1000 D and theta = 0.011 the starts from rest that live to the 10 s cap (rest_L1000.yaml)
 # carry q~ = 0.0012 over 5 - 10 s, still falling from 0.0015 over 0.5 - 2 s
-# (python -m saltation.analysis.flux_windows studies/finite_size/rest_L1000), while the
+# (python -m saltation.analysis.reports.flux_windows studies/finite_size/rest_L1000), while the
 # saltating state (long_L1000.yaml) carries 0.0010 over its whole 30 s. The same starts
 # (seeds 1 - 8 of rest_L1000's runs at 0.011: a seed fixes a run, so their first 10 s are
 # those runs again) capped at 30 s tell whether the flux from rest falls to the saltating

@@ -1,6 +1,6 @@
 # Finite-size scaling of the onset (issue 25): box width L = 500 D with n_grains = 2 L/D = 1000
 # (the same bed depth as the defaults' 250 D and 500 grains; the same grains released per length), starts from rest, the adaptive
-# onset search (analysis/onset_search.py): the coarse pass below, then rounds of 4 runs where
+# onset search (analysis/survival/onset_search.py): the coarse pass below, then rounds of 4 runs where
 # they decide theta_50 (at least 60 runs here, at most 80). Made with the defaults as the
 # sensitivity study (issue 24) leaves them; the 250 D point is studies/statistics/normal_rest.
 #   make finite-size

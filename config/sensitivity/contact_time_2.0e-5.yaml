@@ -1,5 +1,5 @@
 # Sensitivity of the onset (issue 24), one factor from the defaults: contact_time = 2.0e-5 s
-# (the default 3.0e-5 s; stiffer towards the rigid limit, softer), starts from rest, the adaptive onset search (analysis/onset_search.py): the
+# (the default 3.0e-5 s; stiffer towards the rigid limit, softer), starts from rest, the adaptive onset search (analysis/survival/onset_search.py): the
 # coarse pass below (4 seeds on a 0.002 grid across the band where the defaults' starts
 # live), then rounds of 4 runs where they decide theta_50, until its 95 % interval is at
 # most 0.0012 wide (at least 40 runs, at most 80).
@@ -11,7 +11,7 @@ seeds: [1, 2, 3, 4]
 duration: 10.0   # s, the cap (as the statistics studies)
 dump: false
 records: [rest]
-search: {}     # the defaults of analysis/onset_search.py
+search: {}     # the defaults of analysis/survival/onset_search.py
 parameters:
   contact_model: normal
   contact_time: 2.0e-5

@@ -1,7 +1,7 @@
 # Sensitivity of the onset (issue 24, item 4): the defaults' saltating state, made as the
 # other factors' are (each seed's state after 2 s at theta = 0.03 from rest, continued at
 # lower theta until transport dies or the cap of 10 s; studies/statistics/normal_saltating
-# made its states at 0.02), placed by the adaptive onset search (analysis/onset_search.py).
+# made its states at 0.02), placed by the adaptive onset search (analysis/survival/onset_search.py).
 #   make sensitivity   (after the searches from rest)
 name: defaults
 thetas: [0.03]

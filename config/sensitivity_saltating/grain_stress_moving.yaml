@@ -1,7 +1,7 @@
 # Sensitivity of the onset (issue 24, item 4), one factor from the defaults: grain_stress = moving, the
 # lifetime of the saltating state: each seed's state after 2 s at theta = 0.03 from rest
 # (well above every onset seen) continued at lower theta until transport dies or the cap,
-# placed by the adaptive onset search (analysis/onset_search.py): the coarse pass below (4
+# placed by the adaptive onset search (analysis/survival/onset_search.py): the coarse pass below (4
 # seeds on a 0.002 grid), then rounds of 4 where they decide the saltating state's
 # theta_50 (at least 40 runs, at most 80). Compare with studies/statistics/normal_saltating.
 #   make sensitivity   (after the searches from rest)

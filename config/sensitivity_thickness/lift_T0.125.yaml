@@ -1,7 +1,7 @@
 # Issue 38: the system thickness T = 0.125 D from every start.
 # The lift scene from rest (lift force C_l = 0.425
 # C_d, lift_ratio's default; the letter's claim 2).
-# The adaptive onset search (analysis/onset_search.py): a coarse pass of 4 seeds on a grid
+# The adaptive onset search (analysis/survival/onset_search.py): a coarse pass of 4 seeds on a grid
 # around theta_50 from rest at this thickness (0.0854, config/sensitivity/system_thickness_*;
 # grid, fine_step and target_width scaled with it: the same relative precision as at 1 D),
 # then rounds of 4 runs where they decide theta_50 (at least 40 runs, at most 80).

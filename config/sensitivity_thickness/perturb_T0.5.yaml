@@ -3,7 +3,7 @@
 # c = 0.2 (perturb_probability; every perturb_period = 1 s each surface grain lifted by 1 D
 # with that probability): alive at the cap of 10 s = perturbations restarted and sustained
 # transport (theta_t in the letter's sense).
-# The adaptive onset search (analysis/onset_search.py): a coarse pass of 4 seeds on a grid
+# The adaptive onset search (analysis/survival/onset_search.py): a coarse pass of 4 seeds on a grid
 # around theta_50 from rest at this thickness (0.022, config/sensitivity/system_thickness_*;
 # grid, fine_step and target_width scaled with it: the same relative precision as at 1 D),
 # then rounds of 4 runs where they decide theta_50 (at least 40 runs, at most 80).

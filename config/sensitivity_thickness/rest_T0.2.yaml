@@ -2,7 +2,7 @@
 # letter's theta_c = 0.048. Interpolated between the searches at 0.125 D (0.0854) and 0.25 D
 # (0.0378) it falls at 0.204 D; this search measures theta_50 from rest at T = 0.2 D (a second
 # one on the other side of 0.048 brackets it). The adaptive onset search
-# (analysis/onset_search.py): coarse grid around 0.048, fine_step and target_width scaled with
+# (analysis/survival/onset_search.py): coarse grid around 0.048, fine_step and target_width scaled with
 # it (the same relative precision as at 1 D), at least 40 runs, at most 80.
 #   make thickness    (every config/sensitivity_thickness/*.yaml, resumable)
 name: rest_T0.2

@@ -2,7 +2,7 @@
 # The saltating state: each seed's state after 2 s at
 # theta = 0.171 (twice the onset from rest, as the defaults' control at 1 D was made at
 # 0.03), continued at lower theta until transport dies or the cap of 10 s.
-# The adaptive onset search (analysis/onset_search.py): a coarse pass of 4 seeds on a grid
+# The adaptive onset search (analysis/survival/onset_search.py): a coarse pass of 4 seeds on a grid
 # around theta_50 from rest at this thickness (0.0854, config/sensitivity/system_thickness_*;
 # grid, fine_step and target_width scaled with it: the same relative precision as at 1 D),
 # then rounds of 4 runs where they decide theta_50 (at least 40 runs, at most 80).

@@ -3,7 +3,7 @@
 # each seed's state after 2 s at theta = 0.096 (twice that onset), continued at lower theta
 # until transport dies or the cap of 10 s; the grid reaches down to 0.026, as the saltating
 # state at 0.125 D lived to 0.64 of its onset from rest. The adaptive onset search
-# (analysis/onset_search.py): fine_step and target_width scaled as rest_T0.2's.
+# (analysis/survival/onset_search.py): fine_step and target_width scaled as rest_T0.2's.
 #   make thickness    (every config/sensitivity_thickness/*.yaml, resumable)
 name: saltating_T0.2
 thetas: [0.096]

@@ -2,7 +2,7 @@
 # each of 20 seeds' state after 2 s at theta = 0.03 from rest (well above where half the
 # starts from rest live, about 0.02 in the coarse scan) continued at each theta of a 0.001
 # grid until transport dies or the cap of 10 s. A seed whose start run died has no
-# saltating state: its records are refused with a message (analysis/survival.py).
+# saltating state: its records are refused with a message (analysis/survival/records.py).
 #   make statistics
 name: letter_saltating
 thetas: [0.03]

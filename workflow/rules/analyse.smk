@@ -94,7 +94,7 @@ rule figures:
         "../scripts/figures.py"
 
 
-# Per-run records (analysis/survival.py): one small JSON per run from rest and per lifetime
+# Per-run records (analysis/survival/records.py): one small JSON per run from rest and per lifetime
 # run, the rows of docs/onset_statistics.csv with the parameters and versions they were
 # made with. They are meant to be committed: a study run again, here or on another machine,
 # makes only the runs without a record. The target `records` asks only for the records

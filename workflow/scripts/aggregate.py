@@ -10,8 +10,8 @@ from saltation import parameters
 from saltation.atomic import write_text
 from saltation.output import strict_json
 from saltation.provenance import versions
-from saltation.analysis.aggregate import study_numbers
-from saltation.analysis.results import read_summary
+from saltation.analysis.run.aggregate import study_numbers
+from saltation.analysis.run.results import read_summary
 from saltation.readers import read_profiles
 
 rows = read_summary(snakemake.input.summary)  # noqa: F821

@@ -6,7 +6,7 @@ sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (set by Snakemake)
 import numpy as np
 
 from saltation import parameters
-from saltation.analysis import figures
+from saltation.analysis.run import figures
 from saltation.readers import read_result, read_study_numbers
 
 smk = snakemake  # noqa: F821
@@ -41,8 +41,8 @@ if "fig4_momentum_transfer" in out.keys():
 if "fig6_feedback" in out.keys():
     figures.feedback(smk.input.strong[0], out.fig6_feedback, p)
 # figure 7 (beyond the six of docs/model.md): the flux in physical units beside measured-flux laws
-from saltation.analysis.field import comparison_figure
-from saltation.analysis.results import read_summary
+from saltation.analysis.reports.field import comparison_figure
+from saltation.analysis.run.results import read_summary
 
 comparison_figure([r for r in read_summary(smk.input.summary) if r["start"] == "rest"], p,
                   out.fig7_field_comparison)

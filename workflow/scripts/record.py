@@ -1,4 +1,4 @@
-"""The per-run record of one run (analysis/survival.py): rule record_rest (a run from
+"""The per-run record of one run (analysis/survival/records.py): rule record_rest (a run from
 rest), record_saltating (a lifetime run) or record_flux (a run from rest as a sample of
 the saturated flux)."""
 import sys

@@ -2,7 +2,7 @@
 import sys
 
 sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (set by Snakemake)
-from saltation.analysis.statistics_report import FIGURES, build
+from saltation.analysis.reports.statistics import FIGURES, build
 
 out = snakemake.output  # noqa: F821
 build(snakemake.input.records, snakemake.input.field, out.csv, out.readme,  # noqa: F821

@@ -2,7 +2,7 @@
 import sys
 
 sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (set by Snakemake)
-from saltation.analysis.results import summarise, write_summary
+from saltation.analysis.run.results import summarise, write_summary
 
 paths = list(snakemake.input.runs) + list(snakemake.input.continuation)  # noqa: F821
 write_summary([summarise(p) for p in paths], snakemake.output[0])  # noqa: F821

@@ -1,11 +1,11 @@
 """Lifetime models and tests of the onset statistics (issue 23), beside the per-theta
-tables of analysis/survival.py: ignition and decay apart (a start from rest either ignites
+tables of analysis/survival/records.py: ignition and decay apart (a start from rest either ignites
 or not; an ignited start and a saltating state then decay), theta_50 against the cap, the
 hysteresis as a likelihood-ratio test with a start term, the onset's shape under the flux
 of the survivors, and the power of each test by simulation from the fitted law.
 
 Every function is pure (arrays or rows of survival.read_records in, dicts out);
-analysis/statistics_report.py puts them into numbers.json and the page."""
+analysis/reports/statistics/ puts them into numbers.json and the page."""
 from __future__ import annotations
 
 import math

@@ -3,13 +3,13 @@
 For each study: where transport is sustained from rest, where it survives when
 theta is stepped down (continuation), and the flux just above the onset.
 
-    python -m saltation.analysis.compare studies/* --out docs/variants.md
+    python -m saltation.analysis.run.compare studies/* --out docs/variants.md
 
 With ``--scaling REFERENCE SCALED`` it instead compares the dimensionless saturated
 flux of two studies at the same theta (claim 7: same Shields and Reynolds numbers,
 different physical parameters):
 
-    python -m saltation.analysis.compare --scaling studies/claim7_reference \
+    python -m saltation.analysis.run.compare --scaling studies/claim7_reference \
         studies/claim7_scaled --out docs/claim7.md --figure docs/figures/claim7.png
 """
 from __future__ import annotations
@@ -18,8 +18,8 @@ import argparse
 import math
 from pathlib import Path
 
-from saltation.analysis.aggregate import by_theta, jump_test, onset
-from saltation.analysis.results import read_summary
+from saltation.analysis.run.aggregate import by_theta, jump_test, onset
+from saltation.analysis.run.results import read_summary
 from saltation.atomic import write_pages
 from saltation.parameters import ConfigError, check_writable, exits_on_bad_input
 from saltation.readers import read_study_numbers
@@ -81,7 +81,7 @@ def scaling_rows(reference_dir, scaled_dir):
 def scaling_markdown(rows, ref_changes, scaled_changes):
     head = ("# Claim 7: the same dimensionless flux in other units\n\n"
             "Made by `make claim7` (the studies of `config/claim7/`, then "
-            "`python -m saltation.analysis.compare --scaling ...`); figure: "
+            "`python -m saltation.analysis.run.compare --scaling ...`); figure: "
             "[figures/claim7.png](figures/claim7.png).\n\n"
             f"Reference: {_describe(ref_changes)}. Scaled: {_describe(scaled_changes)}.\n\n"
             "| theta | seeds (ref / scaled) | q~ reference | q~ scaled | ratio | difference "
@@ -101,7 +101,7 @@ def scaling_markdown(rows, ref_changes, scaled_changes):
 
 def scaling_figure(rows, out):
     """(a) both fluxes against theta, (b) their ratio with its error."""
-    from saltation.analysis.figures import _save  # also selects the Agg backend
+    from saltation.analysis.run.figures import _save  # also selects the Agg backend
 
     import matplotlib.pyplot as plt
     import matplotlib.ticker
@@ -201,7 +201,7 @@ def markdown(rows):
 def figure(rows, out, theta_max=0.021):
     """One panel per study: flux against theta near the onset, from rest and stepped
     down, the from-rest onset bracket shaded, the jump test's verdict in the title."""
-    from saltation.analysis.figures import _save  # also selects the Agg backend
+    from saltation.analysis.run.figures import _save  # also selects the Agg backend
 
     import matplotlib.pyplot as plt
     import matplotlib.ticker

@@ -125,7 +125,7 @@ def steady_profiles(h5_path, profile_top=40.0, profile_bottom=-5.0, slab=0.5):
     ``results.saturated_flux``). Grain profiles (from the dump, when the run wrote one)
     span profile_bottom..profile_top diameters around h0 in slabs of ``slab`` D; the wind,
     the grain stress and the momentum transfer come from the HDF5 result."""
-    from saltation.analysis.dump import flux, open_dump, read_dump
+    from saltation.analysis.run.dump import flux, open_dump, read_dump
     from saltation.readers import read_result
 
     wind = ["wind/time", "wind/heights", "wind/h0", "wind/h_grain", "wind/u", "wind/tau_g"]

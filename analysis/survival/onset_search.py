@@ -23,12 +23,12 @@ records present, so a
 killed search, run again here or on another machine from the committed records, goes on
 exactly where it stopped. The workflow owns it: with a ``search`` block in the study
 config, the `records` target of the Snakefile asks for the next round's records
-(study_config.record_files), and ``python -m saltation.analysis.onset_search run CONFIG``
+(study_config.record_files), and ``python -m saltation.analysis.survival.onset_search run CONFIG``
 (``make sensitivity``) calls `snakemake records` round after round until the plan is empty.
 
-    python -m saltation.analysis.onset_search run config/sensitivity/NAME.yaml
-    python -m saltation.analysis.onset_search status config/sensitivity/*.yaml
-    python -m saltation.analysis.onset_search replay studies/statistics/normal_rest
+    python -m saltation.analysis.survival.onset_search run config/sensitivity/NAME.yaml
+    python -m saltation.analysis.survival.onset_search status config/sensitivity/*.yaml
+    python -m saltation.analysis.survival.onset_search replay studies/statistics/normal_rest
 """
 from __future__ import annotations
 
@@ -47,7 +47,7 @@ from saltation.readers import read_record
 # the search block of a study config (study_config.schema)
 SCHEMA = {
     "type": "object", "additionalProperties": False,
-    "description": "adaptive onset search (analysis/onset_search.py) of one scene from rest, "
+    "description": "adaptive onset search (analysis/survival/onset_search.py) of one scene from rest, "
                    "or of the saltating state with a lifetime block: after the coarse pass "
                    "(thetas x seeds), rounds of runs where they decide theta_50",
     "properties": {

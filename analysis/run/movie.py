@@ -18,8 +18,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from saltation.analysis.dump import read_dump  # noqa: E402
-from saltation.analysis.figures import floor_of, grain_discs  # noqa: E402
+from saltation.analysis.run.dump import read_dump  # noqa: E402
+from saltation.analysis.run.figures import floor_of, grain_discs  # noqa: E402
 from saltation.atomic import atomic_path  # noqa: E402
 from saltation.parameters import ConfigError, check_writable  # noqa: E402
 from saltation.readers import read_result  # noqa: E402

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-DATA = Path(__file__).resolve().parents[1] / "data"
+DATA = Path(__file__).resolve().parents[2] / "data"
 LAWS = DATA / "flux_laws.csv"
 FIELD_FLUXES = DATA / "field_fluxes.csv"
 FIELD_FLUX_FITS = DATA / "field_flux_fits.csv"
@@ -57,7 +57,7 @@ def comparison_figure(rows, p, out):
     import matplotlib.pyplot as plt
 
     from saltation import physics
-    from saltation.analysis.figures import _save
+    from saltation.analysis.run.figures import _save
 
     scale = physics.flux_scale(p)
     fig, ax = plt.subplots(figsize=(6, 4.5))

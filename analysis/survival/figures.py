@@ -1,4 +1,4 @@
-"""The figures of the onset statistics (issue 12; analysis/survival.py has the numbers):
+"""The figures of the onset statistics (issue 12; analysis/survival/records.py has the numbers):
 the share of runs alive at the cap against theta, the survival curves S(t), the
 lifetimes against theta with the fit of the letter's divergence, and the flux of the
 runs that survive. Each is written as PNG and PDF; a footer says what it is made of."""
@@ -12,8 +12,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from saltation.analysis import survival, survival_models  # noqa: E402
-from saltation.analysis.figures import _save  # noqa: E402
+from saltation.analysis import survival
+from saltation.analysis.survival import models as survival_models  # noqa: E402
+from saltation.analysis.run.figures import _save  # noqa: E402
 
 # one colour per contact law, one marker per start
 COLOURS = {"normal": "tab:blue", "letter": "tab:orange"}
@@ -50,7 +51,7 @@ def share_vs_theta(rows, out, field=None, shares=None, restarts=None, lift=None,
     bars at 1/2; the share of perturbations that restart transport (``restarts``:
     survival.restart_table) as triangles; the share of starts from rest with lift alive
     at the cap (``lift``: survival.per_theta of the lift scene) as diamonds; the share of
-    starts from rest that ignite (``ignition``: statistics_report.ignition_and_decay) as
+    starts from rest that ignite (``ignition``: reports.statistics.ignition_and_decay) as
     downward triangles in a panel above, with its midpoint theta_ign,50; the field sites'
     impact and fluid thresholds (``field``) as a band."""
     table = survival.per_theta(rows)
@@ -236,9 +237,9 @@ def lifetimes_vs_theta(rows, out, fits=None):
 def flux_of_survivors(rows, out, claim1=None, flux_all=None):
     """Mean saturated flux q~ of the runs alive at the cap (standard error over runs)
     against theta, per law and start, with the continuous onsets fitted to them
-    (``claim1``: statistics_report.claim1, linear dashed, square root dotted, from the
+    (``claim1``: reports.statistics.claim1, linear dashed, square root dotted, from the
     rest and saltating starts); the mean flux over all runs, dead ones as zero
-    (``flux_all``: statistics_report.mean_flux_all), as faint lines; on the right axis the
+    (``flux_all``: reports.statistics.mean_flux_all), as faint lines; on the right axis the
     same flux as the grains in flight times their mean speed (m/s)."""
     table = survival.per_theta(rows)
     fig, ax = plt.subplots(figsize=(6.4, 4.0))
@@ -288,7 +289,7 @@ def flux_of_survivors(rows, out, claim1=None, flux_all=None):
 
 def theta50_vs_cap(cap, out, fits=None, rows=None):
     """theta_50 (95 % profile-likelihood interval) against the cap T at which the runs are
-    read (``cap``: statistics_report.cap_dependence), per law and runs (from rest, the
+    read (``cap``: reports.statistics.cap_dependence), per law and runs (from rest, the
     ignited starts, the saltating states); for the saltating states with a lifetime fit
     (``fits``: {(law, start): fit_divergence}) the theta where the fitted power law's and
     exponential law's median lifetimes are T: the first tends to theta_c, the second grows
@@ -345,7 +346,7 @@ def theta50_vs_cap(cap, out, fits=None, rows=None):
 def decay_rates(decay, out, rows=None):
     """The decay rate of transport (the constant hazard after the delay, exact 95 %
     intervals) against theta for the ignited starts and the saltating states of each law
-    (``decay``: statistics_report.ignition_and_decay's rows), and beneath it the delay."""
+    (``decay``: reports.statistics.ignition_and_decay's rows), and beneath it the delay."""
     fig, (ax, bx) = plt.subplots(2, 1, figsize=(6.4, 5.2), sharex=True,
                                  gridspec_kw={"height_ratios": [2.2, 1]})
     styles = {"ignited": ("v", "ignited starts from rest", -0.00008),

@@ -17,7 +17,7 @@ import numpy as np  # noqa: E402
 
 from saltation import datafile  # noqa: E402
 from saltation.atomic import atomic_path  # noqa: E402
-from saltation.analysis.results import read_summary, sustained  # noqa: E402
+from saltation.analysis.run.results import read_summary, sustained  # noqa: E402
 from saltation.readers import read_profiles, read_result  # noqa: E402
 
 
@@ -110,7 +110,7 @@ def snapshot(dump_path, dt, out, diameter, frame=-1, title="", zoom=(0.0, 60.0, 
     """Grains of one dump frame at their true size coloured by speed, on the grey floor:
     the whole box, and below it a zoom (x from zoom[0] to zoom[1], y up to zoom[2], in D)
     where single grains can be told apart."""
-    from saltation.analysis.dump import open_dump
+    from saltation.analysis.run.dump import open_dump
 
     u = open_dump(dump_path, dt)
     ts = u.trajectory[frame]
@@ -252,7 +252,7 @@ def momentum_transfer(profile_paths, out, diameter):
 
 def wind_focus(profile_paths, focus, out, diameter):
     """Modified wind profiles (seed means) for theta above the onset and their crossing."""
-    from saltation.analysis.aggregate import focus_grid, mean_profiles
+    from saltation.analysis.run.aggregate import focus_grid, mean_profiles
 
     rows = _profile_files(profile_paths)
     grid = focus_grid(diameter)

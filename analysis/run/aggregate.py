@@ -10,7 +10,7 @@ from collections import defaultdict
 
 import numpy as np
 
-from saltation.analysis.results import sustained
+from saltation.analysis.run.results import sustained
 from saltation.statistics import weighted_line
 
 

@@ -1,0 +1,3 @@
+from saltation.analysis.reports.finite_size.write import main
+
+raise SystemExit(main())

@@ -1,0 +1,3 @@
+from saltation.analysis.reports.flux_law.write import main
+
+raise SystemExit(main())

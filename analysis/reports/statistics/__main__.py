@@ -1,0 +1,3 @@
+from saltation.analysis.reports.statistics.write import main
+
+raise SystemExit(main())
