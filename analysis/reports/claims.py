@@ -19,6 +19,7 @@ import json
 import math
 from pathlib import Path
 
+from saltation.analysis.reports.letter import T_LETTER
 from saltation.analysis.reports.sensitivity import band
 from saltation.analysis.reports.sensitivity import shift as shift_of
 from saltation.parameters import ConfigError, exits_on_bad_input
@@ -106,10 +107,34 @@ def rows(src: dict) -> list[dict]:
     field = [f["ratio"] for f in n["field"]]
     letter_ratio = LETTER_THETA_T["lift"] / LETTER_THETA_C
     opened = [b for b in bands if b[3] < 1 and b[4] == "10"]
+    other_caps = [b for b in bands if b[3] < 1 and b[4] != "10"]
+    # the same at the letter's thickness (T_LETTER), where its theta_c is reproduced
+    thin_ref = _row(sens, "system_thickness", str(T_LETTER), "rest")
+    thin = []
+    for start in ("perturb", "lift", "saltating") if thin_ref else ():
+        r = _row(sens, "system_thickness", str(T_LETTER), start)
+        if r is None or not math.isfinite(_num(r, "theta_50")):
+            continue
+        b = band(_estimate(r), _estimate(thin_ref))
+        thin.append((start, b["ratio"], b["lo"], b["hi"], int(float(r["runs"]))))
+    thin_open = [b for b in thin if b[3] < 1]
 
     def width(b):
         return ("as wide as the letter's" if b[2] <= letter_ratio <= b[3] else
                 "narrower than the letter's" if b[2] > letter_ratio else "wider")
+
+    def in_field(b):
+        return ("within the field's" if min(field) <= b[1] <= max(field) else
+                "outside the field's")
+
+    verdict = ("a band at T = 1 D: " + ", ".join(f"{b[0]} ({width(b)})" for b in opened)
+               if opened else "no band resolved at T = 1 D with 10 s caps")
+    if other_caps:
+        verdict += " (" + ", ".join(f"{b[0]} with {b[4]} s caps: {b[1]:.2f}" for b in
+                                    other_caps) + ", not like for like)"
+    if thin_open:
+        verdict += f"; at T = {T_LETTER:g} D a band opens: " + ", ".join(
+            f"{b[0]} {b[1]:.2f} ({width(b)}, {in_field(b)})" for b in thin_open)
 
     out.append({
         "claim": "2. A coexistence band theta_t < theta < theta_c (perturbations, lift)",
@@ -119,10 +144,11 @@ def rows(src: dict) -> list[dict]:
         "ours": "; ".join(f"{s}: {ratio:.2f} ({lo:.2f} to {hi:.2f})"
                           + ("" if cap == "10" else f", cap {cap} s") for s, ratio, lo, hi, cap
                           in bands)
-                + f" of theta_50 from rest = {rest['theta_50']:.4f} ({box}); thinner "
-                "slices: docs/sensitivity.md",
-        "verdict": ("a band at T = 1 D: " + ", ".join(f"{b[0]} ({width(b)})" for b in opened))
-        if opened else "no band resolved at T = 1 D with 10 s caps",
+                + f" of theta_50 from rest = {rest['theta_50']:.4f} ({box})"
+                + (f"; at T = {T_LETTER:g} D (250 D, 10 s cap): " + "; ".join(
+                    f"{s}: {ratio:.2f} ({lo:.2f} to {hi:.2f}, {runs} runs)"
+                    for s, ratio, lo, hi, runs in thin) if thin else ""),
+        "verdict": verdict,
         "evidence": "[sensitivity.md](sensitivity.md) (the thickness from every start), "
                     "[statistics](statistics/README.md)"})
 
