@@ -75,7 +75,9 @@ def main():
                   "speed-up: time per step before / now, median of the rounds (range)"], rows)
     body += (f"\n\n{args.rounds} rounds; in each, every build runs every state in a process "
              f"of its own: 5 blocks of {args.steps} steps after 200 untimed, the median "
-             "block. The new defaults of each build, the wind fix on.\n")
+             "block, timed by the process's CPU time (benchmarks/time_state.py: waiting for a "
+             "core on a shared machine does not count). The new defaults of each build, the "
+             "wind fix on.\n")
     write_doc("builds", f"This build against {rev}",
               f"python benchmarks/compare_builds.py {args.rev} --rounds {args.rounds} "
               f"--steps {args.steps}", body)

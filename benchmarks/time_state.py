@@ -1,5 +1,9 @@
 """Time one run of the defaults on a benchmark state; prints 'us_per_step phys_s_per_wall_s'.
 
+The time is the process's CPU time (LAMMPS runs on one thread here), not the wall clock:
+on a machine shared with study runs, the time a process waits for a core does not count,
+so two builds timed one after the other compare far more closely.
+
 Run by benchmarks/compare_builds.py with the Python of each build (so it imports that
 build's package and plugin): it must work with older builds, so it uses only
 check_run and open_system, which every build since the plugin has.
@@ -30,9 +34,9 @@ def main():
         gc.freeze()  # as a run does
         per_step = []
         for _ in range(5):
-            t0 = time.perf_counter()
+            t0 = time.process_time()
             lmp.command(f"run {steps} pre no post no")
-            per_step.append((time.perf_counter() - t0) / steps)
+            per_step.append((time.process_time() - t0) / steps)
     finally:
         lmp.close()
     t = sorted(per_step)[2]

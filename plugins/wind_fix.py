@@ -39,7 +39,7 @@ import numpy as np
 
 from saltation import fluid_forces, wind_profile
 from saltation.grain_surface import surface_of_grains
-from saltation.parameters import uses_plugin
+from saltation.parameters import depth, uses_plugin
 from saltation.plugins import contact_plugin, wind_kernels
 
 
@@ -108,8 +108,10 @@ class WindFix:
         self.y0 = p["roughness"] * D
         self.dy = p["slab_height"] * D
         self.width = p["box_width"] * D
-        # horizontal cross-section L_x T (m^2) of the stress and of q~ alike
-        self.area = self.width * p["system_thickness"] * D
+        # horizontal cross-section L_x T (2D) or L_x L_z (3D), m^2, of the stress and q~ alike
+        self.dim = int(p["dimension"])
+        self.area = self.width * depth(p)
+        self.depth_3d = depth(p) if self.dim == 3 else 0.0  # the solid fraction's depth
         # the grain stress counts every grain, or only the moving ones (grain_stress)
         self.stress_speed_sq = p["settle_speed"] ** 2 if p["grain_stress"] == "moving" else 0.0
         self.lid_y = float(lid_y)
@@ -275,7 +277,7 @@ class WindFix:
         px, vmax, bad, lid = wind_kernels.apply_fluid_forces(
             x, v, radius, mass, types, 1, f, re_visc, self.rho_a, self.law, self.lift_ratio,
             self.ut, self.ub, self.yl, self.origin, self.y0, self.h0, self.kappa, self.dy,
-            self.binned, 0.0 if moving else weight, self.lid_y, self._work)
+            self.binned, 0.0 if moving else weight, self.lid_y, self._work, self.dim)
         if moving and bad < 0:
             wind_kernels.bin_moving_drag(x, v, types, 1, f, self.dy, self.binned, weight,
                                          self.stress_speed_sq)
@@ -340,7 +342,7 @@ class WindFix:
             self.yl[:] = 0.0
             return
         self.origin = surface_of_grains(x[:nlocal, 1], radius, self.dy, self.width, self.D,
-                                        self.phi)
+                                        self.phi, self.depth_3d)
         self.clipped = wind_profile.integrate_profile(self.tau, self.u_star, self.rho_a,
                                                       self.kappa, self.y0, self.origin, self.dy,
                                                       self.ut, self.ub, self.yl)

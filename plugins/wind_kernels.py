@@ -8,15 +8,18 @@ import math
 
 
 from saltation.compiled import jit
-from saltation.fluid_forces import CHENG, cube_roots, drag_force, lift_force
+from saltation.fluid_forces import CHENG, cube_roots, drag_factor, lift_force
 from saltation.wind_profile import wind_at
 
 
 @jit
 def apply_fluid_forces(x, v, radius, mass, types, mobile_type, f, re_visc, rho_a, law,
                        lift_ratio, ut, ub, yl, origin, y0, h0, kappa, dy, binned_force,
-                       weight, lid_y, work):
+                       weight, lid_y, work, dim=2):
     """Write drag (and lift if lift_ratio > 0) into f for every mobile grain.
+
+    dim 3: the drag also opposes the spanwise velocity v_z (the air has none); dim 2 never
+    reads v_z.
 
     Adds weight * F_x into binned_force by slab of the grain centre. ``work``: a
     (4, >= n) scratch array (the wind and its shear at each grain, |v_r|^2, its cube
@@ -39,11 +42,15 @@ def apply_fluid_forces(x, v, radius, mass, types, mobile_type, f, re_visc, rho_a
                 and math.isfinite(vy)):
             bad = i
             continue
+        vz = v[i, 2] if dim == 3 else 0.0
+        if dim == 3 and not (math.isfinite(vz) and math.isfinite(x[i, 2])):
+            bad = i
+            continue
         u, dudy = wind_at(yi, ut, ub, yl, origin, y0, h0, kappa, dy)
         u_at[i] = u
         dudy_at[i] = dudy
         vrx = vx - u
-        speed_sq[i] = vrx * vrx + vy * vy
+        speed_sq[i] = vrx * vrx + vy * vy + vz * vz
     # |v_r|^(2/3) of all grains at once, for Cheng's drag (no library call per grain)
     if law == CHENG:
         cube_roots(speed_sq[:n], cbrt_sq[:n])
@@ -68,13 +75,16 @@ def apply_fluid_forces(x, v, radius, mass, types, mobile_type, f, re_visc, rho_a
         if re_visc[i] != last_visc:  # the same for every grain with the mean-D Reynolds number
             last_visc = re_visc[i]
             a = (32.0 * last_visc) ** (2.0 / 3.0)
-        fx, fy = drag_force(vrx, vy, d, rho_a, last_visc, law, a, cr)
+        vz = v[i, 2] if dim == 3 else 0.0
+        c = drag_factor(speed_sq[i], d, rho_a, last_visc, law, a, cr)
+        fx = c * vrx
+        fy = c * vy
         if lift_ratio > 0.0:
             fy += lift_force(vrx, vy, u, dudy_at[i], vx, d, rho_a, last_visc, law, lift_ratio,
-                             a, cr)
+                             a, cr, vz)
         f[i, 0] = fx
         f[i, 1] = fy
-        f[i, 2] = 0.0
+        f[i, 2] = c * vz
         k = int(yi / dy)
         if k < 0:
             k = 0
@@ -82,7 +92,7 @@ def apply_fluid_forces(x, v, radius, mass, types, mobile_type, f, re_visc, rho_a
             k = nslab - 1
         binned_force[k] += weight * fx
         px += mass[i] * vx
-        s = vx * vx + vy * vy
+        s = vx * vx + vy * vy + vz * vz
         if s > vmax:
             vmax = s
         if yi + radius[i] >= lid_y:
@@ -102,7 +112,8 @@ def bin_moving_drag(x, v, types, mobile_type, f, dy, binned_force, weight, speed
             continue
         vx = v[i, 0]
         vy = v[i, 1]
-        if vx * vx + vy * vy < speed_sq:
+        vz = v[i, 2]  # 0 in 2D
+        if vx * vx + vy * vy + vz * vz < speed_sq:
             continue
         k = int(x[i, 1] / dy)
         if k < 0:

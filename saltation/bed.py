@@ -1,10 +1,12 @@
 """Bed preparation: pour the mobile grains on a floor of immobile grains and let them settle.
 
 The floor is one layer of grains (same size distribution) side by side along x,
-resting on y = 0, with equal gaps far smaller than any grain. The mobile grains
-start on a loose staggered lattice above it with a little random jitter and fall
-under gravity, with no wind, until the fastest one is slower than
-``bed_speed_tolerance``. The result is a LAMMPS data file (atom types: 1 mobile,
+resting on y = 0, with equal gaps far smaller than any grain; in 3D (dimension=3) such
+rows at z spaced by at most one diameter (frozen floor grains may overlap: they never
+touch each other), so that no grain passes between four of them. The mobile grains
+start on a loose staggered lattice above it (in 3D, layers of an x-z lattice) with a
+little random jitter and fall under gravity, with no wind, until the fastest one is
+slower than ``bed_speed_tolerance``. The result is a LAMMPS data file (atom types: 1 mobile,
 2 floor) plus a JSON sidecar with the seed, parameters and versions.
 """
 from __future__ import annotations
@@ -27,8 +29,8 @@ class BedError(RuntimeError):
     pass
 
 
-def floor_layer(p: dict, rng: np.random.Generator):
-    """Diameters and x, y (m) of the floor grains filling the periodic width."""
+def floor_row(p: dict, rng: np.random.Generator):
+    """Diameters and x, y (m) of one row of floor grains filling the periodic width."""
     width = p["box_width"] * p["diameter"]
     d = physics.draw_diameters(int(2 * p["box_width"]) + 16, p, rng)
     n = int(np.searchsorted(np.cumsum(d), width))  # as many as fit side by side
@@ -38,8 +40,23 @@ def floor_layer(p: dict, rng: np.random.Generator):
     return d, x, d / 2
 
 
+def floor_layer(p: dict, rng: np.random.Generator):
+    """Diameters and x, y, z (m) of the floor grains: one row along x in 2D (z = 0); in 3D
+    ceil(box_depth) rows evenly spaced along the periodic z, each drawn anew."""
+    if p["dimension"] == 2:
+        d, x, y = floor_row(p, rng)
+        return d, x, y, np.zeros_like(x)
+    rows = int(np.ceil(p["box_depth"] - 1e-9))
+    pitch = p["box_depth"] * p["diameter"] / rows
+    parts = [floor_row(p, rng) for _ in range(rows)]
+    z = np.concatenate([np.full(part[0].size, (k + 0.5) * pitch) for k, part in enumerate(parts)])
+    d, x, y = (np.concatenate([part[i] for part in parts]) for i in range(3))
+    return d, x, y, z
+
+
 def initial_grains(p: dict, rng: np.random.Generator, floor_top: float):
-    """Diameters and a loose staggered lattice of start positions of the mobile grains."""
+    """Diameters and a loose staggered lattice of start positions (x, y, z) of the mobile
+    grains (in 3D, each row of the lattice is an x-z layer)."""
     D = p["diameter"]
     width = p["box_width"] * D
     n = p["n_grains"]
@@ -47,17 +64,23 @@ def initial_grains(p: dict, rng: np.random.Generator, floor_top: float):
     _, dmax = physics.diameter_range(p)
     s = 1.1 * dmax
     per_row = int(width / s)
-    rows = int(np.ceil(n / per_row))
+    across = 1 if p["dimension"] == 2 else max(int(p["box_depth"] * D / s), 1)
+    rows = int(np.ceil(n / (per_row * across)))
     if floor_top + (rows + 1) * s > 0.9 * p["box_height"] * D:
         raise parameters.ConfigError(f"{n} grains do not fit below the lid at "
                                      f"{p['box_height']} D: raise box_height or lower "
                                      "n_grains")
     i = np.arange(n)
-    row, col = i // per_row, i % per_row
+    row, col = i // (per_row * across), i % per_row
     x = (col + 0.5 * (row % 2) + 0.5) * (width / per_row)
     x += rng.uniform(-0.04, 0.04, n) * s
     y = floor_top + s * (row + 1.0)
-    return d, x % width, y
+    if p["dimension"] == 2:
+        return d, x % width, y, np.zeros(n)
+    depth = p["box_depth"] * D
+    lane = (i // per_row) % across
+    z = (lane + 0.5 * (row % 2) + 0.5) * (depth / across) + rng.uniform(-0.04, 0.04, n) * s
+    return d, x % width, y, z % depth
 
 
 def prepare_bed(out: str | Path, seed: int, overrides: dict | None = None, quiet=False) -> dict:
@@ -83,15 +106,18 @@ def prepare_bed(out: str | Path, seed: int, overrides: dict | None = None, quiet
 def _pour(out: Path, seed: int, p: dict, quiet: bool, watch, staged) -> dict:
     rng = np.random.default_rng(seed)
     D = p["diameter"]
-    fd, fx, fy = floor_layer(p, rng)
-    md, mx, my = initial_grains(p, rng, floor_top=float(fd.max()))
+    fd, fx, fy, fz = floor_layer(p, rng)
+    md, mx, my, mz = initial_grains(p, rng, floor_top=float(fd.max()))
     n_floor = fd.size
     types = np.concatenate([np.full(md.size, datafile.MOBILE), np.full(n_floor, datafile.FLOOR)])
     start = out.with_name(out.name + ".start")
+    three = p["dimension"] == 3
     datafile.write_data(start, types=types, diameters=np.concatenate([md, fd]),
                         density=p["grain_density"], x=np.concatenate([mx, fx]),
                         y=np.concatenate([my, fy]), box_width=p["box_width"] * D,
-                        box_height=p["box_height"] * D, title=f"bed start, seed {seed}")
+                        box_height=p["box_height"] * D, title=f"bed start, seed {seed}",
+                        z=np.concatenate([mz, fz]) if three else None,
+                        box_depth=p["box_depth"] * D if three else None)
     variables = system_variables(p, str(start))
     dt = variables["dt"]
     lmp = new_lammps()
@@ -108,7 +134,7 @@ def _pour(out: Path, seed: int, p: dict, quiet: bool, watch, staged) -> dict:
             t += chunk * dt
             a = mobile_views(lmp)
             mob = a["type"] == datafile.MOBILE
-            vmax = float(np.sqrt((a["v"][mob, :2] ** 2).sum(axis=1)).max())
+            vmax = float(np.sqrt((a["v"][mob, :p["dimension"]] ** 2).sum(axis=1)).max())
             progress.update(t, f"fastest grain {vmax:.2e} m/s")
             watch.check(f"pouring the bed at t = {t:.3f} s: {out} not written")
             if t > 0.05 and vmax < p["bed_speed_tolerance"]:

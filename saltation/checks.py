@@ -20,32 +20,44 @@ from saltation.simulation import check_run, run
 from saltation.system import mobile_views, system_variables
 
 
-def write_grain_box(path, grains, width_D=20.0, height_D=75.0, seed=0):
-    """A data file with a floor layer and the given mobile grains [(d, x, y, vx, vy)] (SI)."""
-    p = parameters.resolve({"box_width": width_D, "box_height": height_D})
+def write_grain_box(path, grains, width_D=20.0, height_D=75.0, seed=0, depth_D=None):
+    """A data file with a floor layer and the given mobile grains [(d, x, y, vx, vy)] (SI);
+    ``depth_D``: a 3D box that deep (D), the grains then (d, x, y, z, vx, vy, vz)."""
+    three = depth_D is not None
+    over = {"box_width": width_D, "box_height": height_D}
+    if three:
+        over |= {"dimension": 3, "box_depth": depth_D}
+    p = parameters.resolve(over)
     D = p["diameter"]
-    fd, fx, fy = floor_layer(p, np.random.default_rng(seed))
-    g = np.array(grains, dtype=float).reshape(-1, 5)
-    n = len(g)
+    fd, fx, fy, fz = floor_layer(p, np.random.default_rng(seed))
+    g = np.array(grains, dtype=float).reshape(-1, 7 if three else 5)
+    if not three:  # (d, x, y, vx, vy) -> (d, x, y, z = 0, vx, vy, vz = 0)
+        g = np.c_[g[:, :3], np.zeros(len(g)), g[:, 3:], np.zeros(len(g))]
+    n, zero = len(g), np.zeros(fd.size)
     datafile.write_data(
         path, types=np.r_[np.full(n, datafile.MOBILE), np.full(fd.size, datafile.FLOOR)],
         diameters=np.r_[g[:, 0], fd], density=p["grain_density"], x=np.r_[g[:, 1], fx],
-        y=np.r_[g[:, 2], fy], vx=np.r_[g[:, 3], np.zeros(fd.size)],
-        vy=np.r_[g[:, 4], np.zeros(fd.size)], box_width=width_D * D, box_height=height_D * D)
+        y=np.r_[g[:, 2], fy], vx=np.r_[g[:, 4], zero], vy=np.r_[g[:, 5], zero],
+        z=np.r_[g[:, 3], fz] if three else None, vz=np.r_[g[:, 6], zero] if three else None,
+        box_width=width_D * D, box_height=height_D * D,
+        box_depth=depth_D * D if three else None)
 
 
 def single_grain_run(workdir, grain, duration, overrides, u_star=1e-9, scene="plain",
-                     width_D=20.0, height_D=75.0, name="run"):
-    """Run one mobile grain (d, x, y, vx, vy) through LAMMPS and the wind fix.
+                     width_D=20.0, height_D=75.0, name="run", depth_D=None):
+    """Run one mobile grain (d, x, y, vx, vy) through LAMMPS and the wind fix; ``depth_D``:
+    in a 3D box that deep (D), the grain (d, x, y, z, vx, vy, vz).
 
     Returns (HDF5 path, RunSpec). The dump (every 1 ms unless overridden) holds the
     trajectory.
     """
     workdir = Path(workdir)
     bed = workdir / f"{name}.data"
-    write_grain_box(bed, [grain], width_D, height_D)
+    write_grain_box(bed, [grain], width_D, height_D, depth_D=depth_D)
     ov = {"n_grains": 1, "box_width": width_D, "box_height": height_D, "n_released": 0,
           "stop_when_settled": False, "dump_interval": 1e-3, "flux_interval": 1e-3}
+    if depth_D is not None:
+        ov |= {"dimension": 3, "box_depth": depth_D}
     ov.update(overrides)
     spec = check_run(bed, scene, duration, seed=0, out=workdir / f"{name}.h5",
                      u_star=u_star, overrides=ov)
@@ -140,14 +152,19 @@ def collide(workdir, grains, types, normal_speed, gap_axis, p, box=(20, 75)):
     return e, (t_out - t_in) * cc.dt, v
 
 
-def restitution_over_phases(workdir, p, kind, d1, d2=None, n=32, speed=1.0):
+def restitution_over_phases(workdir, p, kind, d1, d2=None, n=32, speed=1.0, angle=None):
     """Restitution of n head-on collisions whose contacts start at n evenly spaced
     phases of a time step, all in one LAMMPS run (no gravity, no wind).
 
     kind: "pair" (grains d1 and d2 meet along x at +-speed/2), "floor" (d1 falls on a
     frozen floor grain d2 at speed) or "wall" (d1 falls on the bottom wall). Diameters in
-    m. Returns the n restitution coefficients (relative normal speed after / before).
+    m. ``angle`` (rad, pairs only): a 3D box in which the pairs meet along the normal
+    (cos angle, 0, sin angle) in the x-z plane. Returns the n restitution coefficients
+    (relative normal speed after / before).
     """
+    three = angle is not None
+    normal = np.array([math.cos(angle), 0.0, math.sin(angle)]) if three else np.array([1.0, 0, 0])
+    depth_D = 12.0  # the 3D box's depth: room for the pairs' spanwise spread
     D = p["diameter"]
     cc = physics.contact_coefficients(p)
     dt = cc.dt
@@ -158,23 +175,30 @@ def restitution_over_phases(workdir, p, kind, d1, d2=None, n=32, speed=1.0):
     for k in range(n):
         if kind == "pair":
             y = (4.0 + 4.0 * k) * D
-            x1 = 5 * D
-            rows += [(d1, x1, y, speed / 2, 0.0), (d2, x1 + (d1 + d2) / 2 + gap[k], y, -speed / 2, 0.0)]
+            c1 = np.array([5 * D, y, 3 * D])
+            c2 = c1 + ((d1 + d2) / 2 + gap[k]) * normal
+            v1, v2 = 0.5 * speed * normal, -0.5 * speed * normal
+            rows += [(d1, c1[0], c1[1], c1[2], v1[0], 0.0, v1[2]),
+                     (d2, c2[0], c2[1], c2[2], v2[0], 0.0, v2[2])]
             types += [datafile.MOBILE, datafile.MOBILE]
         elif kind == "floor":
             x = (2.0 + 4.0 * k) * D
-            rows += [(d1, x, d2 / 2 + (d1 + d2) / 2 + gap[k], 0.0, -speed), (d2, x, d2 / 2, 0.0, 0.0)]
+            rows += [(d1, x, d2 / 2 + (d1 + d2) / 2 + gap[k], 0.0, 0.0, -speed, 0.0),
+                     (d2, x, d2 / 2, 0.0, 0.0, 0.0, 0.0)]
             types += [datafile.MOBILE, datafile.FLOOR]
         else:
-            rows.append((d1, (2.0 + 4.0 * k) * D, d1 / 2 + gap[k], 0.0, -speed))
+            rows.append((d1, (2.0 + 4.0 * k) * D, d1 / 2 + gap[k], 0.0, 0.0, -speed, 0.0))
             types.append(datafile.MOBILE)
-    g = np.array(rows, float)
+    g = np.array(rows, float)  # d, x, y, z, vx, vy, vz
     path = Path(workdir) / f"phases_{kind}.data"
     height_D = 4.0 * n + 8 if kind == "pair" else 20.0
     datafile.write_data(path, types=types, diameters=g[:, 0], density=p["grain_density"],
-                        x=g[:, 1], y=g[:, 2], vx=g[:, 3], vy=g[:, 4], box_width=width_D * D,
-                        box_height=height_D * D)
+                        x=g[:, 1], y=g[:, 2], vx=g[:, 4], vy=g[:, 5], box_width=width_D * D,
+                        box_height=height_D * D, z=g[:, 3] if three else None,
+                        vz=g[:, 6] if three else None, box_depth=depth_D * D if three else None)
     q = dict(p, box_width=width_D, box_height=height_D, gravity=0.0)
+    if three:
+        q |= {"dimension": 3, "box_depth": depth_D}
     # the longest contact here: the heaviest pair at the lowest restitution, with margin
     _, dmax = physics.diameter_range(p)
     m_max = float(physics.sphere_mass(dmax, p["grain_density"]))
@@ -195,7 +219,8 @@ def restitution_over_phases(workdir, p, kind, d1, d2=None, n=32, speed=1.0):
     finally:
         lmp.close()
     if kind == "pair":
-        v1, v2 = v[0::2, 0], v[1::2, 0]
-        assert np.all(x[1::2, 0] - x[0::2, 0] > r[0::2] + r[1::2]), "a contact did not end"
+        v1, v2 = v[0::2] @ normal, v[1::2] @ normal
+        sep = np.linalg.norm(x[1::2] - x[0::2], axis=1)
+        assert np.all(sep > r[0::2] + r[1::2]), "a contact did not end"
         return (v2 - v1) / speed
     return v[:, 1] / speed

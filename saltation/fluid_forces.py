@@ -62,19 +62,27 @@ def drag_speed_coefficient(speed_sq, visc_speed, law, a=-1.0, cbrt_sq=-1.0):
 
 
 @jit
+def drag_factor(speed_sq, d, rho_a, visc_speed, law, a=-1.0, cbrt_sq=-1.0):
+    """-(pi d^2 / 8) rho_a C_d |v_r| (kg/s) at |v_r|^2 = speed_sq: the drag on a sphere of
+    diameter d is this times v_r, component by component (x, y, and z in 3D)."""
+    return -(math.pi * d * d / 8.0) * rho_a * drag_speed_coefficient(speed_sq, visc_speed, law,
+                                                                    a, cbrt_sq)
+
+
+@jit
 def drag_force(vrx, vry, d, rho_a, visc_speed, law, a=-1.0, cbrt_sq=-1.0):
-    """Drag (N) on a sphere of diameter d moving at v_r relative to the air:
-    F = -(pi d^2 / 8) rho_a C_d |v_r| v_r."""
-    c = -(math.pi * d * d / 8.0) * rho_a * drag_speed_coefficient(vrx * vrx + vry * vry,
-                                                                 visc_speed, law, a, cbrt_sq)
+    """Drag (N) on a sphere of diameter d moving at v_r relative to the air, in the x-y
+    plane: F = -(pi d^2 / 8) rho_a C_d |v_r| v_r."""
+    c = drag_factor(vrx * vrx + vry * vry, d, rho_a, visc_speed, law, a, cbrt_sq)
     return c * vrx, c * vry
 
 
 @jit
 def lift_force(vrx, vry, u, dudy, vx, d, rho_a, visc_speed, law, lift_ratio, a=-1.0,
-               cbrt_sq=-1.0):
-    """Vertical lift (N): (pi d^3/4) rho_a C_l (u - v_x) du/dy with C_l = lift_ratio C_d."""
-    speed_sq = vrx * vrx + vry * vry
+               cbrt_sq=-1.0, vrz=0.0):
+    """Vertical lift (N): (pi d^3/4) rho_a C_l (u - v_x) du/dy with C_l = lift_ratio C_d
+    (vrz: the spanwise relative velocity of a 3D run, in |v_r| only)."""
+    speed_sq = vrx * vrx + vry * vry + vrz * vrz
     if speed_sq == 0.0:
         return 0.0
     cd = drag_speed_coefficient(speed_sq, visc_speed, law, a, cbrt_sq) / math.sqrt(speed_sq)

@@ -20,8 +20,21 @@ def _disc_area_below(z, r):
 
 
 @jit
-def solid_fraction(y, radius, n, dy, width, out):
-    """Area fraction of grains (discs through their centres) in each slab, exact per disc."""
+def _ball_volume_below(z, r):
+    """Volume of a ball of radius r below the plane at height z from its centre."""
+    if z <= -r:
+        return 0.0
+    if z >= r:
+        return 4.0 / 3.0 * math.pi * r * r * r
+    h = r + z  # the cap's height
+    return math.pi * h * h * (3.0 * r - h) / 3.0
+
+
+@jit
+def solid_fraction(y, radius, n, dy, width, out, depth=0.0):
+    """Solid fraction of the grains in each slab, exact per grain: in 2D (depth 0) the
+    area fraction of discs through their centres over width x dy; in 3D the volume
+    fraction of balls over width x depth x dy (the horizontal average)."""
     out[:] = 0.0
     nslab = out.shape[0]
     for i in range(n):
@@ -30,9 +43,13 @@ def solid_fraction(y, radius, n, dy, width, out):
         k1 = min(int((y[i] + r) / dy), nslab - 1)
         for k in range(k0, k1 + 1):
             lo = k * dy - y[i]
-            out[k] += _disc_area_below(lo + dy, r) - _disc_area_below(lo, r)
+            if depth > 0.0:
+                out[k] += _ball_volume_below(lo + dy, r) - _ball_volume_below(lo, r)
+            else:
+                out[k] += _disc_area_below(lo + dy, r) - _disc_area_below(lo, r)
+    norm = width * dy * (depth if depth > 0.0 else 1.0)
     for k in range(nslab):
-        out[k] /= width * dy
+        out[k] /= norm
 
 
 @jit
@@ -83,9 +100,9 @@ def grain_surface(phi, dy, diameter):
     return y[k] + (a - half) / (a - b) * (y[k + 1] - y[k])
 
 
-def surface_of_grains(y, radius, dy, width, diameter, phi):
-    """Grain surface (m) of grains at heights y: fills phi (solid fraction per slab)
-    and applies ``grain_surface`` to it."""
+def surface_of_grains(y, radius, dy, width, diameter, phi, depth=0.0):
+    """Grain surface (m) of grains at heights y: fills phi (solid fraction per slab; depth
+    > 0: of a 3D box that deep, m) and applies ``grain_surface`` to it."""
     y = np.ascontiguousarray(y, dtype=float)
-    solid_fraction(y, radius, y.size, dy, width, phi)
+    solid_fraction(y, radius, y.size, dy, width, phi, depth)
     return grain_surface(phi, dy, diameter)

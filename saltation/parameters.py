@@ -112,6 +112,13 @@ PARAMETERS: tuple[Parameter, ...] = (
        maximum=1.0e5, bed=True),
     _P("box_height", 75.0, "D", "height of the reflecting lid", "letter", minimum=10.0,
        maximum=1.0e5, bed=True),
+    _P("dimension", 2, "1", "2: discs in the x-y plane, the stress area A = L_x T "
+       "(system_thickness); 3: spheres in a box periodic along z too, A = L_x L_z (box_depth)",
+       "design card: 2D (the letter's model); 3 measures which T a 2D slice stands for",
+       minimum=2, maximum=3, bed=True),
+    _P("box_depth", 4.0, "D", "spanwise periodic width L_z of a 3D box (dimension=3 only)",
+       "choice: the narrowest 3D box of the thickness study (docs/model.md, 3D)",
+       minimum=1.0, maximum=1.0e4, bed=True),
     # --- contacts ---------------------------------------------------------
     _P("contact_model", "normal", "-", "normal: spring-dashpot on the normal, momentum "
        "conserving, e per pair; letter: the letter's law, forces scaled by each grain's own "
@@ -271,6 +278,18 @@ def resolve(overrides: dict[str, Any] | None = None) -> dict[str, Any]:
                               f"restitution correction (omega_0 dt = {om:.3g} rad of the "
                               f"shortest contact, limit {OMEGA_LIMIT}): lower dt_fraction or "
                               "set restitution_correction=false")
+    if values["dimension"] == 2 and values["box_depth"] != BY_NAME["box_depth"].default:
+        raise ConfigError(f"box_depth = {values['box_depth']:g} D is the spanwise width of a 3D "
+                          "box: set dimension=3 with it, or leave it out (a 2D system's depth "
+                          "is system_thickness)")
+    if values["dimension"] == 3 and values["system_thickness"] != \
+            BY_NAME["system_thickness"].default:
+        raise ConfigError(f"system_thickness = {values['system_thickness']:g} D is the 2D "
+                          "model's stand-in for the spanwise width; a 3D box has a real one: "
+                          "leave system_thickness out and set box_depth")
+    if values["dimension"] == 3 and not uses_plugin(values):
+        raise ConfigError("dimension=3 runs on the project's plugin only so far (contact_model "
+                          "normal or letter with pair_backend=plugin)")
     if values["release_height_max"] < values["release_height_min"]:
         raise ConfigError("release_height_max must be >= release_height_min")
     if values["grain_density"] <= values["air_density"]:
@@ -287,7 +306,18 @@ OMEGA_LIMIT = 1.2
 # Parameters added after runs were recorded, with the value that reproduces the runs made
 # before they existed (a record that lacks one was made with this value): records of the
 # same model compare equal with and without them (analysis/survival.read_records).
-ADDED_LATER = {"grain_stress": "all", "system_thickness": 1.0}
+ADDED_LATER = {"grain_stress": "all", "system_thickness": 1.0, "dimension": 2, "box_depth": 4.0}
+
+
+def depth_in_d(p: dict) -> float:
+    """The depth (in D) of the horizontal area A = L_x x depth over which the grain stress
+    and q~ are taken: the 2D system's thickness T, or a 3D box's spanwise width L_z."""
+    return float(p["box_depth"] if p.get("dimension", 2) == 3 else p.get("system_thickness", 1.0))
+
+
+def depth(p: dict) -> float:
+    """``depth_in_d`` in m."""
+    return depth_in_d(p) * float(p["diameter"])
 
 
 def uses_plugin(p: dict) -> bool:

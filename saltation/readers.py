@@ -548,7 +548,7 @@ def open_dump(path, dt: float, what: str = "dump"):
 # the parameters a bed's grains carry: a run whose values differ would record what its
 # grains are not (its other bed parameters only shaped how the bed settled)
 GRAIN_PARAMETERS = ("n_grains", "box_width", "box_height", "diameter", "diameter_spread",
-                    "diameter_cutoff", "grain_density")
+                    "diameter_cutoff", "grain_density", "dimension", "box_depth")
 
 
 def read_bed(path) -> dict:

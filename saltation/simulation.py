@@ -84,6 +84,10 @@ def check_run(bed, scene, duration, seed, out, theta=None, u_star=None, override
         theta = physics.theta_from_u_star(u_star, p)
     if scene not in SCENES:
         raise ConfigError(f"unknown scene {scene!r}: choose one of {', '.join(SCENES)}")
+    if scene == "perturb" and p["dimension"] == 3:
+        raise ConfigError("the perturb scene lifts the topmost grain of each column along x; "
+                          "its 3D form (columns over x and z) is not written yet: run plain or "
+                          "lift in 3D")
     duration = float(duration)
     if not (math.isfinite(duration) and duration > 0):
         raise ConfigError(f"the duration must be > 0 s, got {duration}")
@@ -110,6 +114,18 @@ def check_run(bed, scene, duration, seed, out, theta=None, u_star=None, override
         raise ConfigError(f"bed file {bed} is {(head['xhi'] or 0) - (head['xlo'] or 0):.6g} m "
                           f"wide but box_width * diameter = {width:.6g} m: use a bed made with "
                           "the same box_width and diameter")
+    flat = bool((bed_data["atoms"]["z"] == 0.0).all())
+    if p["dimension"] == 2 and not flat:
+        raise ConfigError(f"bed file {bed} holds grains off the plane z = 0 (a 3D bed): run "
+                          "it with --set dimension=3 and its box_depth, or make a 2D bed")
+    if p["dimension"] == 3:
+        depth = p["box_depth"] * p["diameter"]
+        have = (head["zhi"] or 0.0) - (head["zlo"] or 0.0)
+        if flat or not math.isclose(have, depth, rel_tol=1e-6):
+            raise ConfigError(f"bed file {bed} is {'a 2D bed' if flat else f'{have:.6g} m deep'}"
+                              f" but this 3D run needs box_depth * diameter = {depth:.6g} m: "
+                              "make a bed with `saltation bed --set dimension=3 --set "
+                              f"box_depth={p['box_depth']:g}`")
     readers.check_bed_made_with(bed, bed_data["atoms"], p)
     if parameters.uses_plugin(p):
         from saltation.plugins import contact_plugin

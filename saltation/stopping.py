@@ -14,8 +14,11 @@ def flux_threshold(p) -> float:
     thick, and q~ is the grains' momentum over the area A = L_x T (system_thickness T, in
     D), so the same grains give q~ / T: the threshold scales with 1 / T and stands for the
     same motion at every thickness (without it a bed at rest of T = 0.125 D, whose creep at
-    a few mm/s puts q~ above 1e-4, would count as transporting)."""
-    return float(p["settle_flux_threshold"]) / float(p.get("system_thickness", 1.0))
+    a few mm/s puts q~ above 1e-4, would count as transporting). In 3D the depth is the
+    box's L_z (parameters.depth)."""
+    from saltation.parameters import depth_in_d
+
+    return float(p["settle_flux_threshold"]) / depth_in_d(p)
 
 
 def last_active_time(t, q, vmax, flux_threshold: float, speed: float, since: float) -> float:

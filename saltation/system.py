@@ -48,6 +48,7 @@ def system_variables(p: dict, data_file: str, floor: bool = True, restart=None) 
         "gravity": p["gravity"],
         "lid_height": p["box_height"] * p["diameter"],
         "bottom_wall": 0 if floor else 1,
+        "dimension": int(p["dimension"]),
     }
 
 

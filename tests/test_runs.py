@@ -288,7 +288,7 @@ def test_no_grain_fits_through_the_floor():
 
     p = parameters.resolve({})
     for seed in range(1, 6):
-        d, x, _ = floor_layer(p, np.random.default_rng(seed))
+        d, x, _, _ = floor_layer(p, np.random.default_rng(seed))
         width = p["box_width"] * D
         gaps = np.diff(np.r_[x - d / 2, width + x[0] - d[0] / 2]) - np.r_[d[:-1], d[-1]]
         smallest = (1 - p["diameter_cutoff"] * p["diameter_spread"]) * D

@@ -29,21 +29,25 @@ class Frames:
     diameter: np.ndarray  # (n_grains,) m
     mass: np.ndarray  # (n_grains,) kg
     box_x: float  # m
+    z: np.ndarray | None = None  # (n_frames, n_grains) m: spanwise (0 in 2D)
+    vz: np.ndarray | None = None  # m/s
 
 
 def read_dump(path, dt: float) -> Frames:
     """Read a run's dump with MDAnalysis; ``dt`` is the MD time step (s)."""
     u = open_dump(path, dt)
     order = np.argsort(u.atoms.ids)
-    rows = {k: [] for k in ("x", "y", "vx", "vy", "step")}
+    rows = {k: [] for k in ("x", "y", "z", "vx", "vy", "vz", "step")}
     diam = mass = None
     for ts in u.trajectory:
         pos = ts.positions[order].astype(np.float64)
         vel = ts.velocities[order].astype(np.float64)
         rows["x"].append(pos[:, 0])
         rows["y"].append(pos[:, 1])
+        rows["z"].append(pos[:, 2])
         rows["vx"].append(vel[:, 0])
         rows["vy"].append(vel[:, 1])
+        rows["vz"].append(vel[:, 2])
         rows["step"].append(ts.data.get("step", ts.frame))
         if diam is None:
             diam = np.asarray(ts.data["diameter"], dtype=np.float64)[order]
@@ -52,7 +56,8 @@ def read_dump(path, dt: float) -> Frames:
     step = np.array([int(s) for s in rows["step"]])
     return Frames(time=step * dt, step=step, ids=np.asarray(u.atoms.ids)[order],
                   x=np.array(rows["x"]), y=np.array(rows["y"]), vx=np.array(rows["vx"]),
-                  vy=np.array(rows["vy"]), diameter=diam, mass=mass, box_x=box_x)
+                  vy=np.array(rows["vy"]), diameter=diam, mass=mass, box_x=box_x,
+                  z=np.array(rows["z"]), vz=np.array(rows["vz"]))
 
 
 def flux(frames: Frames, thickness: float, flux_scale: float) -> np.ndarray:

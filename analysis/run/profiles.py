@@ -11,6 +11,7 @@ import numpy as np
 from MDAnalysis.analysis.base import AnalysisBase
 
 from saltation.grain_surface import solid_fraction
+from saltation.parameters import depth
 
 
 class GrainProfiles(AnalysisBase):
@@ -21,20 +22,23 @@ class GrainProfiles(AnalysisBase):
     universe : MDAnalysis Universe of a run's dump (``analysis.dump.open_dump``).
     edges : slab edges (m) relative to the bed level, increasing, evenly spaced.
     width : box length L_x (m).
-    depth : depth of the 2D box (m): one mean diameter, as in the flux q.
+    depth : depth of the area of the flux q (m): the 2D system's thickness T, or the
+        spanwise width L_z of a 3D box.
+    three_d : the dump is of a 3D run: the solid fraction is of balls over L_x L_z dy.
     bed_level : float, or (times (s), levels (m)) arrays: h0 at each frame is the level
         recorded nearest in time.
 
     After ``run()``, ``results`` holds (per slab, at ``results.heights``, the slab
     centres relative to h0):
-      * ``concentration``: solid (area) fraction of the discs, exact per disc;
+      * ``concentration``: solid fraction, exact per grain (2D: area fraction of the
+        discs; 3D: volume fraction of the balls);
       * ``flux_density``: sum m v_x / (L_x T dy) over grains centred in the slab, with T
         the depth of the 2D box (system_thickness D, as in the flux q): kg/(m^2 s); its
         integral over height is q (kg/(m s));
       * ``n_frames``.
     """
 
-    def __init__(self, universe, edges, width, depth, bed_level=0.0, **kwargs):
+    def __init__(self, universe, edges, width, depth, bed_level=0.0, three_d=False, **kwargs):
         super().__init__(universe.trajectory, **kwargs)
         edges = np.asarray(edges, dtype=float)
         steps = np.diff(edges)
@@ -48,6 +52,7 @@ class GrainProfiles(AnalysisBase):
         self.dy = float(steps[0])
         self.width = float(width)
         self.depth = float(depth)
+        self._ball_depth = self.depth if three_d else 0.0  # solid_fraction's 3D switch
         if np.ndim(bed_level) == 0:
             self._levels = (np.zeros(1), np.full(1, float(bed_level)))
         else:
@@ -73,7 +78,8 @@ class GrainProfiles(AnalysisBase):
         m = np.asarray(ts.data["mass"], dtype=np.float64)
         vx = ts.velocities[:, 0].astype(np.float64)
         keep = (y + r > 0.0) & (y - r < self.edges[-1] - self.edges[0])
-        solid_fraction(y[keep], r[keep], int(keep.sum()), self.dy, self.width, self._phi)
+        solid_fraction(y[keep], r[keep], int(keep.sum()), self.dy, self.width, self._phi,
+                       self._ball_depth)
         self._phi_sum += self._phi
         k = np.floor(y / self.dy).astype(int)
         inside = (k >= 0) & (k < self._q_sum.size)
@@ -147,8 +153,9 @@ def steady_profiles(h5_path, profile_top=40.0, profile_bottom=-5.0, slab=0.5):
         edges = np.arange(profile_bottom, profile_top + 0.5 * slab, slab) * D
         times = np.asarray(u.trajectory.dump_index.steps) * dt  # (no frame parsed for it)
         first = int(np.searchsorted(times, t_from))
-        thickness = D * float(a.get("system_thickness", 1.0))  # the wind fix's T (m)
-        prof = GrainProfiles(u, edges, float(a["box_width"]) * D, thickness, bed_level=levels)
+        thickness = depth(a)  # the wind fix's T, or L_z in 3D (m)
+        prof = GrainProfiles(u, edges, float(a["box_width"]) * D, thickness, bed_level=levels,
+                             three_d=int(a.get("dimension", 2)) == 3)
         prof.run(start=min(first, len(times) - 1))
         fr = read_dump(dump, dt)
         groups.update(grain_heights=prof.results.heights,

@@ -664,5 +664,7 @@ def flight_speed_sum(q_tilde, p) -> float:
     g D^3) L_x T D / m with m = rho_s pi D^3 / 6 (``p``: the run's parameters)."""
     s = p["grain_density"] / p["air_density"]
     D = p["diameter"]
-    return float(q_tilde * 6 * p["box_width"] * p.get("system_thickness", 1.0)
+    from saltation.parameters import depth_in_d
+
+    return float(q_tilde * 6 * p["box_width"] * depth_in_d(p)
                  * math.sqrt((s - 1) * p["gravity"] * D) / math.pi)

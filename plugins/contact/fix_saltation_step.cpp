@@ -146,7 +146,6 @@ Fix *FixSaltationStep::other_integrator() const
 
 void FixSaltationStep::init()
 {
-  if (domain->dimension != 2) error->all(FLERR, "fix saltation/step is 2D only");
   if (!atom->rmass_flag) error->all(FLERR, "fix saltation/step requires per-atom masses (rmass)");
   reset_dt();
   lid = domain->boxhi[1];
@@ -208,7 +207,9 @@ struct Vec3 {
 inline Vec3 *flat(double **a) { return reinterpret_cast<Vec3 *>(a[0]); }
 
 // the first half kick and the drift of the group's grains; returns the largest squared
-// speed of the step
+// speed of the step. DIM 2: the grains stay in the plane (v_z = 0, z never moves: what
+// enforce2d did); DIM 3: z is integrated as x is (no gravity, no lid along it)
+template <int DIM>
 double first_half(Vec3 *__restrict x, Vec3 *__restrict v, const Vec3 *__restrict f,
                   const Vec3 *__restrict fw, const double *__restrict im,
                   const int *__restrict mask, int groupbit, int nlocal, double dtf, double dtv,
@@ -220,16 +221,18 @@ double first_half(Vec3 *__restrict x, Vec3 *__restrict v, const Vec3 *__restrict
     const double dtfm = dtf * im[i];
     const double vx = v[i].x + dtfm * (f[i].x + fw[i].x);
     double vy = v[i].y + dtfm * (f[i].y + fw[i].y) - dg;
-    const double v2 = vx * vx + vy * vy;
+    const double vz = DIM == 3 ? v[i].z + dtfm * (f[i].z + fw[i].z) : 0.0;
+    const double v2 = vx * vx + vy * vy + (DIM == 3 ? vz * vz : 0.0);
     v2max = v2 > v2max ? v2 : v2max;  // one instruction (std::fmax is a libm call)
     double y = x[i].y + dtv * vy;
     if (y > lid) {  // the specular lid
       y = 2.0 * lid - y;
       vy = -vy;
     }
-    v[i] = {vx, vy, 0.0};
+    v[i] = {vx, vy, vz};
     x[i].x += dtv * vx;
     x[i].y = y;
+    if (DIM == 3) x[i].z += dtv * vz;
   }
   return v2max;
 }
@@ -251,8 +254,12 @@ double farthest_move_sq(const Vec3 *__restrict x, const Vec3 *__restrict xh, int
 void FixSaltationStep::initial_integrate(int /*vflag*/)
 {
   const double dg = dtf * g / force->ftm2v;  // half-step velocity change from gravity
-  const double v2max = first_half(flat(atom->x), flat(atom->v), flat(atom->f), flat(fwind),
-                                  invmass, atom->mask, groupbit, atom->nlocal, dtf, dtv, dg, lid);
+  const double v2max =
+      domain->dimension == 3
+          ? first_half<3>(flat(atom->x), flat(atom->v), flat(atom->f), flat(fwind), invmass,
+                          atom->mask, groupbit, atom->nlocal, dtf, dtv, dg, lid)
+          : first_half<2>(flat(atom->x), flat(atom->v), flat(atom->f), flat(fwind), invmass,
+                          atom->mask, groupbit, atom->nlocal, dtf, dtv, dg, lid);
   step_travel = dtv * std::sqrt(v2max);
   moves++;
   if (!checking) return;
@@ -308,11 +315,13 @@ void FixSaltationStep::final_integrate()
   const int *__restrict mask = atom->mask;
   const int nlocal = atom->nlocal;
   const double dg = dtf * g / force->ftm2v;
+  const bool three = domain->dimension == 3;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     const double dtfm = dtf * im[i];
     v[i].x += dtfm * (f[i].x + fw[i].x);
     v[i].y += dtfm * (f[i].y + fw[i].y) - dg;
+    if (three) v[i].z += dtfm * (f[i].z + fw[i].z);
   }
 }
 

@@ -5,7 +5,8 @@
    One pass per half step over the mobile grains for everything a saltation run does to
    them besides contacts (six LAMMPS fixes before: nve, gravity, wall/reflect at the lid,
    enforce2d, external for the wind, and the floor left out by freeze):
-   * velocity Verlet in x and y, with gravity G (m/s^2) along -y folded into the kick;
+   * velocity Verlet in x and y (and z in 3D), with gravity G (m/s^2) along -y folded
+     into the kick;
    * the wind: `fix_modify ID wind N` makes the fix call a callback every N steps (set
      with saltation_set_wind_callback, below; the same arguments as fix external's
      pf/callback) that writes the fluid force on every grain into the fix's per-atom
@@ -13,7 +14,8 @@
      nothing else sees it in f: dumps and computes of f show the contact forces);
    * the specular lid at the top of the box: a grain above it is mirrored back, its
      y velocity reversed (as fix wall/reflect);
-   * 2D: z velocity kept at zero, z never integrated.
+   * 2D (LAMMPS dimension 2): z velocity kept at zero, z never integrated; 3D: z as x
+     (periodic, no force along it but contacts and the wind's z component).
    Frozen floor grains are simply not in GROUP.
    neighbor_check yes: LAMMPS's test whether a grain has moved half the skin since the last
    neighbour-list build (Neighbor::check_distance, a pass over all atoms at every step) is

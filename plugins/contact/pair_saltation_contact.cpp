@@ -101,7 +101,6 @@ void PairSaltationContact::coeff(int narg, char **arg)
 
 void PairSaltationContact::init_style()
 {
-  if (domain->dimension != 2) error->all(FLERR, "pair saltation/contact is 2D only");
   if (!atom->radius_flag || !atom->rmass_flag)
     error->all(FLERR, "pair saltation/contact requires atom_style sphere (radius, rmass)");
   if (comm->ghost_velocity == 0)
@@ -236,6 +235,12 @@ void PairSaltationContact::build_coefficients()
 
 void PairSaltationContact::build_contact_list(double gap)
 {
+  if (domain->dimension == 3) build_contact_list_dim<3>(gap);
+  else build_contact_list_dim<2>(gap);
+}
+
+template <int DIM> void PairSaltationContact::build_contact_list_dim(double gap)
+{
   const Vec3 *__restrict x = reinterpret_cast<const Vec3 *>(atom->x[0]);
   const int inum = list->inum;
   const int *ilist = list->ilist, *numneigh = list->numneigh;
@@ -249,17 +254,18 @@ void PairSaltationContact::build_contact_list(double gap)
   int k = 0;
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
-    const double xi = x[i].x, yi = x[i].y;
+    const double xi = x[i].x, yi = x[i].y, zi = x[i].z;
     const int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
     const int begin = k;
     for (int jj = 0; jj < jnum; jj++, c++) {  // branch-free: write every pair, keep the near
       const int j = jlist[jj] & NEIGHMASK;
       const double dx = xi - x[j].x, dy = yi - x[j].y;
+      const double dz = DIM == 3 ? zi - x[j].z : 0.0;
       const double reach = c->radsum + gap;
       nj[k] = j;
       nc[k] = *c;
-      k += (c->cutsq >= 0.0) & (dx * dx + dy * dy < reach * reach);
+      k += (c->cutsq >= 0.0) & (dx * dx + dy * dy + (DIM == 3 ? dz * dz : 0.0) < reach * reach);
     }
     if (k > begin) rows.push_back({i, begin, k});
   }
@@ -299,7 +305,13 @@ void PairSaltationContact::compute(int eflag, int vflag)
   } else if (!contacts_valid) {
     build_contact_list(std::numeric_limits<double>::infinity());  // every pair
   }
+  if (domain->dimension == 3) contact_forces<3>();
+  else contact_forces<2>();
+}
 
+// the forces of the short contact list's pairs (DIM 2: x and y only, z never read)
+template <int DIM> void PairSaltationContact::contact_forces()
+{
   // flat, non-aliasing views of the per-atom arrays (LAMMPS stores x, v, f contiguously)
   const Vec3 *__restrict x = reinterpret_cast<const Vec3 *>(atom->x[0]);
   const Vec3 *__restrict v = reinterpret_cast<const Vec3 *>(atom->v[0]);
@@ -313,36 +325,42 @@ void PairSaltationContact::compute(int eflag, int vflag)
 
   for (const Row &row : rows) {
     const int i = row.i;
-    const double xi = x[i].x, yi = x[i].y;
-    const double vxi = v[i].x, vyi = v[i].y;
-    double fxi = 0.0, fyi = 0.0;
+    const double xi = x[i].x, yi = x[i].y, zi = DIM == 3 ? x[i].z : 0.0;
+    const double vxi = v[i].x, vyi = v[i].y, vzi = DIM == 3 ? v[i].z : 0.0;
+    double fxi = 0.0, fyi = 0.0, fzi = 0.0;
     for (int k = row.begin; k < row.end; k++) {
       const int j = nj[k];
       const double dx = xi - x[j].x, dy = yi - x[j].y;
-      const double rsq = dx * dx + dy * dy;
+      const double dz = DIM == 3 ? zi - x[j].z : 0.0;
+      const double rsq = dx * dx + dy * dy + (DIM == 3 ? dz * dz : 0.0);
       if (rsq >= c[k].cutsq) continue;
       const double r = std::sqrt(rsq), rinv = 1.0 / r;
-      const double nx = dx * rinv, ny = dy * rinv;
+      const double nx = dx * rinv, ny = dy * rinv, nz = DIM == 3 ? dz * rinv : 0.0;
       const double delta = c[k].radsum - r;
       if (delta > deepest * c[k].radsum) {  // rare: no division in the common case
         deepest = delta / c[k].radsum;
         deep_i = i;
         deep_j = j;
       }
-      const double vn = (vxi - v[j].x) * nx + (vyi - v[j].y) * ny;
+      double vn = (vxi - v[j].x) * nx + (vyi - v[j].y) * ny;
+      if (DIM == 3) vn += (vzi - v[j].z) * nz;
       const double fn_i = c[k].ks * delta - c[k].kd * vn;
       const double fn_j = c[k].ks_j * delta - c[k].kd_j * vn;
       fxi += fn_i * nx;
       fyi += fn_i * ny;
+      if (DIM == 3) fzi += fn_i * nz;
       if (newton_pair || j < nlocal) {
         f[j].x -= fn_j * nx;
         f[j].y -= fn_j * ny;
+        if (DIM == 3) f[j].z -= fn_j * nz;
       }
       if (evflag)
-        ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, fn_i * nx, fn_i * ny, 0.0, dx, dy, 0.0);
+        ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, fn_i * nx, fn_i * ny, fn_i * nz, dx,
+                     dy, dz);
     }
     f[i].x += fxi;
     f[i].y += fyi;
+    if (DIM == 3) f[i].z += fzi;
   }
   if (deep_i >= 0) {
     overlap_record[0] = deepest;

@@ -1,4 +1,4 @@
-/* pair_style saltation/contact: normal-only soft-sphere contacts in 2D.
+/* pair_style saltation/contact: normal-only soft-sphere contacts in 2D or 3D.
 
    pair_style saltation/contact LAW frozen FTYPE discrete yes|no [margin M]
    pair_coeff I J K E
@@ -19,7 +19,9 @@
                 any M >= 0 gives the same forces, it only changes the speed. auto: M
                 chosen anew at each remake from how fast the fastest grain moved (a bed at
                 rest: only the touching pairs). Default -1: no short list.
-   Only 2D (x, y). docs/model.md ("Contacts") gives the equations.
+   2D (x, y; discs in a plane) or 3D (x, y, z; spheres), from the LAMMPS dimension: the
+   two are one template (DIM), so the 2D loop has no z term at all. docs/model.md
+   ("Contacts") gives the equations.
 */
 #ifdef PAIR_CLASS
 #else
@@ -100,6 +102,8 @@ class PairSaltationContact : public Pair {
   bigint contact_builds = 0;              // how often the list was made (extract "builds")
   double contact_builds_out = 0.0;
   void build_contact_list(double gap);
+  template <int DIM> void build_contact_list_dim(double gap);
+  template <int DIM> void contact_forces();
 
   // the deepest contact since the pair style was made: overlap over the pair's mean
   // diameter, the two grains' ids and the step (read by the wind fix, extract "overlap")

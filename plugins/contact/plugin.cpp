@@ -39,13 +39,13 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
 
   p.style = "pair";
   p.name = "saltation/contact";
-  p.info = "normal-only 2D soft-sphere contacts: per-pair restitution or the letter's law";
+  p.info = "normal-only soft-sphere contacts (2D or 3D): per-pair restitution or the letter's law";
   p.creator.v1 = (saltation_factory1 *) &make_pair;
   (*reg)(&p, lmp);
 
   p.style = "fix";
   p.name = "saltation/step";
-  p.info = "velocity Verlet with gravity, specular lid and 2D in one pass";
+  p.info = "velocity Verlet with gravity, specular lid and (in 2D) the plane in one pass";
   p.creator.v2 = (saltation_factory2 *) &make_fix;
   (*reg)(&p, lmp);
 }
