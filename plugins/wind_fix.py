@@ -37,7 +37,7 @@ import math
 
 import numpy as np
 
-from saltation import fluid_forces, wind_profile
+from saltation import datafile, fluid_forces, wind_profile
 from saltation.grain_surface import surface_of_grains
 from saltation.parameters import depth, uses_plugin
 from saltation.plugins import contact_plugin, wind_kernels
@@ -322,7 +322,8 @@ class WindFix:
         """(overlap / mean diameter, i, j) of the most overlapping pair, with the fix's
         cell-list work arrays (set at the first callback)."""
         return wind_kernels.max_overlap(x, radius, nlocal, self.width, self._cell, self._head,
-                                        self._nxt, self._cidx)
+                                        self._nxt, self._cidx, self.depth_3d, self._types,
+                                        datafile.FLOOR)
 
     # -- the profile ---------------------------------------------------------------------
     def update_profile(self, x, radius, nlocal, first=False):

@@ -124,8 +124,13 @@ def bin_moving_drag(x, v, types, mobile_type, f, dy, binned_force, weight, speed
 
 
 @jit
-def max_overlap(x, radius, n, width, cell, head, nxt, cidx):
-    """Largest overlap over the pair's mean diameter among n discs (periodic in x).
+def max_overlap(x, radius, n, width, cell, head, nxt, cidx, depth=0.0, types=None,
+                frozen_type=-1):
+    """Largest overlap over the pair's mean diameter among n discs (periodic in x), or
+    among n balls of a 3D box ``depth`` deep (m, periodic in z; 0: 2D). The cells are
+    columns over x and y holding every z: a pair that overlaps is in neighbouring cells
+    in 3D as well. ``types``: pairs of two grains of ``frozen_type`` are left out (the 3D
+    floor's rows overlap by design; frozen grains never touch each other).
 
     Cell list with square cells of side ``cell`` (>= the largest diameter); grains
     above the top row of cells count in the top row (still exact: a pair closer than
@@ -176,7 +181,9 @@ def max_overlap(x, radius, n, width, cell, head, nxt, cidx):
                     a -= ncx
                 j = head[b * ncx + a]
                 while j >= 0:
-                    if db != 0 or da != 0 or j > i:
+                    frozen_pair = types is not None and types[i] == frozen_type \
+                        and types[j] == frozen_type
+                    if (db != 0 or da != 0 or j > i) and not frozen_pair:
                         dx = x[j, 0] - x[i, 0]
                         if dx > half:
                             dx -= width
@@ -185,6 +192,13 @@ def max_overlap(x, radius, n, width, cell, head, nxt, cidx):
                         dyy = x[j, 1] - x[i, 1]
                         rs = radius[i] + radius[j]
                         d2 = dx * dx + dyy * dyy
+                        if depth > 0.0:
+                            dz = x[j, 2] - x[i, 2]
+                            if dz > 0.5 * depth:
+                                dz -= depth
+                            elif dz < -0.5 * depth:
+                                dz += depth
+                            d2 += dz * dz
                         if d2 < rs * rs:
                             ov = (rs - math.sqrt(d2)) / rs
                             if ov > best:

@@ -287,9 +287,6 @@ def resolve(overrides: dict[str, Any] | None = None) -> dict[str, Any]:
         raise ConfigError(f"system_thickness = {values['system_thickness']:g} D is the 2D "
                           "model's stand-in for the spanwise width; a 3D box has a real one: "
                           "leave system_thickness out and set box_depth")
-    if values["dimension"] == 3 and not uses_plugin(values):
-        raise ConfigError("dimension=3 runs on the project's plugin only so far (contact_model "
-                          "normal or letter with pair_backend=plugin)")
     if values["release_height_max"] < values["release_height_min"]:
         raise ConfigError("release_height_max must be >= release_height_min")
     if values["grain_density"] <= values["air_density"]:

@@ -93,7 +93,6 @@ def test_a_spanwise_velocity_decays_by_drag_alone(tmp_path):
     ({"dimension": 3, "system_thickness": 0.5}, "leave system_thickness out"),
     ({"dimension": 3, "box_depth": 0.5}, "must be >= 1.0 D"),
     ({"dimension": 4}, "must be <= 3"),
-    ({"dimension": 3, "pair_backend": "granular"}, "plugin only"),
 ])
 def test_bad_3d_parameters_are_refused_with_the_reason(over, words):
     with pytest.raises(ConfigError, match=words):
@@ -149,9 +148,10 @@ def test_a_2d_bed_is_refused_by_a_3d_run_and_a_3d_bed_by_a_2d_run(tmp_path, caps
     assert "off the plane z = 0 (a 3D bed)" in err and err.count("\n") == 1, err
 
 
-@pytest.mark.parametrize("law", ["normal", "letter"])
+@pytest.mark.parametrize("law, backend", [("normal", "plugin"), ("letter", "plugin"),
+                                          ("normal", "granular")])
 @pytest.mark.parametrize("d1, d2", [(0.7, 0.7), (1.0, 1.3), (0.7, 1.3)])
-def test_binary_collisions_in_3d_give_the_set_restitution(tmp_path, law, d1, d2):
+def test_binary_collisions_in_3d_give_the_set_restitution(tmp_path, law, backend, d1, d2):
     """Pairs meeting along a normal at 35 degrees in the x-z plane (every term of the 3D
     contact at work), their contacts starting at 32 phases of a step: the mean restitution
     is the set one to 1 % (tests/test_plugin.py's tolerance for the 2D pairs: the step
@@ -159,11 +159,12 @@ def test_binary_collisions_in_3d_give_the_set_restitution(tmp_path, law, d1, d2)
     to round-off (the same relative motion along the normal)."""
     from saltation import checks
 
-    p = parameters.resolve({"gravity": 0.0, "contact_model": law})
+    p = parameters.resolve({"gravity": 0.0, "contact_model": law, "pair_backend": backend})
     e3 = checks.restitution_over_phases(tmp_path, p, "pair", d1 * D, d2 * D,
                                         angle=math.radians(35.0))
     e2 = checks.restitution_over_phases(tmp_path, p, "pair", d1 * D, d2 * D)
-    assert e3.mean() == pytest.approx(p["restitution"], rel=0.01)
+    if backend == "plugin":  # pair granular has no step correction: 0.34 for 0.37, 2D or 3D
+        assert e3.mean() == pytest.approx(p["restitution"], rel=0.01)
     np.testing.assert_allclose(e3, e2, rtol=1e-9)
 
 
@@ -222,3 +223,36 @@ def test_a_killed_3d_run_resumes_bit_for_bit(tmp_path):
     assert a["flux/q"].max() > 0.005  # transport under way
     dumps = [path.with_suffix(".dump").read_bytes() for path in (straight, killed)]
     assert dumps[0] == dumps[1]
+
+
+def test_the_overlap_search_in_3d_is_the_brute_force_one_and_skips_frozen_pairs():
+    """pair granular's overlap check (the wind fix's cell search) on random balls in a
+    periodic 3D box against all pairs by brute force: the same largest overlap and pair
+    (exact: the same formula), with pairs of two floor grains left out (the 3D floor's
+    rows overlap by design)."""
+    from saltation import datafile
+    from saltation.plugins import wind_kernels
+
+    rng = np.random.default_rng(5)
+    n, width, height, depth = 300, 20 * D, 10 * D, 3 * D
+    x = np.c_[rng.uniform(0, width, n), rng.uniform(0, height, n), rng.uniform(0, depth, n)]
+    r = rng.uniform(0.35, 0.65, n) * D
+    types = np.where(rng.random(n) < 0.3, datafile.FLOOR, datafile.MOBILE).astype(np.int32)
+    box = np.array([width, np.inf, depth])
+    best, pair = 0.0, (-1, -1)
+    for i in range(n):
+        for j in range(i + 1, n):
+            if types[i] == types[j] == datafile.FLOOR:
+                continue
+            d = x[j] - x[i]
+            d[[0, 2]] -= box[[0, 2]] * np.round(d[[0, 2]] / box[[0, 2]])
+            rs = r[i] + r[j]
+            ov = (rs - np.sqrt(d @ d)) / rs
+            if ov > best:
+                best, pair = ov, (i, j)
+    cell = width / int(width / (2 * r.max()))
+    head = np.full(int(width / cell) * int(height / cell + 2), -1, dtype=np.int64)
+    ov, i, j = wind_kernels.max_overlap(x, r, n, width, cell, head, np.empty(n, np.int64),
+                                        np.empty(n, np.int64), depth, types, datafile.FLOOR)
+    assert best > 0.1  # overlaps to find
+    assert ov == pytest.approx(best, rel=1e-12) and {i, j} == set(pair)
