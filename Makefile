@@ -4,7 +4,7 @@ VENV    := .venv
 BIN     := $(VENV)/bin
 CORES   ?= 2
 
-.PHONY: finite-size-letter claims letter letter-report thickness sensitivity sensitivity-status sensitivity-report finite-size finite-size-long finite-size-report finite-size-flux flux-law flux-law-report field-site
+.PHONY: three-d three-d-flux finite-size-letter claims letter letter-report thickness sensitivity sensitivity-status sensitivity-report finite-size finite-size-long finite-size-report finite-size-flux flux-law flux-law-report field-site
 .PHONY: setup test test-fast test-slurm study onset variants seeds variants-table claim7 statistics statistics-report statistics-status report bench bench-flux-0.02 clean help
 
 help:
@@ -37,6 +37,7 @@ help:
 	@echo "make report  the browsable Snakemake report of the last study: results/report.html"
 	@echo "make bench   the benchmarks of docs/benchmarks/ (about 2 h on 2 cores; the flux accuracy one is most of it)"
 	@echo "make bench-flux-0.02  the 1 % flux comparison at theta = 0.02 (60-100 seeds of 10 s per setting, about 16 core-hours; resumes from its committed records)"
+	@echo "make three-d  the 3D onset searches (issue 40: which thickness a 2D slice stands for; config/three_d/)"
 	@echo "make setup   only create .venv and install the project"
 
 $(BIN)/saltation: pyproject.toml
@@ -192,6 +193,23 @@ finite-size-letter: setup
 	printf 'config/finite_size_letter/%s.yaml\n' $(FINITE_SIZE_LETTER) | \
 		xargs -P $(CORES) -I{} $(BIN)/python -m saltation.analysis.survival.onset_search run {}
 	@$(BIN)/python -m saltation.analysis.survival.onset_search status config/finite_size_letter/*.yaml
+
+# which thickness a 2D slice stands for (issue 40, item 4): the 3D onset searches of
+# config/three_d/ (L_x = 250 D, L_z = 2, 4, 8 D from rest, the saltating state at 4 D),
+# two at once, narrowest first; each resumes from its committed records in
+# studies/three_d/NAME/records/ (about 2 - 10 core-hours each: docs/benchmarks/three_d.md)
+THREE_D ?= rest_Lz2 rest_Lz4 saltating_Lz4 rest_Lz8
+three-d: setup
+	printf 'config/three_d/%s.yaml\n' $(THREE_D) | \
+		xargs -P $(CORES) -I{} $(BIN)/python -m saltation.analysis.survival.onset_search run {}
+	@$(BIN)/python -m saltation.analysis.survival.onset_search status config/three_d/rest_*.yaml \
+		config/three_d/saltating_*.yaml
+
+# the saturated flux of the 3D bed at six theta (issue 40, item 4): flux records in
+# studies/three_d/flux_Lz4/records/
+three-d-flux: setup
+	$(BIN)/snakemake records --cores $(CORES) --directory studies/three_d/flux_Lz4 \
+		--configfile config/three_d/flux_Lz4.yaml --workflow-profile workflow/profiles/default
 
 # docs/results.md's opening table, the answer first, from the generated reports
 claims: setup

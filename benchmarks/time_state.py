@@ -8,9 +8,13 @@ Run by benchmarks/compare_builds.py with the Python of each build (so it imports
 build's package and plugin): it must work with older builds, so it uses only
 check_run and open_system, which every build since the plugin has.
 
-    python benchmarks/time_state.py STATE_DATA_FILE THETA STEPS WORKDIR
+    python benchmarks/time_state.py STATE_DATA_FILE THETA STEPS WORKDIR [OVERRIDES_JSON]
+
+OVERRIDES_JSON: parameters of the state and the run (benchmarks/three_d_speed.py: the
+dimension, the box and the backend), the defaults otherwise.
 """
 import gc
+import json
 import shutil
 import sys
 import time
@@ -22,11 +26,12 @@ from saltation.simulation import check_run, open_system
 
 def main():
     src, theta, steps, work = Path(sys.argv[1]), float(sys.argv[2]), int(sys.argv[3]), Path(sys.argv[4])
+    overrides = json.loads(sys.argv[5]) if len(sys.argv) > 5 else None
     work.mkdir(parents=True, exist_ok=True)
     for suffix in ("", ".restart", ".wind.json"):  # a private copy: the builds never share files
         shutil.copy(str(src) + suffix, work / (src.name + suffix))
     spec = check_run(work / src.name, "plain", 1.0, 1, work / f"time_{theta}.h5", theta=theta,
-                     dump=False, release=False)
+                     dump=False, release=False, overrides=overrides)
     dt = physics.contact_coefficients(spec.p).dt
     lmp, _fix = open_system(spec, flux_every=10**9)
     try:
