@@ -3,6 +3,7 @@ interval it stops on (survival.profile_interval), on synthetic outcomes whose la
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -10,6 +11,8 @@ import pytest
 from saltation.analysis.survival import onset_search
 from saltation.analysis import survival
 from saltation.study_config import record_files, validate
+
+ROOT_CONFIG = Path(__file__).resolve().parents[1] / "config"
 
 TRUE_T50, TRUE_W = 0.0145, 0.0007  # the normal law's fit from rest (docs/statistics/)
 CONFIG = {"thetas": [0.010, 0.012, 0.014, 0.016, 0.018, 0.020], "seeds": [1, 2, 3, 4],
@@ -262,3 +265,15 @@ def test_the_status_of_a_fixed_design_counts_its_planned_runs(tmp_path, monkeypa
     row = onset_search.status([path]).splitlines()[2]
     assert "| finite_size/long | 1 |" in row and "a fixed design: 1 of 4 runs |" in row
     assert row.endswith("| 1.00 | 3.0 |")
+
+
+def test_a_search_with_a_missing_profile_is_refused_before_any_run(tmp_path, capsys):
+    """`onset_search run CONFIG --profile P` with no Snakemake profile at P: exit 2, one
+    line naming it, no study folder made."""
+    config = ROOT_CONFIG / "three_d" / "rest_Lz2.yaml"
+    folder = tmp_path / "study"
+    assert onset_search.main(["run", str(config), "--folder", str(folder), "--profile",
+                              str(tmp_path / "nowhere")]) == 2
+    err = capsys.readouterr().err
+    assert "no Snakemake profile at" in err and err.count("\n") == 1
+    assert not folder.exists()

@@ -210,11 +210,20 @@ def study_folder(config_path) -> Path:
     return Path("studies") / path.parent.name / path.stem
 
 
-def run(config_path, cores: int = 1, folder=None, snakemake=None) -> int:
+DEFAULT_PROFILE = "workflow/profiles/default"
+
+
+def run(config_path, cores: int = 1, folder=None, snakemake=None,
+        profile: str = DEFAULT_PROFILE) -> int:
     """Round after round: `snakemake records` for the runs the plan asks for, until the
-    plan is empty. Returns 0, or the exit code of a failed round."""
+    plan is empty. ``profile``: the Snakemake workflow profile (workflow/profiles/slurm
+    submits each run as a SLURM job; ``cores`` is then how many run at once). Returns 0,
+    or the exit code of a failed round."""
     from saltation.study_config import load_and_validate
 
+    if not (Path(profile) / "config.yaml").is_file():
+        raise ConfigError(f"no Snakemake profile at {profile} (no config.yaml there): give "
+                          "workflow/profiles/default or workflow/profiles/slurm")
     config = load_and_validate(config_path)
     folder = Path(folder) if folder else study_folder(config_path)
     folder.mkdir(parents=True, exist_ok=True)
@@ -229,7 +238,7 @@ def run(config_path, cores: int = 1, folder=None, snakemake=None) -> int:
         rounds += 1
         done = subprocess.run([snakemake, "records", "--directory", str(folder),
                                "--configfile", str(Path(config_path).resolve()),
-                               "--workflow-profile", "workflow/profiles/default",
+                               "--workflow-profile", str(profile),
                                "--cores", str(cores), "--quiet", "rules"])
         if done.returncode:
             return done.returncode
@@ -332,6 +341,9 @@ def main(argv=None) -> int:
     r.add_argument("config")
     r.add_argument("--cores", type=int, default=1)
     r.add_argument("--folder", help="the study folder (default studies/<dir>/<name>)")
+    r.add_argument("--profile", default=DEFAULT_PROFILE,
+                   help="the Snakemake workflow profile (workflow/profiles/slurm: each run a "
+                        "SLURM job, --cores of them at once)")
     st = sub.add_parser("status", help="where each search stands")
     st.add_argument("configs", nargs="+")
     rp = sub.add_parser("replay", help="replay the search on a full grid of records")
@@ -343,7 +355,7 @@ def main(argv=None) -> int:
                     help="orders of the seeds to replay (the spread of the saving)")
     args = ap.parse_args(argv)
     if args.cmd == "run":
-        return run(args.config, args.cores, args.folder)
+        return run(args.config, args.cores, args.folder, profile=args.profile)
     if args.cmd == "status":
         print(status(args.configs), end="")
         return 0
