@@ -156,7 +156,9 @@ finite-size-flux: setup
 
 # docs/finite_size.md, .csv and figure from the records so far (and the 250 D references)
 finite-size-report: setup
-	$(BIN)/python -m saltation.analysis.reports.finite_size config/finite_size/*.yaml
+	$(BIN)/python -m saltation.analysis.reports.finite_size config/finite_size/*.yaml \
+		config/finite_size_letter/*.yaml config/sensitivity_thickness/rest_T0.2.yaml \
+		config/sensitivity_thickness/saltating_T0.2.yaml
 
 # the flux law (issue 26): the saturated flux at ten theta and the bed-depletion check
 # (config/flux_law/), flux records in studies/flux_law/NAME/records/; after issue 24's

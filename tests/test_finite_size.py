@@ -542,3 +542,25 @@ def test_the_long_caps_flux_takes_the_place_of_the_10_s_flux_at_its_width_and_th
     row = next(x for x in fs.write._long_markdown([g], points) if "| 0.0155 |" in x)
     q10 = points[-1]["q_by_theta"][0.0155][0]
     assert "0.0002 +- 0.0000 (12/12)" in row and f"rest: {q10:.4f}" in row
+
+
+def test_the_thin_slice_section_says_where_the_band_goes_as_the_box_grows():
+    """At T = 0.2 D: the band (saltating over rest) per width and its trend: 0.68 (0.63 -
+    0.72) at 250 D against 0.90 (0.85 - 0.95) at 1000 D is a band that closes; equal
+    bands stay within the intervals; one width alone says what is missing."""
+    def pt(L, start, t50, lo, hi):
+        return {"T": 0.2, "L": L, "start": start, "runs": 40, "theta_50": t50, "lo": lo,
+                "hi": hi, "finished": True}
+
+    rest = [pt(250.0, "rest", 0.0488, 0.0478, 0.0498), pt(1000.0, "rest", 0.0400, 0.0392, 0.0408)]
+    closing = rest + [pt(250.0, "saltating", 0.0332, 0.0308, 0.0352),
+                      pt(1000.0, "saltating", 0.0360, 0.0340, 0.0380)]
+    text = "\n".join(fs.write._thickness_markdown(closing))
+    assert "## At T = 0.2 D" in text and "L = 250 D: band 0.68" in text
+    assert "From 250 to 1000 D the band closes." in text
+    same = rest + [pt(250.0, "saltating", 0.0332, 0.0308, 0.0352),
+                   pt(1000.0, "saltating", 0.0272, 0.0252, 0.0292)]
+    assert "stays within the intervals" in "\n".join(fs.write._thickness_markdown(same))
+    alone = "\n".join(fs.write._thickness_markdown(closing[:1] + closing[2:3]))
+    assert "needs both starts at two widths" in alone
+    assert ",0.2,250," in fs.csv_text(closing)  # the thickness is a column of the CSV

@@ -6,7 +6,7 @@ gives the verdict, ``write`` writes the pages and ``plot`` the figure.
 """
 from saltation.analysis.reports.finite_size.read import (  # noqa: F401
     ABOVE, DEFAULT_WIDTH, FIXED_THETAS, REFERENCES, SEARCH_CAP, cap_of, collect, decay_rates,
-    is_long_cap, missing_runs, point, read_at_cap, width_of, with_long_caps)
+    is_long_cap, missing_runs, point, read_at_cap, thickness_of, width_of, with_long_caps)
 from saltation.analysis.reports.finite_size.fit import (  # noqa: F401
     COST_BENCHMARK, EDGE_WINDOW, MIN_WIDTHS, RATE_SLOPES, collect_long, flux_at_threshold,
     long_caps, measured_cost, predicted_medians, rate_slope, scaling, steady_flux)

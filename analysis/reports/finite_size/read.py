@@ -26,6 +26,11 @@ def width_of(config: dict) -> float:
     return float(config.get("parameters", {}).get("box_width", DEFAULT_WIDTH))
 
 
+def thickness_of(config: dict) -> float:
+    """The system thickness T (D) a config runs (the defaults' 1 D where it sets none)."""
+    return float(config.get("parameters", {}).get("system_thickness", 1.0))
+
+
 # theta around the 250 D box's theta_50 at which the median lifetime is compared across L
 FIXED_THETAS = (0.014, 0.015, 0.016)
 ABOVE = 0.002  # the survivors' flux is taken this far above theta_50 (as in sensitivity)
@@ -129,7 +134,8 @@ def decay_rates(rows: list[dict], width: float, start: str) -> list[dict]:
     return out
 
 
-def collect(configs, references=REFERENCES) -> tuple[list[dict], list[dict]]:
+def collect(configs, references=REFERENCES, thickness: float = 1.0) \
+        -> tuple[list[dict], list[dict]]:
     """(points, decay rows) of every config whose study has records, and the references;
     each point says whether its search has finished (``finished``; the references have).
     A start's decay rates take in the fixed designs of its width and start (the saltating
@@ -138,7 +144,8 @@ def collect(configs, references=REFERENCES) -> tuple[list[dict], list[dict]]:
     the searches' 10 s cap, its fixed designs' runs too (read_at_cap; their survivors' flux
     is not used), and at a width with fixed designs but no search of their start (the
     saltating state at 1000 D) from those alone, finished when every planned run has its
-    record."""
+    record. Every config is of one system thickness, ``thickness`` (D), which the
+    points carry as "T" (the references are of the default 1 D)."""
     from saltation.study_config import load_and_validate
 
     sources = [(DEFAULT_WIDTH, start, folder, True) for start, folder in references.items()
@@ -147,6 +154,9 @@ def collect(configs, references=REFERENCES) -> tuple[list[dict], list[dict]]:
     fixed_done = {}  # (width, start): have its fixed designs every record they plan?
     for path in configs:
         config = load_and_validate(path)
+        if thickness_of(config) != thickness:
+            raise ValueError(f"{path} runs T = {thickness_of(config):g} D, not {thickness:g} D: "
+                             "collect the configs of each thickness apart")
         study = onset_search.study_folder(path)
         key = (width_of(config), onset_search.start_of(config))
         if "search" not in config:
@@ -173,6 +183,8 @@ def collect(configs, references=REFERENCES) -> tuple[list[dict], list[dict]]:
                       | {"finished": fixed_done.get((width, start), False)})
         rates += decay_rates(rows, width, start)
     points.sort(key=lambda p: (p["start"], p["L"]))
+    for p in points:
+        p["T"] = thickness
     return points, rates
 
 

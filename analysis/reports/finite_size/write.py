@@ -19,7 +19,7 @@ from saltation.atomic import write_pages
 from saltation.output import strict_json
 from saltation.parameters import ConfigError, check_writable, exits_on_bad_input
 from saltation.statistics import Z95
-from saltation.analysis.reports.finite_size.read import FIXED_THETAS, collect
+from saltation.analysis.reports.finite_size.read import FIXED_THETAS, collect, thickness_of
 from saltation.analysis.reports.finite_size.plot import figure
 from saltation.analysis.reports.finite_size.fit import (MIN_WIDTHS, collect_long, measured_cost,
                                                         scaling)
@@ -220,13 +220,57 @@ def markdown(points, rates) -> str:
 
 
 def csv_text(points) -> str:
-    cols = ("start", "L", "n_grains", "runs", "theta_50", "lo", "hi", "w", "w_lo", "w_hi",
+    cols = ("start", "T", "L", "n_grains", "runs", "theta_50", "lo", "hi", "w", "w_lo", "w_hi",
             "ign_50", "ign_lo", "ign_hi", "q_above", "q_above_err", "cpu_s_per_s", "cpu_h")
     lines = [",".join(cols)]
     for p in points:
         lines.append(",".join(str(p.get(c, "")) if not isinstance(p.get(c), float)
                               else _f(p[c], ".6g") for c in cols))
     return "\n".join(lines) + "\n"
+
+
+def _thickness_markdown(points) -> list[str]:
+    """The section of the boxes at a thickness other than 1 D (issue 38, item 3: does the
+    band at T_letter survive a larger box?): theta_50 per width and start, and the band
+    (the saltating state's theta_50 over the start from rest's, sensitivity.band) per width
+    with where it goes as L grows."""
+    from saltation.analysis.reports.sensitivity import band
+
+    lines = []
+    for T in sorted({p["T"] for p in points}):
+        at = [p for p in points if p["T"] == T]
+        lines += ["", f"## At T = {T:g} D: does the band survive a larger box?", "",
+                  "theta_50 of each start at each box width L (10 s caps), and the band "
+                  "(the saltating state's theta_50 over the start from rest's at the same L, "
+                  "open where its interval lies below 1). The 250 D points are the thickness "
+                  "searches of config/sensitivity_thickness/.", "",
+                  "| L (D) | start | runs | theta_50 | 95 % interval | search |",
+                  "|---|---|---|---|---|---|"]
+        for p in sorted(at, key=lambda p: (p["L"], p["start"])):
+            lines.append(f"| {p['L']:g} | {p['start']} | {p['runs']} | {_f(p['theta_50'])} | "
+                         f"{_f(p['lo'])} - {_f(p['hi'])} | "
+                         f"{'done' if p['finished'] else 'running'} |")
+        bands = []
+        for L in sorted({p["L"] for p in at}):
+            rest = next((p for p in at if p["L"] == L and p["start"] == "rest"), None)
+            salt = next((p for p in at if p["L"] == L and p["start"] == "saltating"), None)
+            if rest and salt and math.isfinite(rest["theta_50"]) and \
+                    math.isfinite(salt["theta_50"]):
+                b = band({k: salt[k] for k in ("theta_50", "lo", "hi")},
+                         {k: rest[k] for k in ("theta_50", "lo", "hi")})
+                bands.append((L, b))
+        lines += [""] + [f"* L = {L:g} D: band {b['ratio']:.2f} ({b['lo']:.2f} - {b['hi']:.2f})"
+                         + (", open" if b["hi"] < 1 else ", not resolved") for L, b in bands]
+        if len(bands) >= 2:
+            (l0, b0), (l1, b1) = bands[0], bands[-1]
+            apart = b1["lo"] > b0["hi"] or b1["hi"] < b0["lo"]
+            trend = ("closes" if b1["ratio"] > b0["ratio"] else "opens") if apart else \
+                "stays within the intervals"
+            lines.append(f"* From {l0:g} to {l1:g} D the band {trend}.")
+        else:
+            lines.append("* The band against L needs both starts at two widths at least "
+                         "(`make finite-size-letter`).")
+    return lines
 
 
 @exits_on_bad_input
@@ -243,17 +287,26 @@ def main(argv=None) -> int:
             docs / "figures" / "finite_size.png")
     for path in outs:
         check_writable(path, "finite-size report's file")
-    points, rates = collect(args.configs)
+    from saltation.study_config import load_and_validate
+
+    by_thickness = {}  # T (D): its configs; the scaling is of the default T = 1 D
+    for path in args.configs:
+        by_thickness.setdefault(thickness_of(load_and_validate(path)), []).append(path)
+    base = by_thickness.pop(1.0, [])
+    thin = [p for T, paths in sorted(by_thickness.items())
+            for p in collect(paths, references={}, thickness=T)[0]]
+    points, rates = collect(base)
     if not points:
         raise ConfigError(f"none of the {len(args.configs)} configs given has records (in "
                           "studies/finite_size/<name>/records/): nothing written; run the "
                           "studies first (make finite-size) or check the paths")
-    longs = collect_long(args.configs)
+    longs = collect_long(base)
     sc = scaling(points, rates, longs)
     cost = measured_cost(docs / "benchmarks" / "box_cost.csv")
     write_pages({outs[0]: markdown(points, rates) + "\n".join(
-        _scaling_markdown(sc) + _cost_markdown(cost) + _long_markdown(longs, points)),
-        outs[1]: csv_text(points),
+        _scaling_markdown(sc) + _cost_markdown(cost) + _long_markdown(longs, points)
+        + _thickness_markdown(thin)),
+        outs[1]: csv_text(points + thin),
         # the scaling's numbers for the pages that quote them (docs/results.md's first
         # table: analysis/reports/claims.py), strict JSON
         docs / "finite_size.json": json.dumps(strict_json({"scaling": sc}), indent=1,
