@@ -138,6 +138,29 @@ def contact_list_builds(lmp) -> int:
     return int(view[0])
 
 
+_ALLREDUCE = {}  # the plugin's saltation_allreduce, with its argument types, once
+
+
+def allreduce(lmp, values, op: str = "sum"):
+    """``values`` (a contiguous float64 numpy array) summed ("sum") or maximised ("max")
+    over the MPI ranks of ``lmp``, in place, and returned: every rank gets the same. One
+    call of MPI_Allreduce in the plugin (compiled against LAMMPS's MPI)."""
+    import numpy as np
+
+    if not _ALLREDUCE:
+        f = ctypes.CDLL(str(LIBRARY))["saltation_allreduce"]
+        f.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int, ctypes.c_int]
+        f.restype = ctypes.c_int
+        _ALLREDUCE["f"] = f
+    if not (isinstance(values, np.ndarray) and values.dtype == np.float64
+            and values.flags.c_contiguous):
+        raise TypeError("allreduce takes a contiguous float64 numpy array")
+    rc = _ALLREDUCE["f"](lmp.lmp, values.ctypes.data, values.size, {"sum": 0, "max": 1}[op])
+    if rc != 0:
+        raise PluginError(f"saltation_allreduce refused op {op!r}")
+    return values
+
+
 def set_wind_callback(lmp, fix_id: str, cfunc) -> None:
     """Register the ctypes callback ``cfunc`` (fix external's pf/callback signature) on
     the project's fix saltation/step ``fix_id`` in ``lmp`` (run.lmp turns its wind on)."""

@@ -38,8 +38,8 @@ import math
 import numpy as np
 
 from saltation import datafile, fluid_forces, wind_profile
-from saltation.grain_surface import surface_of_grains
-from saltation.parameters import depth, uses_plugin
+from saltation.grain_surface import grain_surface, solid_fraction, surface_of_grains
+from saltation.parameters import ConfigError, depth, uses_plugin
 from saltation.plugins import contact_plugin, wind_kernels
 
 
@@ -152,6 +152,7 @@ class WindFix:
         self.max_overlap_step = -1
         self.max_overlap_pair = (-1, -1)  # grain ids
         self.error: tuple[int, str] | None = None  # (step, message)
+        self.ranks = 1  # MPI ranks of the run (register reads them from LAMMPS)
 
     # -- checkpoints (saltation/checkpoint.py) --------------------------------------------
     _STATE_ARRAYS = ("ut", "ub", "yl", "tau", "binned", "phi")
@@ -194,6 +195,14 @@ class WindFix:
         """
         self._lmp = lmp
         self._ptrs = None
+        # a run split over MPI ranks: each rank holds its own grains, and the fix reduces
+        # what it needs of all of them (flux, fastest grain, lid, errors, overlap, grain
+        # stress, solid fraction) with the plugin's allreduce, so that every rank computes
+        # the same wind (docs/model.md, "One run on several ranks")
+        self.ranks = int(lmp.extract_setting("world_size"))
+        if self.ranks > 1 and not uses_plugin(self.p):
+            raise ConfigError("a run on several MPI ranks needs the project's plugin "
+                              "(pair_backend=plugin, contact_model normal or letter)")
         addr = ctypes.c_void_p
         read_addr = addr.from_address  # the data address a double** points to
 
@@ -234,7 +243,7 @@ class WindFix:
         self._overlap_record = contact_plugin.overlap_record(lmp)
 
     def callback(self, caller, step, nlocal, tag, x, f):
-        if self.error is not None:
+        if self.error is not None and self.ranks == 1:
             f[:] = 0.0
             return
         try:
@@ -253,7 +262,8 @@ class WindFix:
         self._types = np_.extract_atom("type")[:nlocal]
         self._nlocal = nlocal
         self._re_visc = np.full(nlocal, self.p["air_viscosity"] / (self.rho_a * self.D))
-        ncell_x = max(int(self.width / (2.0 * float(self._radius.max()))), 1)
+        rmax = float(self._radius.max()) if nlocal else 0.5 * self.D
+        ncell_x = max(int(self.width / (2.0 * rmax)), 1)
         self._cell = self.width / ncell_x  # >= the largest diameter
         self._head = np.full(ncell_x * int(self.lid_y / self._cell + 2), -1, dtype=np.int64)
         self._nxt = np.empty(nlocal, dtype=np.int64)
@@ -274,10 +284,15 @@ class WindFix:
             re_visc = self.p["air_viscosity"] / (self.rho_a * 2.0 * radius)
         weight = 0.0 if repeat else float(self.n_cb)
         moving = self.stress_speed_sq > 0.0  # grain_stress = moving: binned below
-        px, vmax, bad, lid = wind_kernels.apply_fluid_forces(
-            x, v, radius, mass, types, 1, f, re_visc, self.rho_a, self.law, self.lift_ratio,
-            self.ut, self.ub, self.yl, self.origin, self.y0, self.h0, self.kappa, self.dy,
-            self.binned, 0.0 if moving else weight, self.lid_y, self._work, self.dim)
+        if self.error is not None:  # several ranks: no forces, but every reduction goes on
+            f[:] = 0.0
+            px, vmax, bad, lid = 0.0, 0.0, -1, 0
+        else:
+            px, vmax, bad, lid = wind_kernels.apply_fluid_forces(
+                x, v, radius, mass, types, 1, f, re_visc, self.rho_a, self.law,
+                self.lift_ratio, self.ut, self.ub, self.yl, self.origin, self.y0, self.h0,
+                self.kappa, self.dy, self.binned, 0.0 if moving else weight, self.lid_y,
+                self._work, self.dim)
         if moving and bad < 0:
             wind_kernels.bin_moving_drag(x, v, types, 1, f, self.dy, self.binned, weight,
                                          self.stress_speed_sq)
@@ -286,7 +301,10 @@ class WindFix:
                                 f"(x={x[bad, 0]:.4g} m, y={x[bad, 1]:.4g} m, v={v[bad, 0]:.4g},"
                                 f"{v[bad, 1]:.4g} m/s): the time step is too large for the contact "
                                 f"stiffness (lower dt_fraction or raise contact_time)")
-            return
+            if self.ranks == 1:
+                return
+        if self.ranks > 1:  # every rank at every callback: the lid, an error, the fastest
+            vmax, lid = self._agree(step, vmax, lid)
         if repeat:
             return
         self.weight += weight
@@ -299,6 +317,8 @@ class WindFix:
             else:  # the deepest contact now, from a search of all pairs
                 ov, i, j = self.largest_overlap(x, radius, nlocal)
                 pair, at = (int(tag[i]), int(tag[j])), step
+            if self.ranks > 1:  # the deepest of every rank's, with its pair and step
+                ov, pair, at = self._deepest(ov, pair, at)
             if ov > self.max_overlap:
                 self.max_overlap = ov
                 self.max_overlap_step = at
@@ -308,8 +328,11 @@ class WindFix:
                                     f"overlap by {ov:.2f} of their mean diameter: contacts too "
                                     f"soft for the impact speed or time step too large (lower "
                                     f"contact_time or dt_fraction)")
-                return
+                if self.ranks == 1:
+                    return
         if step % self.flux_every == 0:
+            if self.ranks > 1:
+                px = float(contact_plugin.allreduce(self._lmp, np.array([px]), "sum")[0])
             flux = self.records.flux
             flux["time"].append(step * self.dt)
             flux["q"].append(px * self.flux_norm)
@@ -317,6 +340,23 @@ class WindFix:
         if step % self.n_wind == 0 and self.weight > 0:
             self.update_profile(x, radius, nlocal)
             self.record_profile(step * self.dt)
+
+    def _agree(self, step, vmax, lid):
+        """Several ranks: the fastest grain and the lid contact over all ranks, and an
+        error on any rank made every rank's (so that all stop at the same chunk)."""
+        v = contact_plugin.allreduce(self._lmp, np.array(
+            [vmax, float(lid), 0.0 if self.error is None else 1.0]), "max")
+        if v[2] > 0.0 and self.error is None:
+            self.error = (step, "a grain on another MPI rank went wrong (that rank's message "
+                                "names it, in the LAMMPS log and on its standard error)")
+        return float(v[0]), int(v[1])
+
+    def _deepest(self, ov, pair, at):
+        """Several ranks: the deepest overlap of all ranks', with its pair and step."""
+        top = float(contact_plugin.allreduce(self._lmp, np.array([ov]), "max")[0])
+        mine = np.array([*pair, at], dtype=float) if ov == top else np.full(3, -1.0)
+        who = contact_plugin.allreduce(self._lmp, mine, "max")
+        return top, (int(who[0]), int(who[1])), int(who[2])
 
     def largest_overlap(self, x, radius, nlocal):
         """(overlap / mean diameter, i, j) of the most overlapping pair, with the fix's
@@ -330,6 +370,8 @@ class WindFix:
         """Relax the grain stress towards the last interval's mean and rebuild the profile."""
         mode = self.p["wind_mode"]
         if not first and mode == "feedback":
+            if self.ranks > 1:  # every rank's grains' drag
+                contact_plugin.allreduce(self._lmp, self.binned, "sum")
             tau_new = wind_profile.grain_stress_at_edges(self.binned, self.weight, self.area)
             self.tau += self.alpha * (tau_new - self.tau)
         self.binned[:] = 0.0
@@ -342,8 +384,14 @@ class WindFix:
             self.ub[:] = self.u_star
             self.yl[:] = 0.0
             return
-        self.origin = surface_of_grains(x[:nlocal, 1], radius, self.dy, self.width, self.D,
-                                        self.phi, self.depth_3d)
+        if self.ranks > 1:  # the solid fraction of every rank's grains, then its surface
+            solid_fraction(np.ascontiguousarray(x[:nlocal, 1]), radius, nlocal, self.dy,
+                           self.width, self.phi, self.depth_3d)
+            contact_plugin.allreduce(self._lmp, self.phi, "sum")
+            self.origin = grain_surface(self.phi, self.dy, self.D)
+        else:
+            self.origin = surface_of_grains(x[:nlocal, 1], radius, self.dy, self.width,
+                                            self.D, self.phi, self.depth_3d)
         self.clipped = wind_profile.integrate_profile(self.tau, self.u_star, self.rho_a,
                                                       self.kappa, self.y0, self.origin, self.dy,
                                                       self.ut, self.ub, self.yl)

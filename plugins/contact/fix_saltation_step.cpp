@@ -334,3 +334,15 @@ extern "C" int saltation_set_wind_callback(void *lmp, const char *fix_id,
   static_cast<FixSaltationStep *>(fix)->set_wind_callback(cb, caller);
   return 0;
 }
+
+// Sum (op 0) or maximum (op 1) of n doubles over the ranks of ``lmp``'s world, in place:
+// the wind fix's reductions of the grain stress, the flux and its checks when a run is
+// split over MPI ranks (each rank holds only its own grains). Returns 0, or 1 for an
+// unknown op.
+extern "C" int saltation_allreduce(void *lmp, double *buf, int n, int op)
+{
+  if (op != 0 && op != 1) return 1;
+  MPI_Allreduce(MPI_IN_PLACE, buf, n, MPI_DOUBLE, op == 0 ? MPI_SUM : MPI_MAX,
+                static_cast<LAMMPS *>(lmp)->world);
+  return 0;
+}
