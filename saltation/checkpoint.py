@@ -30,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from saltation.atomic import atomic_path
+from saltation.atomic import atomic_path, partial_path
 from saltation.parameters import ConfigError
 
 # physical time (s) between checkpoints when --checkpoint-interval is not given: a killed
@@ -88,13 +88,17 @@ def _sha256(path) -> str:
 
 
 def save(lmp, spec, loop: LoopState, fix_state: dict, rng, release: dict, carried: bool,
-         dump_bytes: int) -> Path:
+         dump_bytes: int, lead: bool = True) -> Path:
     """Write the checkpoint of the current step; remove older ones. Returns the .npz.
     The test hook SALTATION_KILL_AFTER_CHECKPOINT (module docstring) kills the process
-    here, once the first checkpoint is complete."""
+    here, once the first checkpoint is complete. On several MPI ranks every rank calls it
+    (LAMMPS writes the restart together) and only the ``lead`` rank (0) writes the rest."""
     folder = directory(spec.out)
     folder.mkdir(parents=True, exist_ok=True)
     step = loop.step
+    if not lead:
+        lmp.command(f"write_restart {partial_path(folder / f'step{step}.restart')}")
+        return folder / f"step{step}.npz"
     with atomic_path(folder / f"step{step}.restart") as tmp:
         lmp.command(f"write_restart {tmp}")
     meta = {"identity": identity(spec), "loop": loop.__dict__, "rng": rng.bit_generator.state,
@@ -177,7 +181,6 @@ def _check_dump(spec, dump_bytes: int, folder: Path) -> None:
     cut it: else the resumed dump would lack its first frames or begin with padding."""
     if not dump_bytes:
         return
-    from saltation.atomic import partial_path
 
     dump = partial_path(Path(spec.out).with_suffix(".dump"))
     how = f"remove {folder} to start the run afresh"

@@ -70,6 +70,9 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--resume", action="store_true",
                    help="go on from the last checkpoint of --out if there is one (else start "
                    "from the beginning); the result is that of an uninterrupted run")
+    r.add_argument("--ranks", action=_Once, type=int, default=1, metavar="N",
+                   help="run on N MPI ranks (LAMMPS's domain decomposition, under the MPI "
+                   "wheel's mpiexec; default 1)")
     r.add_argument("--quiet", action="store_true")
 
     m = sub.add_parser("movie", help="a movie of a run from its dump: grains at true size "
@@ -108,6 +111,7 @@ def _ending(summary, p) -> str:
 
 @exits_on_bad_input
 def main(argv=None) -> int:
+    raw = list(sys.argv[1:] if argv is None else argv)
     args = _parser().parse_args(argv)
     if args.command == "params":
         if args.readme:
@@ -165,27 +169,52 @@ def main(argv=None) -> int:
             print(f"saltation: bed not made: {exc}", file=sys.stderr)
             return exc.exit_code
         return 0
-    from saltation.simulation import RunError, check_run, run
+    from saltation import mpi
+    from saltation.simulation import check_run
 
     spec = check_run(args.bed, args.scene, args.duration, args.seed, args.out,
                      theta=args.theta, u_star=args.u_star, overrides=overrides,
                      dump=not args.no_dump, final_state=args.final_state,
                      release=not args.cont, checkpoint_interval=args.checkpoint_interval,
-                     resume=args.resume)
+                     resume=args.resume, ranks=args.ranks)
+    if args.ranks > 1 and not mpi.is_child():
+        # checked once, here; the ranks go on under this process's lock on --out, which
+        # waits for them through Ctrl-C (they stop themselves: interrupt.py)
+        from saltation.atomic import exclusive_lock
+        from saltation.interrupt import watch_signals
+
+        with exclusive_lock(spec.out, "run"), watch_signals():
+            return mpi.relaunch(raw, args.ranks)
+    if mpi.is_child():
+        try:
+            return _run(spec, args, lead=mpi.rank() == 0)
+        finally:
+            mpi.finalize()
+    return _run(spec, args, lead=True)
+
+
+def _run(spec, args, lead: bool) -> int:
+    """Run ``spec`` and print its last line (from the lead rank only)."""
+    from saltation.simulation import RunError, run
+
     try:
         summary = run(spec, quiet=args.quiet)
     except RunError as exc:
-        print(f"saltation: run stopped: {exc} (its LAMMPS log: "
-              f"{spec.out.with_suffix('.lammps.log.partial')})", file=sys.stderr)
+        if lead:
+            print(f"saltation: run stopped: {exc} (its LAMMPS log: "
+                  f"{spec.out.with_suffix('.lammps.log.partial')})", file=sys.stderr)
         return 3
     except Interrupted as exc:
-        print(f"\nsaltation: run interrupted: {exc}", file=sys.stderr)
+        if lead:
+            print(f"\nsaltation: run interrupted: {exc}", file=sys.stderr)
         return exc.exit_code
     except OSError as exc:  # the disk filled up, or a final rename failed
         print(f"saltation: run not saved: cannot write {exc.filename or spec.out}: "
               f"{exc.strerror}; the earlier outputs are untouched, and the last checkpoint "
               "(if any) is kept for --resume", file=sys.stderr)
         return 2
+    if not lead:
+        return 0
     h = summary["health"]
     print(f"wrote {spec.out}: theta = {spec.theta:.4g}, u* = {spec.u_star:.4g} m/s, "
           f"simulated {summary['duration_simulated']:.3f} s, "

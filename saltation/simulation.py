@@ -6,6 +6,7 @@ RunError naming the step, the grain and the likely cause.
 """
 from __future__ import annotations
 
+import contextlib
 import gc
 import math
 import os
@@ -53,6 +54,7 @@ class RunSpec:
     # the last checkpoint of ``out`` to go on from (check_run(resume=True) found it)
     resume_from: checkpoint.Checkpoint | None = None
     restart: Path | None = None  # a LAMMPS restart of the bed (continuations), read instead
+    ranks: int = 1  # MPI ranks of the run (saltation/mpi.py)
 
 
 def restart_of(data_file) -> Path:
@@ -64,7 +66,7 @@ def restart_of(data_file) -> Path:
 
 def check_run(bed, scene, duration, seed, out, theta=None, u_star=None, overrides=None,
               dump=True, final_state=None, release=True, checkpoint_interval=None,
-              resume=False) -> RunSpec:
+              resume=False, ranks=1) -> RunSpec:
     """Validate every input of a run; raise ConfigError with one clear message."""
     p = parameters.resolve(overrides)
     if (theta is None) == (u_star is None):
@@ -137,9 +139,16 @@ def check_run(bed, scene, duration, seed, out, theta=None, u_star=None, override
                           "e.g. --out results/run.h5")
     if out.suffix != ".h5":
         raise ConfigError(f"the output file must end in .h5, got {out}")
-    _check_outputs(bed, out, _dumps(dump, p), Path(final_state) if final_state else None,
-                   release)
-    _check_space(out, p, duration, _dumps(dump, p))
+    from saltation import mpi
+
+    mpi.check_ranks(int(ranks), p)
+    if ranks > 1 and scene == "perturb":
+        raise ConfigError("--ranks: the perturb scene moves grains from one rank's view; it "
+                          "runs on one rank so far")
+    if not mpi.is_child():  # (the ranks' command checked the outputs once, for all)
+        _check_outputs(bed, out, _dumps(dump, p), Path(final_state) if final_state else None,
+                       release)
+        _check_space(out, p, duration, _dumps(dump, p))
     seed = parameters.check_seed(seed)
     if release:
         _check_release(bed_data["atoms"], p)
@@ -165,7 +174,8 @@ def check_run(bed, scene, duration, seed, out, theta=None, u_star=None, override
                    seed=int(seed), out=out, p=p, dump=dump,
                    final_state=Path(final_state) if final_state else None,
                    release=bool(release), floor=head["types"].get(datafile.FLOOR, 0) > 0,
-                   checkpoint_interval=checkpoint_interval, restart=restart)
+                   checkpoint_interval=checkpoint_interval, restart=restart,
+                   ranks=int(ranks))
     if resume:  # a checkpoint of another run is an error now, not later
         spec.resume_from = checkpoint.latest(spec)
         _check_resume_duration(spec)
@@ -364,15 +374,24 @@ def run(spec: RunSpec, quiet: bool = False) -> dict:
     run succeeded (``output_files``); a run that fails, or is stopped by SIGINT or SIGTERM
     (interrupt.Interrupted), leaves the earlier outputs as they were and keeps its last
     checkpoint. A lock on ``spec.out`` keeps a second run off the same outputs."""
+    from saltation import mpi
+
     spec.out.parent.mkdir(parents=True, exist_ok=True)
-    with exclusive_lock(spec.out, "run"), watch_signals() as watch:
+    lead = mpi.rank() == 0  # several ranks: rank 0 writes the run's files (saltation/mpi.py)
+    # the ranks run under the lock their launching command holds
+    lock = contextlib.nullcontext() if mpi.is_child() else exclusive_lock(spec.out, "run")
+    with lock, watch_signals() as watch:
         files = output_files(spec.out, _dumps(spec.dump, spec.p), spec.final_state)
         staged = {what: partial_path(path) for what, path in files.items()}
         try:
-            summary = _simulate(spec, quiet, staged, watch)
+            summary = _simulate(spec, quiet or not lead, staged, watch)
+            if not lead:
+                return summary
             _move_into_place(staged, files)
             checkpoint.remove(spec.out)  # under the lock: no other run resumes it now
         except BaseException as exc:
+            if not lead:
+                raise
             # the dump and log stay for --resume and to tell what went wrong; a bad input
             # found by LAMMPS (a damaged restart) leaves nothing but a resumed run's dump
             keep = {"dump", "LAMMPS log"} if not isinstance(exc, ConfigError) else \
@@ -418,14 +437,17 @@ def _simulate(spec: RunSpec, quiet: bool, staged: dict, watch) -> dict:
     rng = np.random.default_rng(spec.seed)
     resumed = spec.resume_from
     dump_tmp = staged.get("dump") if plan.dump_every else None
-    if resumed is not None and dump_tmp is not None:
+    lead = spec.ranks == 1 or _rank() == 0
+    if resumed is not None and dump_tmp is not None and lead:
         checkpoint.truncate_dump(dump_tmp, resumed.dump_bytes, resumed.step)
     lmp, fix = open_system(spec, plan.flux_every, plan.dump_every, dump_tmp, resumed,
                            log_file=staged["LAMMPS log"])
     try:
         natoms = lmp.get_natoms()
         if resumed is None:
-            release = _release_grains(lmp, p, rng, width) if spec.release else _no_release()
+            release = (_release_grains(lmp, p, rng, width) if spec.ranks == 1 else
+                       _release_grains_of_ranks(lmp, p, rng, width)) if spec.release \
+                else _no_release()
             carried = not spec.release and _read_wind_state(wind_state_path(spec.bed), fix)
             state = LoopState(next_perturb=plan.period if plan.period else -1)
         else:
@@ -441,15 +463,17 @@ def _simulate(spec: RunSpec, quiet: bool, staged: dict, watch) -> dict:
         def save(st):
             st.wall_time = wall_before + time.perf_counter() - wall0
             size = dump_tmp.stat().st_size if dump_tmp is not None and dump_tmp.is_file() else 0
-            checkpoint.save(lmp, spec, st, fix.state(), rng, release, carried, size)
+            checkpoint.save(lmp, spec, st, fix.state(), rng, release, carried, size,
+                            lead=lead)
 
         summary = _loop(lmp, fix, spec, plan, state, rng, natoms, quiet, save, watch=watch)
         wall = wall_before + time.perf_counter() - wall0
         if spec.final_state is not None:
             lmp.command(f"write_data {staged['final state']} nocoeff")
             lmp.command("write_restart " + str(staged["final state's restart"]))
-            _write_wind_state(staged["final wind state"], fix, step_time=dt)
-            _write_final_sidecar(staged["final state's sidecar"], spec, state.step * dt)
+            if lead:
+                _write_wind_state(staged["final wind state"], fix, step_time=dt)
+                _write_final_sidecar(staged["final state's sidecar"], spec, state.step * dt)
     finally:
         lmp.close()
     summary.update(wall_time=wall, wind_carried=bool(carried), release=release, dt=dt,
@@ -465,9 +489,16 @@ def _simulate(spec: RunSpec, quiet: bool, staged: dict, watch) -> dict:
     scale = physics.flux_scale(p)
     summary.update(q_sat=q_sat, q_sat_err=q_err, q_sat_kg_per_m_s=q_sat * scale,
                    q_sat_kg_per_m_s_err=q_err * scale)
-    _write_result(spec, fix, summary, staged["result"],
-                  spec.out.with_suffix(".dump") if plan.dump_every else None)
+    if lead:
+        _write_result(spec, fix, summary, staged["result"],
+                      spec.out.with_suffix(".dump") if plan.dump_every else None)
     return summary
+
+
+def _rank() -> int:
+    from saltation import mpi
+
+    return mpi.rank()
 
 
 def open_system(spec: RunSpec, flux_every: int, dump_every: int = 0, dump_file=None,
@@ -587,6 +618,29 @@ def _release_grains(lmp, p, rng, width):
     return {"id": a["id"][chosen].copy(), "x": xs, "y": ys}
 
 
+def _release_grains_of_ranks(lmp, p, rng, width):
+    """``_release_grains`` of a run on several ranks: every rank gathers all grains (by id,
+    from LAMMPS), makes the same choice with the same random numbers, and the grains are
+    moved by LAMMPS's ``set`` (their owner applies it). The grains are taken in id order,
+    not in the one rank's storage order, so the same seed picks other grains than on one
+    rank: a seed fixes a run for its number of ranks."""
+    n = p["n_released"]
+    if n == 0:
+        return _no_release()
+    D = p["diameter"]
+    natoms = lmp.get_natoms()
+    x = np.ctypeslib.as_array(lmp.gather_atoms("x", 1, 3)).reshape(natoms, 3)
+    radius = np.ctypeslib.as_array(lmp.gather_atoms("radius", 1, 1))
+    types = np.ctypeslib.as_array(lmp.gather_atoms("type", 0, 1))
+    surface, top = _surface_and_tops(x[:, 0], x[:, 1], radius, types == datafile.MOBILE, p)
+    chosen = rng.choice(top, size=n, replace=False)
+    xs, ys = release_positions(n, rng, width, surface, p["release_height_min"] * D,
+                               p["release_height_max"] * D, 1.5 * D)
+    for i, xi, yi in zip(chosen, xs, ys):  # ids are 1 + the gathered index
+        lmp.command(f"set atom {int(i) + 1} x {float(xi)!r} y {float(yi)!r} vx 0.0 vy 0.0 vz 0.0")
+    return {"id": (np.asarray(chosen) + 1).astype(int), "x": xs, "y": ys}
+
+
 def _loop(lmp, fix, spec, plan: Schedule, state: LoopState, rng, natoms, quiet, save,
           watch=None):
     """Advance LAMMPS chunk by chunk from ``state`` until the duration, the death of
@@ -644,8 +698,12 @@ def _loop(lmp, fix, spec, plan: Schedule, state: LoopState, rng, natoms, quiet, 
             saved = state.step
             setup = True  # the resumed run starts with a full set-up: so does this one
         if watch is not None:
+            if spec.ranks > 1:
+                _agree_on_signal(lmp, watch)
             watch.check(_where_stopped(spec, plan, state.step, saved))
     if watch is not None:  # a signal in the last chunk: stopped all the same
+        if spec.ranks > 1:
+            _agree_on_signal(lmp, watch)
         watch.check(_where_stopped(spec, plan, state.step, saved))
     t_end = state.step * dt
     ending = ("transport died at t_s = %.3f s" % state.t_active if settled else
@@ -656,6 +714,16 @@ def _loop(lmp, fix, spec, plan: Schedule, state: LoopState, rng, natoms, quiet, 
             "settle_time": state.t_active if settled else float("nan"),
             "perturb_time": np.array(state.perturb_t),
             "perturb_count": np.array(state.perturb_n, dtype=int)}
+
+
+def _agree_on_signal(lmp, watch) -> None:
+    """Several ranks: a signal that any rank has noted is every rank's, so that all stop
+    after the same chunk (the launcher passes Ctrl-C to each, not at the same instant)."""
+    from saltation.plugins import contact_plugin
+
+    seen = contact_plugin.allreduce(lmp, np.array([float(watch.signum or 0)]), "max")[0]
+    if seen and watch.signum is None:
+        watch.signum = int(seen)
 
 
 def _where_stopped(spec, plan: Schedule, step: int, saved: int) -> str:
@@ -755,6 +823,7 @@ def _write_result(spec: RunSpec, fix: WindFix, summary: dict, path, dump_path):
     attrs = {
         "theta": spec.theta, "u_star": spec.u_star, "u_star.unit": "m/s", "scene": spec.scene,
         "seed": spec.seed, "bed": str(spec.bed), "continuation": not spec.release,
+        "ranks": spec.ranks,
         "duration_requested": spec.duration,
         "duration_requested.unit": "s", "duration_simulated": summary["duration_simulated"],
         "duration_simulated.unit": "s", "settled": summary["settled"],

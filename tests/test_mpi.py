@@ -66,3 +66,85 @@ def test_two_ranks_of_a_3d_bed_give_the_one_rank_result(tmp_path):
                     + [a for k, v in over.items() for a in ("--set", f"{k}={v}")]) == 0
     _compare(_run(1, bed, tmp_path / "one", 0.05, 300, over),
              _run(2, bed, tmp_path / "two", 0.05, 300, over))
+
+
+def _cli(*args, env=None):
+    import os
+
+    return subprocess.run([sys.executable, "-m", "saltation.cli", *map(str, args)],
+                          capture_output=True, text=True, timeout=600,
+                          env=dict(os.environ, **(env or {})))
+
+
+@pytest.mark.slow  # a state and two continuations of it
+def test_saltation_run_on_two_ranks_follows_the_one_rank_run(bed_file, tmp_path):
+    """`saltation run --ranks 2` from a saltating state (--continue: no grains released,
+    so both runs start alike): the result says 2 ranks, every output is in place, and the
+    flux follows the 1-rank run's to 1e-9 of its largest value for the first 10 ms
+    (measured 8e-12; after that the round-off of the other summation order grows as any
+    perturbation of granular flow does: 1e-3 at 20 ms)."""
+    import h5py
+
+    state = tmp_path / "state.data"
+    done = _cli("run", "--bed", bed_file, "--theta", 0.1, "--duration", 0.05, "--seed", 1,
+                "--out", tmp_path / "make.h5", "--no-dump", "--final-state", state, "--quiet")
+    assert done.returncode == 0, done.stderr
+    q = {}
+    for n in (1, 2):
+        out = tmp_path / f"c{n}.h5"
+        done = _cli("run", "--bed", state, "--theta", 0.1, "--duration", 0.012, "--seed", 3,
+                    "--out", out, "--continue", "--ranks", n, "--quiet")
+        assert done.returncode == 0, done.stderr
+        with h5py.File(out) as h5:
+            assert int(h5.attrs["ranks"]) == n
+            q[n] = h5["flux/q"][:]
+        assert out.with_suffix(".dump").is_file() and not list(tmp_path.glob("c*.partial"))
+    assert q[1].size == q[2].size >= 10
+    np.testing.assert_allclose(q[2][:10], q[1][:10], rtol=0, atol=1e-9 * np.abs(q[1]).max())
+
+
+@pytest.mark.slow
+def test_a_checkpoint_of_two_ranks_resumes_on_one(bed_file, tmp_path):
+    """A 2-rank run that kills itself after its first checkpoint (the test hook of
+    saltation/checkpoint.py) goes on with --resume on one rank to its end."""
+    import h5py
+
+    from saltation import checkpoint
+
+    out = tmp_path / "r.h5"
+    args = ["run", "--bed", bed_file, "--theta", 0.1, "--duration", 0.04, "--seed", 2,
+            "--out", out, "--checkpoint-interval", 0.02, "--quiet"]
+    killed = _cli(*args, "--ranks", 2, env={checkpoint.KILL_AFTER_CHECKPOINT: "1"})
+    assert killed.returncode != 0 and not out.exists()
+    assert list(checkpoint.directory(out).glob("step*.npz"))
+    done = _cli(*args, "--resume")
+    assert done.returncode == 0, done.stderr
+    with h5py.File(out) as h5:
+        assert h5.attrs["resumed_at"].tolist() == pytest.approx([0.02], abs=1e-4)
+        assert int(h5.attrs["ranks"]) == 1 and h5.attrs["duration_simulated"] >= 0.04 - 1e-9
+
+
+@pytest.mark.parametrize("extra, words", [
+    (["--ranks", "0"], "at least 1 rank"),
+    (["--ranks", "200"], "at most 100 pieces"),
+    (["--ranks", "2", "--scene", "perturb"], "runs on one rank so far"),
+    (["--ranks", "2", "--set", "pair_backend=granular"], "needs the project's plugin"),
+])
+def test_bad_rank_counts_are_refused_before_any_run(bed_file, tmp_path, capsys, extra, words):
+    from saltation import cli
+
+    code = cli.main(["run", "--bed", str(bed_file), "--theta", "0.1", "--duration", "0.01",
+                     "--seed", "1", "--out", str(tmp_path / "r.h5"), "--quiet", *extra])
+    err = capsys.readouterr().err
+    assert code == 2 and words in err and err.count("\n") == 1, err
+    assert not list(tmp_path.iterdir())  # nothing made
+
+
+def test_no_launcher_is_refused_with_the_way_out(bed_file, tmp_path, capsys, monkeypatch):
+    from saltation import cli, mpi
+
+    monkeypatch.setattr(mpi, "launcher", lambda: None)
+    code = cli.main(["run", "--bed", str(bed_file), "--theta", "0.1", "--duration", "0.01",
+                     "--seed", "1", "--out", str(tmp_path / "r.h5"), "--quiet", "--ranks", "2"])
+    err = capsys.readouterr().err
+    assert code == 2 and "no mpiexec found" in err and "--ranks 1" in err, err

@@ -346,3 +346,14 @@ extern "C" int saltation_allreduce(void *lmp, double *buf, int n, int op)
                 static_cast<LAMMPS *>(lmp)->world);
   return 0;
 }
+
+// MPI_Finalize (once): the last call of a run on several ranks (saltation/mpi.py). It
+// waits for every rank, so that no rank leaves while rank 0 still writes the run's files
+// (the launcher ends the whole job when a rank exits without it).
+extern "C" void saltation_mpi_finalize()
+{
+  int initialized = 0, finalized = 0;
+  MPI_Initialized(&initialized);
+  MPI_Finalized(&finalized);
+  if (initialized && !finalized) MPI_Finalize();
+}
