@@ -47,6 +47,11 @@ def schema() -> dict:
             "dump": {"type": "boolean", "default": True,
                      "description": "write each run's LAMMPS dump (for the snapshot figure "
                                     "and movies; the largest output)"},
+            "ranks": {
+                "type": "integer", "minimum": 1, "default": 1,
+                "description": "MPI ranks of every run (`saltation run --ranks`): each run job "
+                               "takes that many cores here and asks SLURM for that many "
+                               "tasks; worth it for large boxes and 3D beds only"},
             "checkpoint_interval": {
                 "type": "number", "minimum": 0,
                 "description": "physical time between a run's checkpoints (s; 0: none); "

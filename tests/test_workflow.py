@@ -253,3 +253,27 @@ def test_the_strong_wind_run_names_each_parameter_once(tmp_path):
                           and "--set stop_when_settled=false" in c for c in strong), strong
     plain = [c for c in commands if " run " in c and "--u-star" not in c]
     assert plain and all("--set n_grains=600" in c for c in plain)
+
+
+def test_a_study_with_ranks_runs_each_run_on_that_many_ranks(tmp_path):
+    """`ranks: 2` in a study config: every run job's command has --ranks 2 and takes two
+    cores (the rules' threads); without the key the commands are what they were (no --ranks: a changed param
+    would rerun finished jobs); `ranks: 0` is refused by the config check."""
+    config = yaml.safe_load((ROOT / "config" / "tiny.yaml").read_text())
+    path = tmp_path / "ranks.yaml"
+    path.write_text(yaml.safe_dump(config | {"ranks": 2}))
+    r = snakemake("-n", "--printshellcmds", "--configfile", path, "--directory", tmp_path / "a",
+                  cwd=tmp_path)
+    text = r.stdout + r.stderr
+    runs = [ln for ln in text.splitlines() if "saltation.cli run" in ln]
+    assert runs and all("--ranks 2" in c for c in runs), runs
+    plain = tmp_path / "plain.yaml"
+    plain.write_text(yaml.safe_dump(config))
+    r = snakemake("-n", "--printshellcmds", "--configfile", plain, "--directory", tmp_path / "b",
+                  cwd=tmp_path)
+    assert "--ranks" not in r.stdout + r.stderr
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump(config | {"ranks": 0}))
+    r = subprocess.run([sys.executable, "-m", "saltation.cli", "check", str(bad)],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and "ranks" in r.stderr, r.stderr

@@ -31,9 +31,17 @@ _RESOLVED = resolve_parameters(config["parameters"])
 def fingerprint(names=None):
     return run_fingerprint(config["parameters"], names)
 
-# the runs' checkpoints: the command line's default unless the config sets an interval
-CHECKPOINTS = ("--checkpoint-interval %r" % config["checkpoint_interval"]
-               if "checkpoint_interval" in config else "")
+
+# MPI ranks per run (`saltation run --ranks`): the run rules take that many cores (threads)
+# and, on SLURM, that many tasks of one core each
+RANKS = int(config.get("ranks", 1))
+
+# the runs' options besides their parameters: the checkpoint interval (the command line's
+# default unless the config sets one) and the ranks; one param, `checkpoints`, whose value
+# for one rank is what it always was (a changed param reruns a finished job)
+CHECKPOINTS = " ".join(
+    (["--checkpoint-interval %r" % config["checkpoint_interval"]]
+     if "checkpoint_interval" in config else []) + ([f"--ranks {RANKS}"] if RANKS > 1 else []))
 
 # a dump per run only when asked and with a dump interval
 DUMPS = bool(config["dump"]) and _RESOLVED["dump_interval"] > 0

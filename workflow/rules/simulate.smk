@@ -39,6 +39,10 @@ rule run:
         checkpoints=CHECKPOINTS,
         duration=config["duration"],
         dump="" if DUMPS else "--no-dump",
+    threads: RANKS
+    resources:
+        tasks=RANKS,
+        cpus_per_task=1,
     log:
         "results/logs/{scene}_theta{theta}_seed{seed}.log",
     benchmark:
@@ -69,6 +73,10 @@ rule continuation:
         fingerprint=fingerprint(),
         checkpoints=CHECKPOINTS,
         duration=CONT["duration"] if CONT else 0,
+    threads: RANKS
+    resources:
+        tasks=RANKS,
+        cpus_per_task=1,
     log:
         "results/logs/continuation_{scene}_theta{theta}_seed{seed}.log",
     benchmark:
@@ -95,6 +103,10 @@ rule lifetime:
         fingerprint=fingerprint(),
         checkpoints=CHECKPOINTS,
         duration=LIFE["duration"] if LIFE else 0,
+    threads: RANKS
+    resources:
+        tasks=RANKS,
+        cpus_per_task=1,
     log:
         "results/logs/lifetime_{scene}_theta{theta}_seed{seed}.log",
     benchmark:
@@ -137,6 +149,10 @@ rule strong_wind:
         checkpoints=CHECKPOINTS,
         u_star=STRONG["u_star"] if STRONG else 0,
         duration=STRONG["duration"] if STRONG else 0,
+    threads: RANKS
+    resources:
+        tasks=RANKS,
+        cpus_per_task=1,
     log:
         "results/logs/strong_seed1.log",
     benchmark:
