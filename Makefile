@@ -11,7 +11,7 @@ help:
 	@echo "make study   set up, run the default sweep (about 3 min on 2 cores), draw the figures"
 	@echo "make test    set up and run the test suite (about 6 min)"
 	@echo "make test-fast  the tests not marked slow (under a minute)"
-	@echo "make test-slurm  start a one-node SLURM (apt-get, root), run the slurm profile test (about 2.5 min), stop it"
+	@echo "make test-slurm  start a one-node SLURM (apt-get, root), run the slurm profile tests (about 4 min: the tiny sweep and one run on 2 ranks), stop it"
 	@echo "make onset   the study of docs/results.md in studies/onset (1 h on 2 cores before the plugin, 6-10x less now)"
 	@echo "make variants  the variant studies of config/variants/ in studies/ and their comparison"
 	@echo "make seeds   seeds 2 and 3 across the onset of three variants (config/seeds/), then the variants table"

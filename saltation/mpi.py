@@ -91,5 +91,8 @@ def finalize() -> None:
 def relaunch(argv: list[str], ranks: int) -> int:
     """Run ``python -m saltation.cli ARGV`` on ``ranks`` ranks under mpiexec; its exit code."""
     env = dict(os.environ, **{CHILD: "1"})
+    # the ranks on this machine, started by mpiexec itself: inside a SLURM job its default
+    # would be srun, which waits for the job's cores that the job's own step holds
+    env.setdefault("HYDRA_LAUNCHER", "fork")
     cmd = [str(launcher()), "-n", str(ranks), sys.executable, "-m", "saltation.cli", *argv]
     return subprocess.run(cmd, env=env).returncode

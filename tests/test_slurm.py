@@ -7,8 +7,9 @@ Needs a SLURM controller that answers; on this kind of machine start a single-no
     bash tests/slurm/stop_slurm.sh
 
 Otherwise the test is skipped, saying why; under `make test-slurm` (SALTATION_REQUIRE_SLURM=1)
-it fails instead. About 2 minutes on 2 cores: each job of the tiny
-sweep (bed, runs, analysis, figures: 11 jobs) is one sbatch job, plus the plugin's polling.
+it fails instead. About 4 minutes on 2 cores: each job of the tiny
+sweep (bed, runs, analysis, figures: 11 jobs) is one sbatch job, plus the plugin's polling;
+then one run on 2 ranks (ranks: 2) as a job of two tasks.
 """
 from __future__ import annotations
 
@@ -165,3 +166,33 @@ def test_tiny_sweep_through_the_slurm_profile(slurm, tmp_path):
         f"rule_{r}" for r in remote}
     states = _job_states(job_ids, run_ids[0])
     assert all(states.get(j) == "COMPLETED" for j in job_ids), states
+
+
+@pytest.mark.slurm
+def test_a_run_on_two_ranks_through_the_slurm_profile(slurm, tmp_path):
+    """A study of one run with `ranks: 2` (issue 41): the run job asks SLURM for two tasks
+    of one core, runs `saltation run --ranks 2` inside its allocation (the MPI wheel's
+    mpiexec), and its result says 2 ranks."""
+    import h5py
+
+    config = {"name": "ranks2", "thetas": [0.1], "scenes": ["plain"], "seeds": [1],
+              "duration": 0.03, "dump": False, "records": ["rest"], "ranks": 2,
+              "parameters": {"contact_model": "normal"}}
+    path = tmp_path / "ranks2.yaml"
+    path.write_text(yaml.safe_dump(config))
+    work = tmp_path / "work"
+    work.mkdir()
+    cmd = [str(SNAKEMAKE), "records", "--executor", "slurm",
+           "--workflow-profile", str(REPO / "workflow" / "profiles" / "slurm"),
+           "--configfile", str(path), "-s", str(REPO / "Snakefile"),
+           "--directory", str(work), *TEST_ARGS]
+    done = subprocess.run(cmd, cwd=work, capture_output=True, text=True, timeout=TIMEOUT)
+    out = done.stdout + done.stderr
+    assert done.returncode == 0, "\n".join(out.splitlines()[-40:])
+    with h5py.File(work / "results" / "runs" / "plain" / "theta0.1" / "seed1.h5") as h5:
+        assert int(h5.attrs["ranks"]) == 2
+    run_ids = re.findall(r"SLURM run ID: (\S+)", out)
+    r = subprocess.run(["squeue", "--states=all", "--noheader", "--format=%i|%C|%K",
+                        "--name", run_ids[0]], capture_output=True, text=True, timeout=30)
+    cpus = sorted(int(line.split("|")[1]) for line in r.stdout.splitlines() if line.strip())
+    assert cpus and max(cpus) == 2, r.stdout  # the run job: two tasks of one core
