@@ -43,7 +43,7 @@ def bed_of(width: int) -> Path:
 def measure(ranks: int, width: int, theta: float, steps: int) -> float:
     prefix = WORK / "mpi" / f"t_L{width}_n{ranks}_theta{theta}"
     over = {"box_width": float(width), "n_grains": 2 * width}
-    env = dict(os.environ, SALTATION_TIME_BLOCKS="3")
+    env = dict(os.environ, SALTATION_TIME_BLOCKS="3", SALTATION_MPI_CHILD="1")
     done = subprocess.run([str(MPIEXEC), "-n", str(ranks), sys.executable, str(HARNESS),
                            str(bed_of(width)), str(theta), str(steps), str(prefix),
                            json.dumps(over)], capture_output=True, text=True, env=env)

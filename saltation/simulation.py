@@ -141,6 +141,10 @@ def check_run(bed, scene, duration, seed, out, theta=None, u_star=None, override
         raise ConfigError(f"the output file must end in .h5, got {out}")
     from saltation import mpi
 
+    if mpi.size() > 1 and not mpi.is_child():
+        raise ConfigError(f"this run was started on {mpi.size()} MPI ranks by hand: give "
+                          f"`saltation run --ranks {mpi.size()}` instead (it starts them, "
+                          "and only one of them writes the outputs)")
     mpi.check_ranks(int(ranks), p)
     if ranks > 1 and scene == "perturb":
         raise ConfigError("--ranks: the perturb scene moves grains from one rank's view; it "

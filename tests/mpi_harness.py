@@ -1,6 +1,7 @@
 """One run's system on however many MPI ranks it is started on (tests/test_mpi.py):
 
-    mpiexec -n N python tests/mpi_harness.py BED THETA STEPS OUT_PREFIX [OVERRIDES_JSON]
+    SALTATION_MPI_CHILD=1 mpiexec -n N python tests/mpi_harness.py BED THETA STEPS OUT_PREFIX \
+        [OVERRIDES_JSON]
 
 builds the run of BED at THETA (plain scene, no release, no outputs of its own) through
 saltation.simulation.open_system, takes the forces of the set-up step, runs STEPS steps

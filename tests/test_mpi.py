@@ -27,7 +27,12 @@ pytestmark = pytest.mark.skipif(not MPIEXEC.exists(), reason="no mpiexec beside 
 def _run(ranks, bed, prefix, theta, steps, overrides=None):
     args = [str(MPIEXEC), "-n", str(ranks), sys.executable, str(HARNESS), str(bed), str(theta),
             str(steps), str(prefix)] + ([json.dumps(overrides)] if overrides else [])
-    done = subprocess.run(args, capture_output=True, text=True, timeout=600)
+    import os
+
+    from saltation import mpi
+
+    done = subprocess.run(args, capture_output=True, text=True, timeout=600,
+                          env=dict(os.environ, **{mpi.CHILD: "1"}))
     assert done.returncode == 0, done.stderr[-3000:]
     return [dict(np.load(f"{prefix}.rank{k}.npz")) for k in range(ranks)]
 
@@ -148,3 +153,15 @@ def test_no_launcher_is_refused_with_the_way_out(bed_file, tmp_path, capsys, mon
                      "--seed", "1", "--out", str(tmp_path / "r.h5"), "--quiet", "--ranks", "2"])
     err = capsys.readouterr().err
     assert code == 2 and "no mpiexec found" in err and "--ranks 1" in err, err
+
+
+@pytest.mark.slow
+def test_a_run_started_on_several_ranks_by_hand_is_refused(bed_file, tmp_path):
+    """`mpiexec -n 2 saltation run ...` without --ranks: exit 2 on every rank, with the
+    command to use instead, and nothing written."""
+    args = [str(MPIEXEC), "-n", "2", sys.executable, "-m", "saltation.cli", "run", "--bed",
+            str(bed_file), "--theta", "0.1", "--duration", "0.01", "--seed", "1", "--out",
+            str(tmp_path / "r.h5"), "--quiet"]
+    done = subprocess.run(args, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 2, done.stderr
+    assert "--ranks 2" in done.stderr and not list(tmp_path.iterdir())
