@@ -200,6 +200,8 @@ RECORD_FIELDS = {
 }
 RECORD_OPTIONAL = {
     "scene": ("the scene: plain (where absent), perturb or lift", _scene),
+    "ranks": ("the MPI ranks the run had (1 where absent), an integer >= 2",
+              lambda v: isinstance(v, int) and not isinstance(v, bool) and v >= 2),
     "duration_simulated": ("the time simulated (s), finite and >= 0, or null where it "
                            "was not kept", lambda v: v is None or _at_least_0(v)),
     "wind": ("the wind diagnostics, a mapping of numbers (NaN where no sample)",

@@ -106,6 +106,16 @@ def test_saltation_run_on_two_ranks_follows_the_one_rank_run(bed_file, tmp_path)
         assert out.with_suffix(".dump").is_file() and not list(tmp_path.glob("c*.partial"))
     assert q[1].size == q[2].size >= 10
     np.testing.assert_allclose(q[2][:10], q[1][:10], rtol=0, atol=1e-9 * np.abs(q[1]).max())
+    # the per-run record of the 2-rank run says so, and passes the records' schema; the
+    # 1-rank one is as records always were
+    from saltation.analysis.survival import records
+    from saltation.readers import read_record
+
+    for n in (1, 2):
+        path = tmp_path / f"record{n}.json"
+        records.write_record(tmp_path / f"c{n}.h5", "rest", path)
+        assert read_record(path).get("ranks", 1) == n
+        assert ("ranks" in read_record(path)) == (n == 2)
 
 
 @pytest.mark.slow

@@ -57,6 +57,7 @@ def record(h5_path, start: str, start_h5=None) -> dict:
         versions = json.loads(a["versions"])
         cap = float(a["duration_requested"])
         wall = float(a["wall_time"])
+        ranks = int(a.get("ranks", 1))  # MPI ranks (saltation run --ranks; 1 before it)
         wind = wind_summary(h5["wind/time"][:], h5["wind/clipped_fraction"][:],
                             h5["wind/tau_bed_ratio"][:], h5["wind/u_5D"][:])
         bed = None
@@ -85,6 +86,8 @@ def record(h5_path, start: str, start_h5=None) -> dict:
             "duration_simulated": row["duration"], "wall_time": wall,
             "parameters": config, "versions": versions, "wind": wind,
             **({"perturbations": kicks} if kicks is not None else {}),
+            # a run on several MPI ranks says so (a one-rank record is as it always was)
+            **({"ranks": ranks} if ranks > 1 else {}),
             # a flux sample keeps its steady-state profiles and its bed against time
             **({"profiles": record_profiles(h5_path), "bed": bed} if bed is not None else {})}
 
