@@ -449,8 +449,7 @@ def _simulate(spec: RunSpec, quiet: bool, staged: dict, watch) -> dict:
     try:
         natoms = lmp.get_natoms()
         if resumed is None:
-            release = (_release_grains(lmp, p, rng, width) if spec.ranks == 1 else
-                       _release_grains_of_ranks(lmp, p, rng, width)) if spec.release \
+            release = _release_grains(lmp, p, rng, width, spec.ranks) if spec.release \
                 else _no_release()
             carried = not spec.release and _read_wind_state(wind_state_path(spec.bed), fix)
             state = LoopState(next_perturb=plan.period if plan.period else -1)
@@ -603,46 +602,40 @@ def _no_release():
     return {"id": np.zeros(0, int), "x": np.zeros(0), "y": np.zeros(0)}
 
 
-def _release_grains(lmp, p, rng, width):
+def _release_grains(lmp, p, rng, width, ranks: int = 1):
     """Move n_released surface grains to random heights above the bed, at rest (check_run
-    has made sure there are enough and that they fit below the lid)."""
+    has made sure there are enough and that they fit below the lid). On one rank the
+    grains are this process's LAMMPS arrays, moved in place. On several ranks every rank
+    gathers all grains (by id, from LAMMPS), makes the same choice with the same random
+    numbers, and LAMMPS's ``set`` moves them (their owner applies it); the grains are then
+    in id order, not in the one rank's storage order, so the same seed picks other grains
+    than on one rank: a seed fixes a run for its number of ranks."""
     n = p["n_released"]
     if n == 0:
         return _no_release()
     D = p["diameter"]
-    a = mobile_views(lmp)
-    surface, top = _surface_and_tops(a["x"][:, 0], a["x"][:, 1], a["radius"],
-                                     a["type"] == datafile.MOBILE, p)
-    chosen = rng.choice(top, size=n, replace=False)
-    xs, ys = release_positions(n, rng, width, surface, p["release_height_min"] * D,
-                               p["release_height_max"] * D, 1.5 * D)
-    a["x"][chosen, 0] = xs
-    a["x"][chosen, 1] = ys
-    a["v"][chosen, :] = 0.0
-    return {"id": a["id"][chosen].copy(), "x": xs, "y": ys}
-
-
-def _release_grains_of_ranks(lmp, p, rng, width):
-    """``_release_grains`` of a run on several ranks: every rank gathers all grains (by id,
-    from LAMMPS), makes the same choice with the same random numbers, and the grains are
-    moved by LAMMPS's ``set`` (their owner applies it). The grains are taken in id order,
-    not in the one rank's storage order, so the same seed picks other grains than on one
-    rank: a seed fixes a run for its number of ranks."""
-    n = p["n_released"]
-    if n == 0:
-        return _no_release()
-    D = p["diameter"]
-    natoms = lmp.get_natoms()
-    x = np.ctypeslib.as_array(lmp.gather_atoms("x", 1, 3)).reshape(natoms, 3)
-    radius = np.ctypeslib.as_array(lmp.gather_atoms("radius", 1, 1))
-    types = np.ctypeslib.as_array(lmp.gather_atoms("type", 0, 1))
+    if ranks == 1:
+        a = mobile_views(lmp)
+        x, radius, types, ids = a["x"], a["radius"], a["type"], a["id"]
+    else:
+        natoms = lmp.get_natoms()
+        x = np.ctypeslib.as_array(lmp.gather_atoms("x", 1, 3)).reshape(natoms, 3)
+        radius = np.ctypeslib.as_array(lmp.gather_atoms("radius", 1, 1))
+        types = np.ctypeslib.as_array(lmp.gather_atoms("type", 0, 1))
+        ids = np.arange(1, natoms + 1)
     surface, top = _surface_and_tops(x[:, 0], x[:, 1], radius, types == datafile.MOBILE, p)
     chosen = rng.choice(top, size=n, replace=False)
     xs, ys = release_positions(n, rng, width, surface, p["release_height_min"] * D,
                                p["release_height_max"] * D, 1.5 * D)
-    for i, xi, yi in zip(chosen, xs, ys):  # ids are 1 + the gathered index
-        lmp.command(f"set atom {int(i) + 1} x {float(xi)!r} y {float(yi)!r} vx 0.0 vy 0.0 vz 0.0")
-    return {"id": (np.asarray(chosen) + 1).astype(int), "x": xs, "y": ys}
+    if ranks == 1:
+        x[chosen, 0] = xs
+        x[chosen, 1] = ys
+        a["v"][chosen, :] = 0.0
+    else:
+        for i, xi, yi in zip(ids[chosen], xs, ys):
+            lmp.command(f"set atom {int(i)} x {float(xi)!r} y {float(yi)!r} vx 0.0 vy 0.0 "
+                        "vz 0.0")
+    return {"id": ids[chosen].copy(), "x": xs, "y": ys}
 
 
 def _loop(lmp, fix, spec, plan: Schedule, state: LoopState, rng, natoms, quiet, save,
